@@ -29,7 +29,7 @@ endif()
 
 # Each part of the tree is optional while the system grows; a part that exists must build.
 foreach(dir
-    common/lipm common/qp common/plot common/scenario common/dds common/mcap common/robot
+    common/qp common/plot common/lipm common/scenario common/dds common/mcap common/robot
     idl
     services/mpc services/state_estimator services/footstep_planner services/wbc
     services/perturbation_injector services/recorder services/walkctl services/report

@@ -1,0 +1,167 @@
+#include "scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace walk::scenario {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& origin, const std::string& field, const std::string& what) {
+  throw ScenarioError(origin + ": " + field + ": " + what);
+}
+
+void checkKeys(const YAML::Node& n, const std::string& origin, const std::string& section,
+               const std::set<std::string>& allowed) {
+  if (!n.IsMap()) fail(origin, section, "expected a mapping");
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(origin, section.empty() ? key : section + "." + key, "unknown key (allowed: " + list + ")");
+    }
+  }
+}
+
+template <typename T>
+void read(const YAML::Node& n, const char* key, T& out, const std::string& origin, const std::string& section) {
+  const YAML::Node v = n[key];
+  if (!v) return;
+  try {
+    out = v.as<T>();
+  } catch (const YAML::Exception&) {
+    std::ostringstream os;
+    os << "cannot read '" << YAML::Dump(v) << "' as " << (std::is_same_v<T, std::string> ? "a string"
+                                                             : std::is_integral_v<T> ? "an integer" : "a number");
+    fail(origin, section + "." + key, os.str());
+  }
+}
+
+}  // namespace
+
+lipm::LipmRunConfig Scenario::lipmRun() const {
+  lipm::LipmRunConfig c;
+  c.mpc = mpc;
+  c.walk = walk;
+  c.push = push.push;
+  c.duration = duration;
+  return c;
+}
+
+void Scenario::validate() const {
+  if (!std::isfinite(duration) || duration <= 0.0 || duration > 600.0)
+    throw std::invalid_argument("duration = " + std::to_string(duration) + " s out of range (0, 600] s");
+  mpc.validate();
+  walk.validate();
+  push.push.validate();
+  if (push.model != "impulse" && push.model != "impactor")
+    throw std::invalid_argument("push.model = '" + push.model + "': expected impulse or impactor");
+  if (!std::isfinite(push.duration) || push.duration < 1e-3 || push.duration > 0.2)
+    throw std::invalid_argument("push.duration = " + std::to_string(push.duration) + " s out of range [0.001, 0.2] s");
+  if (plant.type != "lipm" && plant.type != "robot")
+    throw std::invalid_argument("plant.type = '" + plant.type + "': expected lipm or robot");
+  if (plant.mode != "lockstep" && plant.mode != "realtime")
+    throw std::invalid_argument("plant.mode = '" + plant.mode + "': expected lockstep or realtime");
+  if (!std::isfinite(plant.robot_mass) || plant.robot_mass <= 1.0 || plant.robot_mass > 1000.0)
+    throw std::invalid_argument("plant.robot_mass = " + std::to_string(plant.robot_mass) + " kg out of range (1, 1000]");
+}
+
+Scenario defaultScenario(lipm::Scheme scheme) {
+  Scenario s;
+  s.mpc = lipm::MpcParams::defaults(scheme);
+  s.name = std::string("canonical-") + lipm::to_string(scheme);
+  return s;
+}
+
+Scenario parseScenario(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(origin, "(syntax)", std::string("YAML error at line ") + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  Scenario s;
+  s.source = origin;
+  if (!root || root.IsNull()) return s;
+  checkKeys(root, origin, "", {"name", "duration", "mpc", "lipm", "walk", "push", "plant"});
+  read(root, "name", s.name, origin, "");
+  read(root, "duration", s.duration, origin, "");
+  if (const auto m = root["mpc"]) {
+    checkKeys(m, origin, "mpc", {"scheme", "T", "N", "rq", "dt", "inset", "midpoints"});
+    std::string scheme = lipm::to_string(s.mpc.scheme);
+    read(m, "scheme", scheme, origin, "mpc");
+    try {
+      s.mpc = lipm::MpcParams::defaults(lipm::parseScheme(scheme));
+    } catch (const std::invalid_argument& e) {
+      fail(origin, "mpc.scheme", e.what());
+    }
+    read(m, "T", s.mpc.T, origin, "mpc");
+    read(m, "N", s.mpc.N, origin, "mpc");
+    read(m, "rq", s.mpc.r_over_q, origin, "mpc");
+    read(m, "dt", s.mpc.control_period, origin, "mpc");
+    read(m, "inset", s.mpc.inset, origin, "mpc");
+    read(m, "midpoints", s.mpc.midpoint_constraints, origin, "mpc");
+  }
+  if (const auto l = root["lipm"]) {
+    checkKeys(l, origin, "lipm", {"gravity", "com_height"});
+    read(l, "gravity", s.mpc.lipm.gravity, origin, "lipm");
+    read(l, "com_height", s.mpc.lipm.com_height, origin, "lipm");
+  }
+  if (const auto w = root["walk"]) {
+    checkKeys(w, origin, "walk",
+              {"steps", "step_length", "step_width", "single_support", "double_support", "start_time", "end_time",
+               "foot_length", "foot_width", "first_stance"});
+    read(w, "steps", s.walk.steps, origin, "walk");
+    read(w, "step_length", s.walk.step_length, origin, "walk");
+    read(w, "step_width", s.walk.step_width, origin, "walk");
+    read(w, "single_support", s.walk.single_support, origin, "walk");
+    read(w, "double_support", s.walk.double_support, origin, "walk");
+    read(w, "start_time", s.walk.start_time, origin, "walk");
+    read(w, "end_time", s.walk.end_time, origin, "walk");
+    read(w, "foot_length", s.walk.foot_length, origin, "walk");
+    read(w, "foot_width", s.walk.foot_width, origin, "walk");
+    std::string first = "right";
+    read(w, "first_stance", first, origin, "walk");
+    if (first == "right") s.walk.first_stance = lipm::Stance::Right;
+    else if (first == "left") s.walk.first_stance = lipm::Stance::Left;
+    else fail(origin, "walk.first_stance", "'" + first + "': expected left or right");
+  }
+  if (const auto p = root["push"]) {
+    checkKeys(p, origin, "push", {"fraction", "time", "direction", "model", "drop_height", "duration"});
+    read(p, "fraction", s.push.push.fraction, origin, "push");
+    read(p, "time", s.push.push.time, origin, "push");
+    read(p, "direction", s.push.push.direction, origin, "push");
+    read(p, "model", s.push.model, origin, "push");
+    read(p, "drop_height", s.push.push.drop_height, origin, "push");
+    read(p, "duration", s.push.duration, origin, "push");
+  }
+  if (const auto p = root["plant"]) {
+    checkKeys(p, origin, "plant", {"type", "mode", "robot_mass"});
+    read(p, "type", s.plant.type, origin, "plant");
+    read(p, "mode", s.plant.mode, origin, "plant");
+    read(p, "robot_mass", s.plant.robot_mass, origin, "plant");
+  }
+  try {
+    s.validate();
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(origin + ": " + e.what());
+  }
+  return s;
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ScenarioError(path + ": cannot open scenario file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parseScenario(ss.str(), path);
+}
+
+}  // namespace walk::scenario

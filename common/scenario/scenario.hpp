@@ -1,0 +1,61 @@
+#pragma once
+// Scenario files (YAML): one description of a run that every process reads its part of.
+//
+//   name: canonical-qp-push
+//   duration: 10.0                # [s]
+//   mpc:   {scheme: qp, T: 0.1, N: 16, rq: 1.0e-6, dt: 0.005, inset: 0.04}
+//   lipm:  {gravity: 9.81, com_height: 0.8}
+//   walk:  {steps: 6, step_length: 0.2, step_width: 0.2, single_support: 0.7,
+//           double_support: 0.1, start_time: 2.5, end_time: 10.0,
+//           foot_length: 0.24, foot_width: 0.14, first_stance: right}
+//   push:  {fraction: 0.33, time: 2.5, direction: 1, model: impulse, drop_height: 0.5,
+//           duration: 0.01}
+//   plant: {type: lipm, mode: lockstep, robot_mass: 58.0}
+//
+// Every key is optional (defaults are the canonical walk of DESIGN.md with the qp scheme and no
+// push); unknown keys are errors, so a typo never goes unnoticed.
+
+#include <string>
+
+#include "lipm/simulate.hpp"
+
+namespace walk::scenario {
+
+struct PushSpec {
+  lipm::Push push;               ///< fraction, time, direction, drop height
+  std::string model = "impulse"; ///< impulse | impactor
+  double duration = 0.01;        ///< [s] contact time of the impulse model
+};
+
+struct PlantSpec {
+  std::string type = "lipm";     ///< lipm (reduced plant) | robot (Simbody)
+  std::string mode = "lockstep"; ///< lockstep | realtime
+  double robot_mass = 58.0;      ///< [kg] used to turn a push fraction into a mass
+};
+
+struct Scenario {
+  std::string name = "canonical";
+  std::string source;            ///< file it was read from ("" for defaults)
+  double duration = 10.0;
+  lipm::MpcParams mpc = lipm::MpcParams::defaults(lipm::Scheme::Qp);
+  lipm::WalkParams walk;
+  PushSpec push;
+  PlantSpec plant;
+
+  lipm::LipmRunConfig lipmRun() const;
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
+  void validate() const;
+};
+
+/// Thrown for any problem with a scenario file: message "FILE: field: problem".
+struct ScenarioError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+Scenario loadScenarioFile(const std::string& path);
+/// `origin` names the text in messages.
+Scenario parseScenario(const std::string& yaml_text, const std::string& origin = "<string>");
+/// Scenario with the paper's defaults for a scheme (T, N per scheme).
+Scenario defaultScenario(lipm::Scheme scheme);
+
+}  // namespace walk::scenario
