@@ -386,9 +386,9 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
     qs = q.solver.solve(q.g, q.C, q.lb, q.ub);
     // Infeasible: widen the bounds step by step, spending the safety inset first, so the CoP
     // leaves the inset bounds as little as possible and the feet only when it must.
-    const double base = params_.inset > 0.0 ? 0.25 * params_.inset : 0.01;
-    double delta = base;
-    while (qs == qp::Status::Infeasible && delta <= 16.0 * base + 1e-12) {
+    const double step0 = params_.inset > 0.0 ? 0.25 * params_.inset : 0.01;
+    double delta = step0;
+    while (qs == qp::Status::Infeasible && delta <= 16.0 * step0 + 1e-12) {
       q.lb.array() = q.lb0.array() - delta;
       q.ub.array() = q.ub0.array() + delta;
       q.solver.resetWarmStart();

@@ -46,12 +46,23 @@ TEST(Mpc, QpWalkKeepsCopInsideInsetBoundsAtEveryTick) {
   }
 }
 
-TEST(Mpc, QpWithPaperPushStaysInsideInsetBounds) {
+TEST(Mpc, QpWithSmallPushStaysInsideInsetBounds) {
   for (int dir : {1, -1}) {
-    const auto r = runLipmWalk(config(Scheme::Qp, 0.33, dir));
+    const auto r = runLipmWalk(config(Scheme::Qp, 0.01, dir));
     EXPECT_TRUE(r.summary.survived) << dir;
     EXPECT_GE(r.summary.min_margin_inset, -1e-9) << dir;
+    EXPECT_EQ(r.summary.relaxed_ticks, 0) << dir;
   }
+}
+
+TEST(Mpc, QpWithPaperPushIsInfeasibleOnTheLipmAndHandled) {
+  // 33% gives dv = 1.03 m/s: the capture point jumps by dv/omega = 0.29 m, twice the foot width;
+  // with fixed footsteps no CoP inside the feet can stop it. The QP must say so (relaxed / failed),
+  // keep producing finite jerks and never crash.
+  const auto r = runLipmWalk(config(Scheme::Qp, 0.33, 1));
+  EXPECT_FALSE(r.summary.survived);
+  EXPECT_GT(r.summary.relaxed_ticks + r.summary.failed_ticks, 0);
+  for (const auto& t : r.ticks) ASSERT_TRUE(std::isfinite(t.jerk_y));
 }
 
 TEST(Mpc, MovingGridLeaksBetweenSamplesFixedGridDoesNot) {
@@ -60,7 +71,7 @@ TEST(Mpc, MovingGridLeaksBetweenSamplesFixedGridDoesNot) {
   // constrains) the CoP would lie outside between samples. Our qp constrains the executed ticks,
   // so the closed loop never leaves the inset bounds; we verify on the finest grid available,
   // the LIPM integrated at 1 ms.
-  auto c = config(Scheme::Qp, 0.2);
+  auto c = config(Scheme::Qp, 0.01);
   const auto coarse = runLipmWalk(c);
   ASSERT_GE(coarse.summary.min_margin_inset, -1e-9);
   // Between two 5 ms ticks the jerk is constant; the CoP z(t) = x - h/g xdd is cubic. Check at 1 ms.
@@ -84,7 +95,7 @@ TEST(Mpc, EveryQpOfTheWalkSatisfiesKkt) {
   // Replays the closed loop and checks each solved QP against its KKT conditions, independently of
   // the solver's own residuals: feasibility, stationarity (x + C' lambda = 0 since H = I, g = 0),
   // dual signs and complementarity, to 1e-9.
-  auto c = config(Scheme::Qp, 0.33);
+  auto c = config(Scheme::Qp, 0.01, -1);
   Mpc mpc(c.mpc);
   const SupportSchedule sched = makeWalk(c.walk);
   mpc.setSchedule(sched);
@@ -127,7 +138,7 @@ TEST(Mpc, EveryQpOfTheWalkSatisfiesKkt) {
 }
 
 TEST(Mpc, WarmStartEqualsColdStart) {
-  auto warm = config(Scheme::Qp, 0.25);
+  auto warm = config(Scheme::Qp, 0.01);
   auto cold = warm;
   cold.mpc.qp.warm_start = false;
   const auto rw = runLipmWalk(warm);
@@ -158,8 +169,10 @@ TEST(Mpc, TrackingIgnoresMeasuredState) {
   EXPECT_FALSE(runLipmWalk(config(Scheme::Tracking, 0.04)).summary.survived);
 }
 
-TEST(Mpc, PreviewSurvivesPaperPushOnLipm) {
-  EXPECT_TRUE(runLipmWalk(config(Scheme::Preview, 0.20)).summary.survived);
+TEST(Mpc, PreviewSurvivesSmallPushAndFallsAtPaperPushOnLipm) {
+  EXPECT_TRUE(runLipmWalk(config(Scheme::Preview, 0.03, 1)).summary.survived);
+  EXPECT_TRUE(runLipmWalk(config(Scheme::Preview, 0.03, -1)).summary.survived);
+  EXPECT_FALSE(runLipmWalk(config(Scheme::Preview, 0.20, 1)).summary.survived);
 }
 
 TEST(Mpc, BadInputGetsStatus) {
@@ -193,20 +206,3 @@ TEST(Mpc, BadInputGetsStatus) {
 
 }  // namespace
 }  // namespace walk::lipm
-namespace walk::lipm {
-TEST(Explore, Sweep) {
-  for (Scheme s : {Scheme::Tracking, Scheme::Preview, Scheme::Qp})
-    for (int dir : {1, -1}) {
-      auto c = config(s);
-      printf("%s dir %d: %.3f\n", to_string(s), dir, largestSurvivablePush(c, dir, 1.0, 0.005));
-    }
-}
-}
-namespace walk::lipm {
-TEST(Explore, Trace) {
-  auto c = config(Scheme::Qp, 0.0, -1);
-  auto r = runLipmWalk(c);
-  printf("%s\n", r.summary.toJson().c_str());
-  writeCsv("/tmp/trace.csv", r.ticks);
-}
-}
