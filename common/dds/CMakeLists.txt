@@ -1,0 +1,24 @@
+# walk_dds: the only code that touches Fast DDS (RAII participant, writers, readers, raw access,
+# discovery, status). walk_dds_json: JSON views of the topic types for tools.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(walk_dds
+  participant.cc endpoint.cc types.cc raw.cc discovery_monitor.cc status_publisher.cc)
+walk_warnings(walk_dds)
+target_include_directories(walk_dds PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(walk_dds PUBLIC walk_idl fastrtps fastcdr)
+target_compile_definitions(walk_dds PRIVATE
+  WALK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml")
+
+add_library(walk_dds_json msg_json.cc)
+walk_warnings(walk_dds_json)
+target_include_directories(walk_dds_json PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(walk_dds_json PUBLIC walk_dds nlohmann_json::nlohmann_json)
+
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml DESTINATION share/walk/qos)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(walk_dds_test SOURCES test/dds_test.cc LIBS walk_dds walk_dds_json LABELS dds)
+endif()

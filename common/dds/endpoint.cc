@@ -1,0 +1,156 @@
+#include "dds/endpoint.hpp"
+
+#include <stdexcept>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+namespace walk::dds::detail {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+template <class Pred>
+bool pollUntil(Pred pred, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
+  const auto s = ms.count() / 1000;
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(s), static_cast<uint32_t>((ms.count() % 1000) * 1000000));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct WriterBase::Impl {
+  Participant* participant = nullptr;
+  fdds::DataWriter* writer = nullptr;
+};
+
+WriterBase::WriterBase(Participant& participant, const std::string& topic, const std::string& type_name,
+                       const std::function<fdds::TopicDataType*()>& make, bool raw, TopicKind kind)
+    : impl_(std::make_unique<Impl>()), topic_(topic) {
+  impl_->participant = &participant;
+  fdds::Topic* t = participant.topic(topic, type_name, make, raw);
+  fdds::Publisher* pub = participant.publisher();
+  fdds::DataWriterQos qos;
+  const char* profile = writerProfile(kind);
+  if (pub->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("walk_dds: data_writer profile '") + profile +
+                             "' missing in the QoS file");
+  }
+  qos.endpoint().history_memory_policy = frtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
+  if (impl_->writer == nullptr) {
+    throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");
+  }
+}
+
+WriterBase::~WriterBase() {
+  if (impl_->writer != nullptr) impl_->participant->publisher()->delete_datawriter(impl_->writer);
+}
+
+bool WriterBase::write(const void* sample) {
+  return impl_->writer->write(const_cast<void*>(sample));
+}
+
+int WriterBase::matched() const {
+  fdds::PublicationMatchedStatus st;
+  impl_->writer->get_publication_matched_status(st);
+  return st.current_count;
+}
+
+bool WriterBase::waitForMatched(int n, std::chrono::milliseconds timeout) const {
+  return pollUntil([&] { return matched() >= n; }, timeout);
+}
+
+bool WriterBase::waitForAcknowledgments(std::chrono::milliseconds timeout) const {
+  return impl_->writer->wait_for_acknowledgments(toDuration(timeout)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+struct ReaderBase::Impl : public fdds::DataReaderListener {
+  Participant* participant = nullptr;
+  fdds::DataReader* reader = nullptr;
+  SampleSink* sink = nullptr;
+
+  void on_data_available(fdds::DataReader* r) override {
+    fdds::SampleInfo info;
+    while (r->take_next_sample(sink->scratch(), &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      SampleMeta meta;
+      meta.source_time_ns = info.source_timestamp.to_ns();
+      meta.reception_time_ns = info.reception_timestamp.to_ns();
+      sink->commit(meta);
+    }
+  }
+};
+
+ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const std::string& type_name,
+                       const std::function<fdds::TopicDataType*()>& make, bool raw, TopicKind kind,
+                       SampleSink* sink, const EndpointQosOverride& ov)
+    : impl_(std::make_unique<Impl>()), topic_(topic) {
+  impl_->participant = &participant;
+  impl_->sink = sink;
+  fdds::Topic* t = participant.topic(topic, type_name, make, raw);
+  fdds::Subscriber* sub = participant.subscriber();
+  fdds::DataReaderQos qos;
+  const char* profile = readerProfile(kind);
+  if (sub->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("walk_dds: data_reader profile '") + profile +
+                             "' missing in the QoS file");
+  }
+  qos.endpoint().history_memory_policy = frtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  if (ov.set) {
+    qos.reliability().kind = ov.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.durability().kind = ov.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    qos.ownership().kind = ov.exclusive_ownership ? fdds::EXCLUSIVE_OWNERSHIP_QOS : fdds::SHARED_OWNERSHIP_QOS;
+    qos.expects_inline_qos(ov.expects_inline_qos);
+    if (ov.history_depth > 0) {
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.history().depth = ov.history_depth;
+    }
+  }
+  impl_->reader = sub->create_datareader(t, qos, impl_.get(), fdds::StatusMask::data_available());
+  if (impl_->reader == nullptr) {
+    throw std::runtime_error("walk_dds: cannot create reader on '" + topic + "' (type '" + type_name + "')");
+  }
+}
+
+ReaderBase::~ReaderBase() {
+  if (impl_->reader != nullptr) {
+    impl_->reader->set_listener(nullptr);
+    impl_->participant->subscriber()->delete_datareader(impl_->reader);
+  }
+}
+
+int ReaderBase::matched() const {
+  fdds::SubscriptionMatchedStatus st;
+  impl_->reader->get_subscription_matched_status(st);
+  return st.current_count;
+}
+
+bool ReaderBase::waitForWriters(int n, std::chrono::milliseconds timeout) const {
+  return pollUntil([&] { return matched() >= n; }, timeout);
+}
+
+}  // namespace walk::dds::detail

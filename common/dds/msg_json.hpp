@@ -1,0 +1,45 @@
+#pragma once
+// JSON views of the topic types (every field, IDL names), for tools: walkctl echo, walk-report.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <walk_types.h>
+
+namespace walk::msg {
+void to_json(nlohmann::json& j, const Vec3& v);
+void to_json(nlohmann::json& j, const Quat& v);
+void to_json(nlohmann::json& j, const Wrench& v);
+void to_json(nlohmann::json& j, const PlantState& v);
+void to_json(nlohmann::json& j, const GroundTruth& v);
+void to_json(nlohmann::json& j, const ComState& v);
+void to_json(nlohmann::json& j, const Footstep& v);
+void to_json(nlohmann::json& j, const SupportPhase& v);
+void to_json(nlohmann::json& j, const FootstepPlan& v);
+void to_json(nlohmann::json& j, const HorizonSample& v);
+void to_json(nlohmann::json& j, const ComPlan& v);
+void to_json(nlohmann::json& j, const JointCommand& v);
+void to_json(nlohmann::json& j, const Perturbation& v);
+void to_json(nlohmann::json& j, const WalkCommand& v);
+void to_json(nlohmann::json& j, const ServiceStatus& v);
+}  // namespace walk::msg
+
+namespace walk::dds {
+
+/// Fully qualified names of the topic types we have IDL for ("walk::msg::PlantState", ...).
+const std::vector<std::string>& knownTypeNames();
+bool isKnownType(const std::string& type_name);
+
+/// Decodes a serialized sample (encapsulation header included) of a known type to JSON;
+/// nullopt if the type is unknown or the bytes do not decode.
+std::optional<nlohmann::json> decodeToJson(const std::string& type_name, const std::uint8_t* data, std::size_t size);
+
+/// Flattens nested objects and arrays into "a.b", "q.3" keys with scalar values (for CSV).
+void flattenJson(const nlohmann::json& j, const std::string& prefix, std::vector<std::pair<std::string, nlohmann::json>>& out);
+
+}  // namespace walk::dds

@@ -1,0 +1,413 @@
+#include "dds/participant.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace walk::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+std::string toString(const frtps::GUID_t& guid) {
+  std::ostringstream os;
+  os << guid;
+  return os.str();
+}
+
+std::string toString(const frtps::GuidPrefix_t& prefix) {
+  std::ostringstream os;
+  os << prefix;
+  return os.str();
+}
+
+std::string locatorString(const frtps::Locator_t& loc) {
+  std::ostringstream os;
+  switch (loc.kind) {
+    case LOCATOR_KIND_UDPv4: os << "UDPv4:" << frtps::IPLocator::ip_to_string(loc); break;
+    case LOCATOR_KIND_UDPv6: os << "UDPv6:" << frtps::IPLocator::ip_to_string(loc); break;
+    case LOCATOR_KIND_TCPv4: os << "TCPv4:" << frtps::IPLocator::ip_to_string(loc); break;
+    case LOCATOR_KIND_SHM: os << "SHM:" << frtps::IPLocator::ip_to_string(loc); break;
+    default: os << "kind" << loc.kind << ":" << frtps::IPLocator::ip_to_string(loc); break;
+  }
+  os << ":" << loc.port;
+  return os.str();
+}
+
+std::string exeDir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return p.parent_path().string();
+}
+
+std::mutex g_xml_mutex;
+std::map<std::string, bool> g_loaded_xml;
+
+void loadXmlOnce(const std::string& path) {
+  std::lock_guard<std::mutex> lock(g_xml_mutex);
+  if (g_loaded_xml.count(path)) return;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(path) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("walk_dds: cannot load QoS profiles from '" + path +
+                             "' (invalid Fast DDS XML?)");
+  }
+  g_loaded_xml[path] = true;
+}
+
+}  // namespace
+
+int domainIdFromEnv() {
+  const char* env = std::getenv("WALK_DOMAIN_ID");
+  if (env == nullptr || *env == '\0') return 0;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  if (end == env || *end != '\0' || v < 0 || v > 232) {
+    throw std::invalid_argument(std::string("WALK_DOMAIN_ID: expected an integer in [0, 232], got '") +
+                                env + "'");
+  }
+  return static_cast<int>(v);
+}
+
+int uniqueTestDomainId() {
+  static std::atomic<int> counter{0};
+  const int n = counter++;
+  return 100 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(n)) % 133u);
+}
+
+std::string findQosFile() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> tried;
+  if (const char* env = std::getenv("WALK_QOS_FILE"); env != nullptr && *env != '\0') {
+    if (fs::is_regular_file(env)) return env;
+    throw std::runtime_error(std::string("walk_dds: WALK_QOS_FILE='") + env + "' is not a readable file");
+  }
+  const fs::path rel = fs::path("deploy") / "qos" / "walk_qos.xml";
+  auto searchUp = [&](fs::path dir) -> std::string {
+    for (int i = 0; i < 6 && !dir.empty(); ++i) {
+      for (const fs::path& cand : {dir / rel, dir / "share" / "walk" / "qos" / "walk_qos.xml"}) {
+        tried.push_back(cand.string());
+        if (fs::is_regular_file(cand)) return cand.string();
+      }
+      if (dir == dir.parent_path()) break;
+      dir = dir.parent_path();
+    }
+    return {};
+  };
+  if (const std::string d = exeDir(); !d.empty()) {
+    if (auto f = searchUp(d); !f.empty()) return f;
+  }
+  std::error_code ec;
+  if (auto cwd = fs::current_path(ec); !ec) {
+    if (auto f = searchUp(cwd); !f.empty()) return f;
+  }
+#ifdef WALK_SOURCE_QOS_FILE
+  tried.push_back(WALK_SOURCE_QOS_FILE);
+  if (fs::is_regular_file(WALK_SOURCE_QOS_FILE)) return WALK_SOURCE_QOS_FILE;
+#endif
+  std::string msg = "walk_dds: QoS profiles walk_qos.xml not found (set WALK_QOS_FILE); tried:";
+  for (const auto& t : tried) msg += "\n  " + t;
+  throw std::runtime_error(msg);
+}
+
+struct Participant::Impl : public fdds::DomainParticipantListener {
+  std::string name;
+  int domain = 0;
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  std::mutex entities_mutex;
+  std::map<std::string, fdds::Topic*> topics;
+  std::map<std::string, bool> raw_types;
+
+  mutable std::mutex mutex;
+  mutable std::condition_variable cv;
+  std::map<std::string, DiscoveredEndpoint> endpoints;
+  std::map<std::string, DiscoveredParticipant> participants;
+  std::uint64_t generation = 0;
+
+  void changed() {
+    ++generation;
+    cv.notify_all();
+  }
+
+  void removeParticipantLocked(const std::string& prefix) {
+    for (auto it = endpoints.begin(); it != endpoints.end();) {
+      if (it->second.participant_guid.rfind(prefix, 0) == 0) {
+        it = endpoints.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::string guid = toString(info.info.m_guid);
+    switch (info.status) {
+      case frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+      case frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT: {
+        DiscoveredParticipant p;
+        p.guid = guid;
+        p.name = info.info.m_participantName.to_string();
+        for (const auto* list : {&info.info.metatraffic_locators, &info.info.default_locators}) {
+          for (const auto& l : list->unicast) p.unicast_locators.push_back(locatorString(l));
+          for (const auto& l : list->multicast) p.multicast_locators.push_back(locatorString(l));
+        }
+        participants[guid] = std::move(p);
+        break;
+      }
+      default:
+        participants.erase(guid);
+        removeParticipantLocked(toString(info.info.m_guid.guidPrefix));
+        break;
+    }
+    changed();
+  }
+
+  template <class Data>
+  void endpointSeen(const Data& data, bool is_writer, bool removed) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::string guid = toString(data.guid());
+    if (removed) {
+      endpoints.erase(guid);
+    } else {
+      DiscoveredEndpoint e;
+      e.guid = guid;
+      e.participant_guid = toString(data.guid().guidPrefix);
+      e.topic = data.topicName().to_string();
+      e.type_name = data.typeName().to_string();
+      e.is_writer = is_writer;
+      e.keyed = data.topicKind() == frtps::WITH_KEY;
+      e.exclusive_ownership = data.m_qos.m_ownership.kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
+      e.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
+      e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
+      endpoints[guid] = std::move(e);
+    }
+    changed();
+  }
+
+  void on_publisher_discovery(fdds::DomainParticipant*, frtps::WriterDiscoveryInfo&& info) override {
+    const bool removed = info.status == frtps::WriterDiscoveryInfo::REMOVED_WRITER;
+    endpointSeen(info.info, true, removed);
+  }
+
+  void on_subscriber_discovery(fdds::DomainParticipant*, frtps::ReaderDiscoveryInfo&& info) override {
+    const bool removed = info.status == frtps::ReaderDiscoveryInfo::REMOVED_READER;
+    endpointSeen(info.info, false, removed);
+  }
+};
+
+namespace {
+
+void applyNetworkOverrides(fdds::DomainParticipantQos& qos) {
+  const char* iface = std::getenv("WALK_DDS_INTERFACE");
+  if (iface != nullptr && *iface != '\0') {
+    frtps::Locator_t probe;
+    if (!frtps::IPLocator::setIPv4(probe, std::string(iface))) {
+      throw std::invalid_argument(std::string("WALK_DDS_INTERFACE: expected an IPv4 address, got '") +
+                                  iface + "'");
+    }
+    qos.transport().user_transports.clear();
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList = {iface};
+    qos.transport().user_transports.push_back(udp);
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    qos.transport().use_builtin_transports = false;
+  }
+  const char* server = std::getenv("WALK_DISCOVERY_SERVER");
+  if (server != nullptr && *server != '\0') {
+    const std::string s(server);
+    const auto colon = s.rfind(':');
+    frtps::Locator_t loc;
+    int port = 0;
+    bool ok = colon != std::string::npos && frtps::IPLocator::setIPv4(loc, s.substr(0, colon));
+    if (ok) {
+      try {
+        port = std::stoi(s.substr(colon + 1));
+      } catch (...) {
+        ok = false;
+      }
+    }
+    if (!ok || port <= 0 || port > 65535) {
+      throw std::invalid_argument("WALK_DISCOVERY_SERVER: expected <ipv4>:<port>, got '" + s + "'");
+    }
+    loc.port = static_cast<uint32_t>(port);
+    eprosima::fastdds::rtps::RemoteServerAttributes attr;
+    attr.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);
+    attr.metatrafficUnicastLocatorList.push_back(loc);
+    auto& disc = qos.wire_protocol().builtin.discovery_config;
+    disc.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+    disc.m_DiscoveryServers.push_back(attr);
+  }
+}
+
+}  // namespace
+
+Participant::Participant(const std::string& name, int domain_id) : impl_(std::make_unique<Impl>()) {
+  impl_->name = name;
+  impl_->domain = domain_id < 0 ? domainIdFromEnv() : domain_id;
+  if (impl_->domain > 232) {
+    throw std::invalid_argument("walk_dds: domain id must be in [0, 232], got " +
+                                std::to_string(impl_->domain));
+  }
+  const std::string qos_file = findQosFile();
+  loadXmlOnce(qos_file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("walk_participant", qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("walk_dds: participant profile 'walk_participant' missing in " + qos_file);
+  }
+  if (qos.transport().use_builtin_transports || qos.transport().user_transports.empty()) {
+    throw std::runtime_error("walk_dds: profile 'walk_participant' in " + qos_file +
+                             " must disable the built-in transports and declare its own");
+  }
+  applyNetworkOverrides(qos);
+  qos.name(name);
+  impl_->participant =
+      factory->create_participant(static_cast<fdds::DomainId_t>(impl_->domain), qos, impl_.get(),
+                                  fdds::StatusMask::none());
+  if (impl_->participant == nullptr) {
+    throw std::runtime_error("walk_dds: cannot create participant '" + name + "' on domain " +
+                             std::to_string(impl_->domain));
+  }
+}
+
+Participant::~Participant() {
+  if (impl_->participant == nullptr) return;
+  impl_->participant->set_listener(nullptr);
+  impl_->participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+}
+
+int Participant::domainId() const { return impl_->domain; }
+const std::string& Participant::name() const { return impl_->name; }
+std::string Participant::guid() const { return toString(impl_->participant->guid()); }
+
+std::vector<std::string> Participant::transports() const {
+  std::vector<std::string> out;
+  const auto qos = impl_->participant->get_qos();
+  if (qos.transport().use_builtin_transports) out.emplace_back("builtin");
+  for (const auto& t : qos.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      std::string line = "UDPv4 whitelist=";
+      for (size_t i = 0; i < udp->interfaceWhiteList.size(); ++i) {
+        line += (i ? "," : "") + udp->interfaceWhiteList[i];
+      }
+      out.push_back(line);
+    } else if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) {
+      out.emplace_back("SHM");
+    } else {
+      out.emplace_back("other");
+    }
+  }
+  return out;
+}
+
+std::vector<DiscoveredEndpoint> Participant::endpoints() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::vector<DiscoveredEndpoint> out;
+  for (const auto& [k, e] : impl_->endpoints) out.push_back(e);
+  return out;
+}
+
+std::vector<DiscoveredParticipant> Participant::participants() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::vector<DiscoveredParticipant> out;
+  for (const auto& [k, p] : impl_->participants) out.push_back(p);
+  return out;
+}
+
+std::uint64_t Participant::discoveryGeneration() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->generation;
+}
+
+std::uint64_t Participant::waitDiscoveryChange(std::uint64_t seen, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  impl_->cv.wait_for(lock, timeout, [&] { return impl_->generation != seen; });
+  return impl_->generation;
+}
+
+fdds::DomainParticipant* Participant::native() const { return impl_->participant; }
+
+fdds::Publisher* Participant::publisher() {
+  std::lock_guard<std::mutex> lock(impl_->entities_mutex);
+  if (impl_->publisher == nullptr) {
+    impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (impl_->publisher == nullptr) throw std::runtime_error("walk_dds: cannot create publisher");
+  }
+  return impl_->publisher;
+}
+
+fdds::Subscriber* Participant::subscriber() {
+  std::lock_guard<std::mutex> lock(impl_->entities_mutex);
+  if (impl_->subscriber == nullptr) {
+    impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (impl_->subscriber == nullptr) throw std::runtime_error("walk_dds: cannot create subscriber");
+  }
+  return impl_->subscriber;
+}
+
+fdds::Topic* Participant::topic(const std::string& name, const std::string& type_name,
+                                const std::function<fdds::TopicDataType*()>& make, bool raw) {
+  std::lock_guard<std::mutex> lock(impl_->entities_mutex);
+  if (auto it = impl_->topics.find(name); it != impl_->topics.end()) {
+    if (it->second->get_type_name() != type_name) {
+      throw std::runtime_error("walk_dds: topic '" + name + "' already has type '" +
+                               it->second->get_type_name() + "', asked for '" + type_name + "'");
+    }
+    return it->second;
+  }
+  if (auto it = impl_->raw_types.find(type_name); it != impl_->raw_types.end()) {
+    if (it->second != raw) {
+      throw std::runtime_error("walk_dds: type '" + type_name + "' is registered on participant '" +
+                               impl_->name + "' as " + (it->second ? "raw" : "typed") +
+                               " already; use another participant for " + (raw ? "raw" : "typed") +
+                               " access");
+    }
+  } else {
+    fdds::TypeSupport ts(make());
+    ts->auto_fill_type_information(false);
+    ts->auto_fill_type_object(false);
+    if (ts.get_type_name() != type_name) {
+      throw std::runtime_error("walk_dds: type support names '" + ts.get_type_name() +
+                               "', expected '" + type_name + "'");
+    }
+    if (ts.register_type(impl_->participant) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("walk_dds: cannot register type '" + type_name + "'");
+    }
+    impl_->raw_types[type_name] = raw;
+  }
+  fdds::Topic* t = impl_->participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) {
+    throw std::runtime_error("walk_dds: cannot create topic '" + name + "' of type '" + type_name + "'");
+  }
+  impl_->topics[name] = t;
+  return t;
+}
+
+}  // namespace walk::dds

@@ -1,0 +1,103 @@
+#pragma once
+// RAII DDS participant on a domain, confined to loopback by default, with discovery tracking.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Publisher;
+class Subscriber;
+class Topic;
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
+
+namespace walk::dds {
+
+/// Domain id from env WALK_DOMAIN_ID, else 0. Throws std::invalid_argument on a value that is
+/// not an integer in [0, 232].
+int domainIdFromEnv();
+
+/// A domain id in [100, 232] unique to this process and call (pid and a counter), for tests that
+/// run in parallel.
+int uniqueTestDomainId();
+
+/// Path of the QoS profiles file: env WALK_QOS_FILE, else deploy/qos/walk_qos.xml searched
+/// upwards from the executable's directory, then from the working directory, then the source
+/// tree path known at compile time. Throws std::runtime_error listing the places tried.
+std::string findQosFile();
+
+/// One endpoint seen by discovery (remote participants; the own ones may be listed too).
+struct DiscoveredEndpoint {
+  std::string guid;
+  std::string participant_guid;
+  std::string topic;
+  std::string type_name;
+  bool is_writer = false;
+  bool keyed = false;                ///< WITH_KEY topic kind
+  bool exclusive_ownership = false;  ///< EXCLUSIVE_OWNERSHIP_QOS
+  bool reliable = false;             ///< RELIABLE (else BEST_EFFORT)
+  bool transient_local = false;      ///< durability TRANSIENT_LOCAL or stronger (else VOLATILE)
+};
+
+/// One participant seen by discovery, with the locators it announced ("UDPv4:127.0.0.1:7410",
+/// "SHM:...").
+struct DiscoveredParticipant {
+  std::string guid;
+  std::string name;
+  std::vector<std::string> unicast_locators;
+  std::vector<std::string> multicast_locators;
+};
+
+/// A DomainParticipant on `domain_id` with the QoS profile "walk_participant" of the QoS file:
+/// UDPv4 on 127.0.0.1 plus shared memory, built-in transports off. Env WALK_DDS_INTERFACE=<ip>
+/// whitelists that address instead of 127.0.0.1; env WALK_DISCOVERY_SERVER=<ip>:<port> makes it a
+/// client of the Fast DDS discovery server with id 0 at that address.
+/// The participant must outlive every Writer, Reader and RawReader created on it. Setup-only.
+class Participant {
+ public:
+  /// domain_id < 0 takes domainIdFromEnv(). Throws std::runtime_error if the participant cannot
+  /// be created or the QoS file is missing or invalid.
+  explicit Participant(const std::string& name, int domain_id = -1);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  int domainId() const;
+  const std::string& name() const;
+  std::string guid() const;
+
+  /// Transports in force, one line each, e.g. "UDPv4 whitelist=127.0.0.1", "SHM"; the line
+  /// "builtin" is present if the built-in transports are enabled (never by default).
+  std::vector<std::string> transports() const;
+
+  /// Discovery snapshots (thread-safe; filled by the DDS discovery thread).
+  std::vector<DiscoveredEndpoint> endpoints() const;
+  std::vector<DiscoveredParticipant> participants() const;
+  /// Increments each time discovery changes; lets a loop poll cheaply.
+  std::uint64_t discoveryGeneration() const;
+  /// Waits until discoveryGeneration() != `seen` or the timeout passes; returns the generation.
+  std::uint64_t waitDiscoveryChange(std::uint64_t seen, std::chrono::milliseconds timeout) const;
+
+  /// Internal to walk_dds: the Fast DDS entities.
+  eprosima::fastdds::dds::DomainParticipant* native() const;
+  eprosima::fastdds::dds::Publisher* publisher();
+  eprosima::fastdds::dds::Subscriber* subscriber();
+  /// The topic `name` of type `type_name`, created on first use; `make` creates the type
+  /// support if `type_name` is not registered yet (the participant takes ownership). `raw` says
+  /// whether that support is the pass-through RawType. Throws if the topic exists with another
+  /// type, or the type is registered with the other kind of support (typed vs raw).
+  eprosima::fastdds::dds::Topic* topic(const std::string& name, const std::string& type_name,
+                                       const std::function<eprosima::fastdds::dds::TopicDataType*()>& make,
+                                       bool raw);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace walk::dds

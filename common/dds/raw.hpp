@@ -1,0 +1,87 @@
+#pragma once
+// Raw access to any topic: serialized payloads in and out, no compile-time type needed.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dds/endpoint.hpp"
+#include "dds/mailbox.hpp"
+#include "dds/participant.hpp"
+#include "dds/topics.hpp"
+
+namespace walk::dds {
+
+/// A serialized sample exactly as on the wire: CDR with its 4-byte encapsulation header.
+struct RawSample {
+  std::vector<std::uint8_t> payload;
+  SampleMeta meta;  ///< source timestamp (writer clock) and reception time, ns since the epoch
+};
+
+/// What a raw reader must match: the topic, its type name and the writers' QoS kinds.
+struct RawTopic {
+  std::string topic;
+  std::string type_name;
+  bool keyed = false;
+  bool exclusive_ownership = false;
+  bool reliable = true;          ///< all writers RELIABLE (else the reader is BEST_EFFORT)
+  bool transient_local = false;  ///< all writers TRANSIENT_LOCAL (else the reader is VOLATILE)
+};
+
+/// The RawTopic that matches every writer of `topic` (of its first type name) in `endpoints`:
+/// the weakest reliability and durability among them. nullopt if no writer is known.
+std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpoints, const std::string& topic);
+
+/// Subscribes to any topic by name and type name with a pass-through type support that copies
+/// the serialized payload. A participant that uses a type name raw cannot use it typed too.
+/// Not copyable or movable; the participant must outlive it.
+class RawReader : private detail::SampleSink {
+ public:
+  /// Setup-only.
+  RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity = 20000);
+  ~RawReader() override;
+
+  /// Pops the oldest sample; false if none. Non-blocking.
+  bool take(RawSample& out) { return mailbox_.take(out); }
+  template <class Rep, class Period>
+  bool waitForSample(RawSample& out, std::chrono::duration<Rep, Period> timeout) {
+    return mailbox_.waitForSample(out, timeout);
+  }
+  std::size_t pending() const { return mailbox_.pending(); }
+  std::uint64_t received() const { return mailbox_.received(); }
+  std::uint64_t dropped() const { return mailbox_.dropped(); }
+  int matched() const;
+  bool waitForWriters(int n, std::chrono::milliseconds timeout) const;
+  const RawTopic& topic() const { return topic_; }
+
+ private:
+  void* scratch() override { return &scratch_; }
+  void commit(const SampleMeta& meta) override;
+
+  RawTopic topic_;
+  Mailbox<RawSample> mailbox_;
+  std::vector<std::uint8_t> scratch_;
+  std::unique_ptr<detail::ReaderBase> base_;
+};
+
+/// Publishes serialized payloads (encapsulation header included) under any type name, e.g. to
+/// stand in for a foreign application. Not copyable or movable.
+class RawWriter {
+ public:
+  RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+            TopicKind kind = TopicKind::kState);
+  bool write(const std::vector<std::uint8_t>& payload);
+  int matched() const { return base_.matched(); }
+  bool waitForMatched(int n, std::chrono::milliseconds timeout) const { return base_.waitForMatched(n, timeout); }
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) const {
+    return base_.waitForAcknowledgments(timeout);
+  }
+
+ private:
+  detail::WriterBase base_;
+};
+
+}  // namespace walk::dds

@@ -1,0 +1,313 @@
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dds/discovery_monitor.hpp"
+#include "dds/mailbox.hpp"
+#include "dds/msg_json.hpp"
+#include "dds/participant.hpp"
+#include "dds/raw.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/topics.hpp"
+#include "dds/writer.hpp"
+
+namespace walk::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using walk::msg::PlantState;
+
+PlantState makeState(std::uint64_t i) {
+  PlantState s;
+  s.tick(i);
+  s.time(0.001 * static_cast<double>(i));
+  std::vector<std::string> names;
+  std::vector<double> q;
+  std::vector<double> qd;
+  for (int j = 0; j < 12; ++j) {
+    names.push_back("joint_" + std::to_string(j));
+    q.push_back(static_cast<double>(i) + 0.01 * j);
+    qd.push_back(-static_cast<double>(i) * 0.5 + j);
+  }
+  s.joint_names(names);
+  s.q(q);
+  s.qd(qd);
+  s.imu_orientation().w(1.0);
+  s.imu_angular_velocity().z(0.25 * static_cast<double>(i));
+  s.ankle_left().force().z(100.0 + static_cast<double>(i));
+  s.ankle_right().torque().x(-1e-3 * static_cast<double>(i));
+  return s;
+}
+
+void expectStateEq(const PlantState& a, const PlantState& b) {
+  EXPECT_EQ(a.tick(), b.tick());
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.joint_names(), b.joint_names());
+  EXPECT_EQ(a.q(), b.q());
+  EXPECT_EQ(a.qd(), b.qd());
+  EXPECT_EQ(a.imu_orientation().w(), b.imu_orientation().w());
+  EXPECT_EQ(a.imu_angular_velocity().z(), b.imu_angular_velocity().z());
+  EXPECT_EQ(a.ankle_left().force().z(), b.ankle_left().force().z());
+  EXPECT_EQ(a.ankle_right().torque().x(), b.ankle_right().torque().x());
+}
+
+TEST(Mailbox, DropsOldestWhenFull) {
+  Mailbox<int> box(3);
+  for (int i = 0; i < 5; ++i) box.push(int(i));
+  EXPECT_EQ(box.dropped(), 2u);
+  EXPECT_EQ(box.received(), 5u);
+  int v = -1;
+  ASSERT_TRUE(box.take(v));
+  EXPECT_EQ(v, 2);
+  EXPECT_EQ(*box.latest(), 4);
+  ASSERT_TRUE(box.waitForSample(v, 10ms));
+  EXPECT_EQ(v, 3);
+  ASSERT_TRUE(box.take(v));
+  EXPECT_FALSE(box.take(v));
+  EXPECT_FALSE(box.waitForSample(v, 10ms));
+}
+
+TEST(Codec, RoundTripAndRejectsGarbage) {
+  const PlantState s = makeState(42);
+  const auto bytes = encodeCdr(s);
+  ASSERT_GT(bytes.size(), 4u);
+  EXPECT_EQ(bytes[0], 0);
+  EXPECT_EQ(bytes[1], 1);  // CDR little endian
+  PlantState back;
+  ASSERT_TRUE(decodeCdr(bytes, back));
+  expectStateEq(s, back);
+  std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + 20);
+  EXPECT_FALSE(decodeCdr(cut, back));
+}
+
+TEST(Participant, LoopbackTransportsOnly) {
+  const int domain = uniqueTestDomainId();
+  Participant a("loopback_a", domain);
+  Participant b("loopback_b", domain);
+  const auto t = a.transports();
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0], "UDPv4 whitelist=127.0.0.1");
+  EXPECT_EQ(t[1], "SHM");
+
+  // What a announces, as seen by b: only loopback UDP and shared memory unicast locators.
+  std::vector<DiscoveredParticipant> seen;
+  for (int i = 0; i < 200 && seen.empty(); ++i) {
+    for (const auto& p : b.participants()) {
+      if (p.name == "loopback_a") seen.push_back(p);
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(seen.size(), 1u);
+  ASSERT_FALSE(seen[0].unicast_locators.empty());
+  // (Fast DDS keeps only the shared-memory locators of a same-host peer.)
+  for (const auto& l : seen[0].unicast_locators) {
+    const bool udp_lo = l.rfind("UDPv4:127.0.0.1:", 0) == 0;
+    const bool shm = l.rfind("SHM:", 0) == 0;
+    EXPECT_TRUE(udp_lo || shm) << "unexpected locator " << l;
+  }
+  for (const auto& l : seen[0].multicast_locators) {
+    EXPECT_EQ(l.rfind("UDPv4:239.255.0.1:", 0), 0u) << "unexpected multicast locator " << l;
+  }
+}
+
+TEST(Participant, InterfaceOverride) {
+  ::setenv("WALK_DDS_INTERFACE", "127.0.0.1", 1);
+  {
+    Participant p("iface", uniqueTestDomainId());
+    const auto t = p.transports();
+    ASSERT_EQ(t.size(), 2u);
+    EXPECT_EQ(t[0], "UDPv4 whitelist=127.0.0.1");
+    EXPECT_EQ(t[1], "SHM");
+  }
+  ::setenv("WALK_DDS_INTERFACE", "not-an-ip", 1);
+  EXPECT_THROW(Participant("bad_iface", uniqueTestDomainId()), std::invalid_argument);
+  ::unsetenv("WALK_DDS_INTERFACE");
+  ::setenv("WALK_DISCOVERY_SERVER", "127.0.0.1", 1);
+  EXPECT_THROW(Participant("bad_server", uniqueTestDomainId()), std::invalid_argument);
+  ::unsetenv("WALK_DISCOVERY_SERVER");
+}
+
+TEST(Participant, MissingQosFileIsAClearError) {
+  ::setenv("WALK_QOS_FILE", "/nonexistent/walk_qos.xml", 1);
+  try {
+    Participant p("noqos", uniqueTestDomainId());
+    ::unsetenv("WALK_QOS_FILE");
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    ::unsetenv("WALK_QOS_FILE");
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/walk_qos.xml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Participant, BadDomainFromEnv) {
+  ::setenv("WALK_DOMAIN_ID", "abc", 1);
+  EXPECT_THROW(domainIdFromEnv(), std::invalid_argument);
+  ::setenv("WALK_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(domainIdFromEnv(), 17);
+  ::unsetenv("WALK_DOMAIN_ID");
+  EXPECT_EQ(domainIdFromEnv(), 0);
+}
+
+TEST(WriterReader, ThousandStatesNoLoss) {
+  const int domain = uniqueTestDomainId();
+  Participant pub("pub", domain);
+  Participant sub("sub", domain);
+  Writer<PlantState> writer(pub, topics::kPlantState);
+  Reader<PlantState> reader(sub, topics::kPlantState, 2000);
+  ASSERT_TRUE(writer.waitForMatched(1, 5s));
+  ASSERT_TRUE(reader.waitForWriters(1, 5s));
+  constexpr int kN = 1000;
+  std::thread producer([&] {
+    for (int i = 0; i < kN; ++i) ASSERT_TRUE(writer.write(makeState(static_cast<std::uint64_t>(i))));
+  });
+  int got = 0;
+  PlantState s;
+  while (got < kN && reader.waitForSample(s, 5s)) {
+    ASSERT_EQ(s.tick(), static_cast<std::uint64_t>(got));
+    if (got % 97 == 0) expectStateEq(s, makeState(static_cast<std::uint64_t>(got)));
+    ++got;
+  }
+  producer.join();
+  EXPECT_EQ(got, kN);
+  EXPECT_EQ(reader.dropped(), 0u);
+  ASSERT_TRUE(reader.latest().has_value());
+  EXPECT_EQ(reader.latest()->tick(), static_cast<std::uint64_t>(kN - 1));
+}
+
+TEST(WriterReader, LateJoinerGetsLatestCommand) {
+  const int domain = uniqueTestDomainId();
+  Participant pub("pub", domain);
+  Writer<walk::msg::WalkCommand> writer(pub, topics::kWalkCommand);
+  for (unsigned id = 1; id <= 3; ++id) {
+    walk::msg::WalkCommand c;
+    c.id(id);
+    c.steps(static_cast<int32_t>(id * 2));
+    ASSERT_TRUE(writer.write(c));
+  }
+  Participant sub("late", domain);
+  Reader<walk::msg::WalkCommand> reader(sub, topics::kWalkCommand);
+  walk::msg::WalkCommand got;
+  ASSERT_TRUE(reader.waitForSample(got, 5s));
+  EXPECT_EQ(got.id(), 3u);
+  EXPECT_EQ(got.steps(), 6);
+  EXPECT_FALSE(reader.waitForSample(got, 300ms)) << "got stale command " << got.id();
+}
+
+TEST(WriterReader, LateJoinerGetsLatestStatusOfEachService) {
+  const int domain = uniqueTestDomainId();
+  Participant a("a", domain);
+  Participant b("b", domain);
+  StatusPublisher sa(a, "svc_a");
+  StatusPublisher sb(b, "svc_b");
+  sa.publish(status::kStarting);
+  sa.publish(status::kReady, 5, 0.005);
+  sb.publishError(status::kDegraded, "late input", 7, 0.007);
+  Participant c("late", domain);
+  Reader<walk::msg::ServiceStatus> reader(c, topics::kStatus);
+  std::map<std::string, walk::msg::ServiceStatus> latest;
+  walk::msg::ServiceStatus st;
+  while (latest.size() < 2 && reader.waitForSample(st, 5s)) latest[st.who()] = st;
+  ASSERT_EQ(latest.size(), 2u);
+  EXPECT_EQ(latest["svc_a"].state(), "ready");
+  EXPECT_EQ(latest["svc_a"].tick(), 5u);
+  EXPECT_EQ(latest["svc_b"].state(), "degraded");
+  EXPECT_EQ(latest["svc_b"].last_error(), "late input");
+  EXPECT_EQ(latest["svc_b"].pid(), static_cast<std::uint64_t>(getpid()));
+}
+
+TEST(Discovery, MonitorListsRemoteTopic) {
+  const int domain = uniqueTestDomainId();
+  Participant other("other", domain);
+  Participant mine("monitor", domain);
+  DiscoveryMonitor monitor(mine);
+  Writer<walk::msg::ComState> w(other, "test/com_state_x");
+  Reader<walk::msg::ComState> r(other, "test/com_state_x");
+  ASSERT_TRUE(monitor.waitForTopic("test/com_state_x", 1, 1, 5s));
+  bool found = false;
+  for (const auto& t : monitor.topics()) {
+    if (t.topic != "test/com_state_x") continue;
+    found = true;
+    EXPECT_EQ(t.type_name, "walk::msg::ComState");
+    EXPECT_EQ(t.writers, 1);
+    EXPECT_EQ(t.readers, 1);
+  }
+  EXPECT_TRUE(found);
+  for (const auto& e : monitor.endpoints()) {
+    if (e.topic == "test/com_state_x" && e.is_writer) {
+      EXPECT_TRUE(e.reliable);
+      EXPECT_FALSE(e.transient_local);
+      EXPECT_FALSE(e.keyed);
+      EXPECT_FALSE(e.exclusive_ownership);
+    }
+  }
+}
+
+TEST(Raw, RawReaderBytesDecodeToPublishedValues) {
+  const int domain = uniqueTestDomainId();
+  Participant pub("pub", domain);
+  Participant rec("rec", domain);
+  Writer<PlantState> writer(pub, topics::kPlantState);
+  DiscoveryMonitor monitor(rec);
+  ASSERT_TRUE(monitor.waitForTopic(topics::kPlantState, 1, 0, 5s));
+  auto rt = rawTopicFor(monitor.endpoints(), topics::kPlantState);
+  ASSERT_TRUE(rt.has_value());
+  EXPECT_EQ(rt->type_name, "walk::msg::PlantState");
+  RawReader raw(rec, *rt);
+  ASSERT_TRUE(raw.waitForWriters(1, 5s));
+  ASSERT_TRUE(writer.waitForMatched(1, 5s));
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(writer.write(makeState(static_cast<std::uint64_t>(100 + i))));
+  for (int i = 0; i < 20; ++i) {
+    RawSample s;
+    ASSERT_TRUE(raw.waitForSample(s, 5s)) << i;
+    ASSERT_EQ(s.payload, encodeCdr(makeState(static_cast<std::uint64_t>(100 + i))));
+    PlantState back;
+    ASSERT_TRUE(decodeCdr(s.payload, back));
+    expectStateEq(back, makeState(static_cast<std::uint64_t>(100 + i)));
+    EXPECT_GT(s.meta.source_time_ns, 1'600'000'000LL * 1'000'000'000LL);
+    EXPECT_GE(s.meta.reception_time_ns, s.meta.source_time_ns - 1'000'000);
+  }
+}
+
+TEST(Raw, ForeignTypeRoundTrip) {
+  const int domain = uniqueTestDomainId();
+  Participant pub("foreign_pub", domain);
+  Participant rec("rec", domain);
+  RawWriter writer(pub, "foreign/blob", "foreign::pkg::Blob");
+  DiscoveryMonitor monitor(rec);
+  ASSERT_TRUE(monitor.waitForTopic("foreign/blob", 1, 0, 5s));
+  auto rt = rawTopicFor(monitor.endpoints(), "foreign/blob");
+  ASSERT_TRUE(rt.has_value());
+  EXPECT_EQ(rt->type_name, "foreign::pkg::Blob");
+  RawReader raw(rec, *rt);
+  ASSERT_TRUE(writer.waitForMatched(1, 5s));
+  ASSERT_TRUE(raw.waitForWriters(1, 5s));
+  const std::vector<std::uint8_t> bytes = {0, 1, 0, 0, 5, 0, 0, 0, 'h', 'e', 'l', 'l', 'o', 0, 0, 0};
+  ASSERT_TRUE(writer.write(bytes));
+  RawSample s;
+  ASSERT_TRUE(raw.waitForSample(s, 5s));
+  EXPECT_EQ(s.payload, bytes);
+}
+
+TEST(Json, DecodeToJsonHasAllFields) {
+  const PlantState s = makeState(3);
+  const auto bytes = encodeCdr(s);
+  auto j = decodeToJson("walk::msg::PlantState", bytes.data(), bytes.size());
+  ASSERT_TRUE(j.has_value());
+  EXPECT_EQ((*j)["tick"], 3);
+  EXPECT_EQ((*j)["q"].size(), 12u);
+  EXPECT_DOUBLE_EQ((*j)["q"][2].get<double>(), 3.02);
+  EXPECT_DOUBLE_EQ((*j)["ankle_left"]["force"]["z"].get<double>(), 103.0);
+  EXPECT_FALSE(decodeToJson("foreign::Blob", bytes.data(), bytes.size()).has_value());
+  std::vector<std::pair<std::string, nlohmann::json>> flat;
+  flattenJson(*j, "", flat);
+  bool found = false;
+  for (const auto& [k, v] : flat) found = found || (k == "ankle_left.force.z" && v.get<double>() == 103.0);
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace walk::dds

@@ -1,0 +1,47 @@
+#pragma once
+// Writer<T>: RAII DataWriter of a generated topic type with the QoS profile of its topic kind.
+
+#include <chrono>
+#include <string>
+
+#include "dds/endpoint.hpp"
+#include "dds/participant.hpp"
+#include "dds/topics.hpp"
+#include "dds/types.hpp"
+
+namespace walk::dds {
+
+/// Writes samples of T (a walk::msg type) on `topic`. Not copyable or movable; hold it by value
+/// or unique_ptr. The participant must outlive it.
+template <class T>
+class Writer {
+ public:
+  /// Setup-only. `kind` defaults to the kind of our topic name (kindOfTopic()).
+  Writer(Participant& participant, const std::string& topic, TopicKind kind)
+      : base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kind) {}
+  Writer(Participant& participant, const std::string& topic)
+      : Writer(participant, topic, kindOfTopic(topic)) {}
+
+  /// Publishes one sample. Loop-safe (may block briefly on a full reliable history).
+  bool write(const T& sample) { return base_.write(&sample); }
+
+  /// Number of matched readers now.
+  int matched() const { return base_.matched(); }
+  /// Waits until at least `n` readers are matched; false on timeout.
+  bool waitForMatched(int n, std::chrono::milliseconds timeout) const {
+    return base_.waitForMatched(n, timeout);
+  }
+  /// Waits until every matched reliable reader acknowledged every sample written.
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) const {
+    return base_.waitForAcknowledgments(timeout);
+  }
+  /// Same as waitForMatched (the spelling of the design notes).
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return waitForMatched(n, timeout); }
+
+  const std::string& topicName() const { return base_.topicName(); }
+
+ private:
+  detail::WriterBase base_;
+};
+
+}  // namespace walk::dds
