@@ -1,0 +1,11 @@
+# walk_service: what every service process shares (signals, command line, plan conversions,
+# input validation). Services depend on common/, never on each other.
+find_package(CLI11 REQUIRED)
+add_library(walk_service service.cc)
+target_include_directories(walk_service PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(walk_service PUBLIC walk_lipm walk_scenario walk_dds CLI11::CLI11)
+walk_warnings(walk_service)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(service_test SOURCES test/service_test.cc LIBS walk_service)
+endif()

@@ -1,0 +1,65 @@
+#pragma once
+// What every service process shares: stop signals, the standard command line, plan conversions
+// between the LIPM core and the topic types, and conversions of the CoM state.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "lipm/support.hpp"
+#include "scenario/scenario.hpp"
+#include "walk_types.h"
+
+namespace CLI {
+class App;
+}
+
+namespace walk::service {
+
+/// Installs SIGINT/SIGTERM handlers that set the stop flag (setup-only).
+void installStopHandlers();
+/// True once SIGINT or SIGTERM arrived. Loop-safe.
+bool stopRequested();
+/// Sets the stop flag from code (tests, fatal errors).
+void requestStop();
+
+/// Options every service takes.
+struct CommonOptions {
+  int domain = -1;           ///< -1: WALK_DOMAIN_ID or 0
+  std::string scenario;      ///< scenario YAML ("" = the canonical walk, qp scheme)
+  bool verbose = false;
+  double startup_timeout = 30.0;  ///< [s] waiting for peers before failing
+};
+/// Adds --domain, --scenario, --verbose, --startup-timeout to `app`.
+void addCommonOptions(CLI::App& app, CommonOptions& o);
+/// Loads the scenario named in the options (or the default). Throws scenario::ScenarioError.
+scenario::Scenario loadScenario(const CommonOptions& o);
+
+/// Runs `body` and maps its outcome to an exit code: 0 on a clean return, 1 on an exception
+/// (message on stderr prefixed with `who`), 2 on a configuration error (std::invalid_argument).
+int runMain(const std::string& who, const std::function<int()>& body);
+
+/// Plant ticks per MPC control period (the plant runs at 1 kHz).
+constexpr double kPlantDt = 0.001;
+int ticksPerControl(double control_period);
+
+/// SupportSchedule <-> FootstepPlan. toSchedule throws std::invalid_argument with the reason if
+/// the plan is invalid (phases out of order, inverted bounds, NaN).
+msg::FootstepPlan toPlanMsg(const lipm::SupportSchedule& s, const lipm::WalkParams& w, std::uint32_t plan_id,
+                            std::uint64_t tick);
+lipm::SupportSchedule toSchedule(const msg::FootstepPlan& p);
+
+/// Validation of incoming samples: "" when valid, otherwise the reason naming the field.
+std::string checkComState(const msg::ComState& s);
+std::string checkComPlan(const msg::ComPlan& p);
+std::string checkPerturbation(const msg::Perturbation& p);
+std::string checkWalkCommand(const msg::WalkCommand& c);
+
+/// WalkCommand <-> WalkParams.
+lipm::WalkParams toWalkParams(const msg::WalkCommand& c, const lipm::WalkParams& base);
+msg::WalkCommand toWalkCommand(const lipm::WalkParams& w, std::uint32_t id);
+
+msg::Vec3 vec3(double x, double y, double z);
+
+}  // namespace walk::service

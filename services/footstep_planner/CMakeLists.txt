@@ -1,0 +1,7 @@
+add_library(walk_planner_service planner.cc)
+target_include_directories(walk_planner_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(walk_planner_service PUBLIC walk_service)
+walk_warnings(walk_planner_service)
+add_executable(walk-planner main.cc)
+target_link_libraries(walk-planner PRIVATE walk_planner_service)
+walk_warnings(walk-planner)

@@ -1,0 +1,27 @@
+// walk-planner: footstep plans from walk commands. See planner.hpp.
+#include <CLI/CLI.hpp>
+
+#include "dds/participant.hpp"
+#include "service/service.hpp"
+#include "services/footstep_planner/planner.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-planner: footsteps, support phases and CoP bounds from walk commands"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  bool no_initial = false;
+  app.add_flag("--no-initial-plan", no_initial, "wait for a walk command instead of publishing the scenario's walk");
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-planner", [&] {
+    walk::service::installStopHandlers();
+    const auto sc = walk::service::loadScenario(common);
+    walk::dds::Participant participant("walk-planner", common.domain);
+    walk::planner::Planner planner(participant, sc);
+    if (!no_initial) planner.publishInitial();
+    planner.status().publish(walk::dds::status::kReady);
+    while (!walk::service::stopRequested()) planner.step(std::chrono::milliseconds(100));
+    planner.status().publish(walk::dds::status::kDone);
+    planner.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    return 0;
+  });
+}

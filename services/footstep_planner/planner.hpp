@@ -1,0 +1,57 @@
+#pragma once
+// walk-planner: turns walk commands into footstep plans (footsteps, support phases, CoP bounds).
+//
+// Topics
+//   reads   walk/command           WalkCommand   on change
+//           estimator/com_state    ComState      for the current time
+//   writes  planner/footstep_plan  FootstepPlan  TRANSIENT_LOCAL: late joiners get the latest
+//           system/status          ServiceStatus
+//
+// At start it publishes the scenario's walk (plan 1). A walk command replans: the new walk
+// starts at the command's start time, or 0.5 s from now rounded up to 0.1 s if that has passed,
+// from the feet where the current plan leaves them at that time, which must be a double support.
+// A stop command keeps the current plan up to the end of the current step, then stands.
+// Infeasible commands (feet crossing, times going backwards, steps beyond reach) are refused
+// with a reason on system/status; the current plan stays.
+
+#include <string>
+
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/writer.hpp"
+#include "lipm/support.hpp"
+#include "scenario/scenario.hpp"
+
+namespace walk::planner {
+
+/// Builds the plan for a command at time `now` given the current schedule. Throws
+/// std::invalid_argument with the reason if the command is infeasible.
+lipm::SupportSchedule planFor(const msg::WalkCommand& cmd, const lipm::WalkParams& base,
+                              const lipm::SupportSchedule* current, double now);
+
+class Planner {
+ public:
+  Planner(dds::Participant& participant, const scenario::Scenario& sc);
+  /// Publishes the scenario's plan (setup).
+  void publishInitial();
+  /// Handles pending commands; waits up to `timeout`. Loop-safe.
+  void step(std::chrono::milliseconds timeout);
+  dds::StatusPublisher& status() { return status_; }
+  std::uint32_t planId() const { return plan_id_; }
+
+ private:
+  void publish(const lipm::SupportSchedule& s, const lipm::WalkParams& w);
+  scenario::Scenario sc_;
+  dds::Reader<msg::WalkCommand> cmd_reader_;
+  dds::Reader<msg::ComState> com_reader_;
+  dds::Writer<msg::FootstepPlan> plan_writer_;
+  dds::StatusPublisher status_;
+  lipm::SupportSchedule current_;
+  bool have_current_ = false;
+  std::uint32_t plan_id_ = 0;
+  double now_ = 0;
+  std::uint64_t tick_ = 0;
+};
+
+}  // namespace walk::planner

@@ -1,0 +1,7 @@
+add_library(walk_mpc_service mpc_service.cc)
+target_include_directories(walk_mpc_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(walk_mpc_service PUBLIC walk_service)
+walk_warnings(walk_mpc_service)
+add_executable(walk-mpc main.cc)
+target_link_libraries(walk-mpc PRIVATE walk_mpc_service)
+walk_warnings(walk-mpc)

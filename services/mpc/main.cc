@@ -1,0 +1,48 @@
+// walk-mpc: the tracking, preview or qp scheme as a service. See mpc_service.hpp.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+
+#include "dds/participant.hpp"
+#include "service/service.hpp"
+#include "services/mpc/mpc_service.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-mpc: Wieber 2006 MPC (tracking | preview | qp) every control period"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  std::string scheme;
+  std::string name = "walk-mpc";
+  std::optional<int> N;
+  std::optional<double> T;
+  app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp"}));
+  app.add_option("--T", T, "override the horizon interval [s]");
+  app.add_option("--N", N, "override the horizon length");
+  app.add_option("--name", name, "service name on system/status");
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain(name, [&] {
+    walk::service::installStopHandlers();
+    auto sc = walk::service::loadScenario(common);
+    if (!scheme.empty() && walk::lipm::parseScheme(scheme) != sc.mpc.scheme) {
+      const auto keep = sc.mpc;
+      sc.mpc = walk::lipm::MpcParams::defaults(walk::lipm::parseScheme(scheme));
+      sc.mpc.lipm = keep.lipm;
+      sc.mpc.inset = keep.inset;
+      sc.mpc.control_period = keep.control_period;
+    }
+    if (T) sc.mpc.T = *T;
+    if (N) sc.mpc.N = *N;
+    sc.validate();
+    walk::dds::Participant participant(name, common.domain);
+    walk::mpc::MpcService svc(participant, sc, name);
+    if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
+      svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");
+      throw std::runtime_error("no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout");
+    }
+    svc.status().publish(walk::dds::status::kReady);
+    while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(100));
+    svc.status().publish(walk::dds::status::kDone);
+    svc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    return 0;
+  });
+}

@@ -1,0 +1,108 @@
+#include "services/mpc/mpc_service.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "dds/topics.hpp"
+#include "service/service.hpp"
+
+namespace walk::mpc {
+
+using service::vec3;
+
+MpcService::MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name)
+    : sc_(sc),
+      period_ticks_(service::ticksPerControl(sc.mpc.control_period)),
+      mpc_(sc.mpc),
+      com_reader_(participant, dds::topics::kComState, 4096),
+      plan_reader_(participant, dds::topics::kFootstepPlan, 16),
+      plan_writer_(participant, dds::topics::kComPlan),
+      status_(participant, name) {
+  out_.scheme(lipm::to_string(sc.mpc.scheme));
+  out_.control_period(sc.mpc.control_period);
+  out_.horizon().resize(mpc_.horizon().t.size());
+}
+
+void MpcService::takePlans() {
+  msg::FootstepPlan p;
+  while (plan_reader_.take(p)) {
+    if (have_schedule_ && p.plan_id() == plan_id_) continue;
+    try {
+      const auto s = service::toSchedule(p);
+      lipm::State x0 = lipm::State::Zero(), y0 = lipm::State::Zero();
+      if (have_state_) {
+        x0 << last_state_.com_position().x(), last_state_.com_velocity().x(), last_state_.com_acceleration().x();
+        y0 << last_state_.com_position().y(), last_state_.com_velocity().y(), last_state_.com_acceleration().y();
+      }
+      mpc_.setSchedule(s, x0, y0);
+      have_schedule_ = true;
+      plan_id_ = p.plan_id();
+    } catch (const std::invalid_argument& e) {
+      status_.publishError(dds::status::kDegraded,
+                           "footstep plan " + std::to_string(p.plan_id()) + " rejected: " + e.what());
+    }
+  }
+}
+
+bool MpcService::waitForPeers(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!com_reader_.waitForWriters(1, timeout) || !plan_writer_.waitForMatched(1, timeout)) return false;
+  while (!have_schedule_) {
+    plan_reader_.waitFor(std::chrono::milliseconds(50));
+    takePlans();
+    if (std::chrono::steady_clock::now() > deadline || service::stopRequested()) return have_schedule_;
+  }
+  return true;
+}
+
+bool MpcService::step(std::chrono::milliseconds timeout) {
+  msg::ComState s;
+  if (!com_reader_.waitForSample(s, timeout)) return false;
+  if (s.tick() % static_cast<std::uint64_t>(period_ticks_) != 0) return true;
+  takePlans();
+  const std::string err = service::checkComState(s);
+  lipm::MpcStatus st;
+  if (!err.empty()) {
+    // Keep the last valid plan; answer the tick so the loop goes on.
+    ++rejected_;
+    status_.publishError(dds::status::kDegraded, "com_state tick " + std::to_string(s.tick()) + " rejected: " + err);
+    st = lipm::MpcStatus::InvalidInput;
+  } else {
+    last_state_ = s;
+    have_state_ = true;
+    const lipm::State xs(s.com_position().x(), s.com_velocity().x(), s.com_acceleration().x());
+    const lipm::State ys(s.com_position().y(), s.com_velocity().y(), s.com_acceleration().y());
+    st = mpc_.step(static_cast<std::int64_t>(s.tick()) / period_ticks_, xs, ys, result_);
+    out_.jerk(vec3(result_.jerk_x, result_.jerk_y, 0.0));
+    out_.next_com_position(vec3(result_.next_x(0), result_.next_y(0), sc_.mpc.lipm.com_height));
+    out_.next_com_velocity(vec3(result_.next_x(1), result_.next_y(1), 0.0));
+    out_.next_com_acceleration(vec3(result_.next_x(2), result_.next_y(2), 0.0));
+    const auto& h = mpc_.horizon();
+    for (std::size_t i = 0; i < out_.horizon().size(); ++i) {
+      auto& hs = out_.horizon()[i];
+      hs.t(h.t[i]);
+      hs.com_position(vec3(h.x[i](0), h.y[i](0), sc_.mpc.lipm.com_height));
+      hs.com_velocity(vec3(h.x[i](1), h.y[i](1), 0));
+      hs.com_acceleration(vec3(h.x[i](2), h.y[i](2), 0));
+      hs.cop_x(h.cop_x[i]);
+      hs.cop_y(h.cop_y[i]);
+    }
+  }
+  out_.tick(s.tick());
+  out_.time(s.time());
+  out_.status(lipm::to_string(st));
+  out_.solve_time_us(result_.solve_us);
+  out_.iterations(result_.iterations);
+  out_.active_constraints(result_.active_constraints);
+  plan_writer_.write(out_);
+  ++published_;
+  if (st == lipm::MpcStatus::Relaxed || st == lipm::MpcStatus::Failed) {
+    status_.publishError(dds::status::kDegraded, std::string("qp ") + lipm::to_string(st) + " at tick " +
+                                                     std::to_string(s.tick()));
+  } else if (published_ % 40 == 1) {
+    status_.publish(dds::status::kRunning, s.tick(), s.time(), result_.solve_us);
+  }
+  return true;
+}
+
+}  // namespace walk::mpc

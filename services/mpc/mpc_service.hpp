@@ -1,0 +1,55 @@
+#pragma once
+// walk-mpc: one of the three schemes (tracking, preview, qp) every control period.
+//
+// Topics
+//   reads   estimator/com_state    ComState      every tick; answers ticks k = 0 mod period
+//           planner/footstep_plan  FootstepPlan  latest (replans when a new plan id arrives)
+//   writes  mpc/com_plan           ComPlan       one per control period, tick = the state's tick
+//           system/status          ServiceStatus
+//
+// A CoM state with NaN or out-of-range values is rejected: the plan for that tick repeats the
+// last valid plan's jerk (status "invalid_input"), so the lockstep plant never waits forever, and
+// system/status says degraded with the reason.
+
+#include <memory>
+
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/writer.hpp"
+#include "lipm/mpc.hpp"
+#include "scenario/scenario.hpp"
+
+namespace walk::mpc {
+
+class MpcService {
+ public:
+  /// Setup-only. Allocates the MPC workspace.
+  MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name = "walk-mpc");
+  /// Setup-only: waits for the CoM state writer, the plan's reader and a footstep plan.
+  bool waitForPeers(std::chrono::milliseconds timeout);
+  /// One tick. Loop-safe (the MPC step allocates nothing; a new footstep plan reallocates).
+  bool step(std::chrono::milliseconds timeout);
+  dds::StatusPublisher& status() { return status_; }
+  std::uint64_t plansPublished() const { return published_; }
+
+ private:
+  void takePlans();
+  scenario::Scenario sc_;
+  int period_ticks_;
+  lipm::Mpc mpc_;
+  dds::Reader<msg::ComState> com_reader_;
+  dds::Reader<msg::FootstepPlan> plan_reader_;
+  dds::Writer<msg::ComPlan> plan_writer_;
+  dds::StatusPublisher status_;
+  bool have_schedule_ = false;
+  std::uint32_t plan_id_ = 0;
+  lipm::MpcResult result_;
+  msg::ComPlan out_;
+  msg::ComState last_state_;
+  bool have_state_ = false;
+  std::uint64_t published_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace walk::mpc

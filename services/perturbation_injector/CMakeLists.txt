@@ -1,0 +1,7 @@
+add_library(walk_injector_service injector.cc)
+target_include_directories(walk_injector_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(walk_injector_service PUBLIC walk_service)
+walk_warnings(walk_injector_service)
+add_executable(walk-injector main.cc)
+target_link_libraries(walk-injector PRIVATE walk_injector_service)
+walk_warnings(walk-injector)

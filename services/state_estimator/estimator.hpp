@@ -1,0 +1,67 @@
+#pragma once
+// walk-estimator: the CoM state from what a robot measures (never from ground truth).
+//
+// Topics
+//   reads   plant/state            PlantState    every tick
+//           planner/footstep_plan  FootstepPlan  for the stance (latest)
+//   writes  estimator/com_state    ComState      every tick, same tick as its input
+//           system/status          ServiceStatus
+//
+// On the reduced plant ("joints" cart_x, cart_y) the cart encoders give the CoM position and
+// velocity and the IMU the acceleration. On the robot a RobotStateSource (kinematics anchored on
+// the stance feet) plugs in through the same interface. In both cases the measured CoP comes
+// from the ankle wrenches: the ground reaction's moment about the origin divided by its vertical
+// force.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/writer.hpp"
+#include "lipm/support.hpp"
+#include "scenario/scenario.hpp"
+
+namespace walk::estimator {
+
+/// CoP [m] on the ground (z = 0) of the two ankle wrenches (world frame, each about its sensor
+/// point p_i): total moment about the origin tau_o = sum(tau_i + p_i x F_i), CoP = (-tau_o,y,
+/// tau_o,x) / F_z. Returns false when F_z is too small (no contact). Loop-safe.
+bool copFromWrenches(const msg::Wrench& left, const msg::Vec3& p_left, const msg::Wrench& right,
+                     const msg::Vec3& p_right, double& cop_x, double& cop_y, double& fz);
+
+/// Turns one PlantState into a ComState (CoM position, velocity, acceleration). Returns "" or
+/// the reason it could not.
+using ComSource = std::function<std::string(const msg::PlantState&, msg::ComState&)>;
+
+/// The reduced plant's source: cart encoders and IMU.
+std::string cartComSource(const msg::PlantState& s, msg::ComState& out, double com_height);
+
+class Estimator {
+ public:
+  /// Setup-only.
+  Estimator(dds::Participant& participant, const scenario::Scenario& sc, ComSource robot_source = nullptr);
+  /// Setup-only: waits until the plant state has a writer and the CoM state a reader.
+  bool waitForPeers(std::chrono::milliseconds timeout);
+  /// One tick: waits up to `timeout` for a plant state; publishes its ComState. Returns false on
+  /// timeout. Loop-safe.
+  bool step(std::chrono::milliseconds timeout);
+  dds::StatusPublisher& status() { return status_; }
+  std::uint64_t published() const { return published_; }
+
+ private:
+  scenario::Scenario sc_;
+  ComSource robot_source_;
+  dds::Reader<msg::PlantState> state_reader_;
+  dds::Reader<msg::FootstepPlan> plan_reader_;
+  dds::Writer<msg::ComState> com_writer_;
+  dds::StatusPublisher status_;
+  lipm::SupportSchedule schedule_;
+  bool have_plan_ = false;
+  std::uint64_t published_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace walk::estimator

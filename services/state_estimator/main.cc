@@ -1,0 +1,29 @@
+// walk-estimator: CoM state from the plant's sensors. See estimator.hpp.
+#include <CLI/CLI.hpp>
+
+#include "dds/participant.hpp"
+#include "service/service.hpp"
+#include "services/state_estimator/estimator.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-estimator: CoM state and measured CoP from joint encoders, IMU and ankle wrenches"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-estimator", [&] {
+    walk::service::installStopHandlers();
+    const auto sc = walk::service::loadScenario(common);
+    walk::dds::Participant participant("walk-estimator", common.domain);
+    walk::estimator::Estimator est(participant, sc);
+    const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
+    if (!est.waitForPeers(timeout)) {
+      est.status().publishError(walk::dds::status::kFailed, "no plant/state writer or com_state reader appeared");
+      throw std::runtime_error("no plant/state writer or estimator/com_state reader within the startup timeout");
+    }
+    est.status().publish(walk::dds::status::kReady);
+    while (!walk::service::stopRequested()) est.step(std::chrono::milliseconds(100));
+    est.status().publish(walk::dds::status::kDone);
+    est.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    return 0;
+  });
+}

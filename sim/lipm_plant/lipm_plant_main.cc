@@ -1,0 +1,61 @@
+// walk-lipm-plant: the reduced (cart-table) plant of the distributed system. See lipm_plant.hpp.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "dds/participant.hpp"
+#include "dds/status_publisher.hpp"
+#include "service/service.hpp"
+#include "sim/lipm_plant/lipm_plant.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-lipm-plant: the reduced plant (cart-table model at 1 kHz, lockstep master)"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  bool realtime = false;
+  std::string require = "walk-estimator,walk-mpc,walk-planner";
+  double plan_timeout = 10.0;
+  app.add_flag("--realtime", realtime, "pace by the wall clock and count missed deadlines (default: lockstep)");
+  app.add_option("--require", require, "comma-separated services that must be ready before tick 0 ('' for none)");
+  app.add_option("--plan-timeout", plan_timeout, "lockstep: seconds to wait for one plan before failing")
+      ->check(CLI::Range(0.01, 3600.0));
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-lipm-plant", [&] {
+    walk::service::installStopHandlers();
+    walk::sim::LipmPlantOptions o;
+    o.scenario = walk::service::loadScenario(common);
+    o.realtime = realtime || o.scenario.plant.mode == "realtime";
+    o.startup_timeout = common.startup_timeout;
+    o.plan_timeout = plan_timeout;
+    o.verbose = common.verbose;
+    std::string item;
+    for (char c : require + ",") {
+      if (c == ',') {
+        if (!item.empty()) o.require.push_back(item);
+        item.clear();
+      } else {
+        item += c;
+      }
+    }
+    walk::dds::Participant participant("walk-lipm-plant", common.domain);
+    walk::sim::LipmPlant plant(participant, o);
+    try {
+      const auto r = plant.run();
+      std::printf(
+          "walk-lipm-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
+          "%llu perturbations applied\n",
+          static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
+          static_cast<unsigned long long>(r.missed_deadlines),
+          static_cast<unsigned long long>(r.perturbations_applied));
+      std::fflush(stdout);
+      plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
+      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+    } catch (const std::exception& e) {
+      plant.status().publishError(walk::dds::status::kFailed, e.what());
+      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+      throw;
+    }
+    return 0;
+  });
+}
