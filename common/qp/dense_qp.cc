@@ -369,6 +369,7 @@ Status DenseQp::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   const double dep_tol2 =
       settings_.linear_dependence_tolerance * settings_.linear_dependence_tolerance;
   Status status = Status::Solved;
+  bool cx_current = false;  // Cx_ == C x_ on exit
   while (status == Status::Solved) {
     // Most violated row outside the working set.
     Cx_.noalias() = C * x_;
@@ -390,7 +391,10 @@ Status DenseQp::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
         p_sign = -1;
       }
     }
-    if (p < 0) break;
+    if (p < 0) {
+      cx_current = true;
+      break;
+    }
     const bool p_eq = lb[p] == ub[p];
     const double bp = p_sign > 0 ? lb[p] : -ub[p];
     loadNormal(C, p, p_sign);
@@ -450,6 +454,7 @@ Status DenseQp::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   info_.status = status;
   info_.iterations = iterations;
   info_.active_constraints = q_;
+  if (!cx_current) Cx_.noalias() = C * x_;
   finishResiduals(g, C, lb, ub);
   info_.solve_time_us = elapsed_us();
   return status;
@@ -459,7 +464,6 @@ void DenseQp::finishResiduals(const Eigen::Ref<const Eigen::VectorXd>& g,
                               const Eigen::Ref<const Eigen::MatrixXd>& C,
                               const Eigen::Ref<const Eigen::VectorXd>& lb,
                               const Eigen::Ref<const Eigen::VectorXd>& ub) {
-  Cx_.noalias() = C * x_;
   lambda_.setZero();
   res_ = g;
   res_.noalias() += H_ * x_;

@@ -39,16 +39,16 @@ inline Eigen::MatrixXd randomSpd(int n, std::mt19937& rng) {
 
 // Feasible by construction: all bounds bracket C x_f for a random x_f. The first n_eq rows are
 // equalities; the others are two-sided, lower-only, upper-only or free, at random. g_scale
-// controls how many constraints end up active.
+// and margin_scale (distance of the bounds from C x_f) control how many constraints end up active.
 inline Problem randomFeasibleProblem(int n, int m, int n_eq, std::mt19937& rng,
-                                     double g_scale = 5.0) {
+                                     double g_scale = 5.0, double margin_scale = 1.0) {
   Problem p;
   p.H = randomSpd(n, rng);
   p.g = g_scale * randomVector(n, rng);
   p.C = randomMatrix(m, n, rng);
   const Eigen::VectorXd xf = 0.3 * randomVector(n, rng);
   const Eigen::VectorXd c = p.C * xf;
-  std::uniform_real_distribution<double> margin(0.0, 1.0);
+  std::uniform_real_distribution<double> margin(0.0, margin_scale);
   std::uniform_int_distribution<int> kind(0, 9);
   p.lb.resize(m);
   p.ub.resize(m);
