@@ -1,0 +1,10 @@
+find_package(CLI11 REQUIRED)
+add_library(walk_recorder_lib recorder.cc)
+walk_warnings(walk_recorder_lib)
+target_include_directories(walk_recorder_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(walk_recorder_lib PUBLIC walk_dds walk_dds_json walk_mcap)
+
+add_executable(walk-recorder main.cc)
+walk_warnings(walk-recorder)
+target_link_libraries(walk-recorder PRIVATE walk_recorder_lib CLI11::CLI11)
+install(TARGETS walk-recorder RUNTIME DESTINATION bin)

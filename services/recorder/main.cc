@@ -1,0 +1,50 @@
+// walk-recorder --domain D --out FILE.mcap [--duration s] [--topics a,b] [--verbose]
+#include <csignal>
+#include <cmath>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "recorder.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Records every topic of a DDS domain (discovered at run time) to an MCAP file, raw CDR."};
+  walk::recorder::RecorderConfig cfg;
+  cfg.domain = -1;
+  app.add_option("--domain", cfg.domain, "DDS domain id (default: env WALK_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(-1, 232));
+  app.add_option("--out", cfg.out, "output MCAP file")->required();
+  app.add_option("--duration", cfg.duration_s, "stop after this many seconds (default: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--topics", cfg.topics, "record only these topics (comma separated)")->delimiter(',');
+  app.add_flag("--verbose", cfg.verbose, "print messages per topic to stderr every second");
+  CLI11_PARSE(app, argc, argv);
+  if (!std::isfinite(cfg.duration_s)) {
+    std::cerr << "walk-recorder: --duration must be a finite number of seconds >= 0, got " << cfg.duration_s << "\n";
+    return 2;
+  }
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    if (cfg.domain < 0) cfg.domain = walk::dds::domainIdFromEnv();
+    walk::recorder::Recorder recorder(cfg);
+    recorder.start();
+    while (!g_stop && recorder.step()) {
+    }
+    recorder.finish();
+    std::cerr << "walk-recorder: wrote " << recorder.totalMessages() << " messages on " << recorder.counts().size()
+              << " topics to " << cfg.out;
+    if (recorder.dropped() > 0) std::cerr << " (" << recorder.dropped() << " samples dropped: queue full)";
+    std::cerr << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "walk-recorder: " << e.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,177 @@
+#include "recorder.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <tuple>
+
+#include "dds/msg_json.hpp"
+#include "dds/topics.hpp"
+#include "walk_idl_text.hpp"
+
+namespace walk::recorder {
+
+namespace {
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+Recorder::Recorder(const RecorderConfig& config)
+    : config_(config),
+      participant_("walk-recorder", config.domain),
+      status_participant_("walk-recorder-status", config.domain),
+      monitor_(participant_),
+      status_(status_participant_, "recorder") {
+  status_.publish(dds::status::kStarting);
+  writer_.open(config_.out);
+  started_ = std::chrono::steady_clock::now();
+  last_progress_ = started_;
+}
+
+Recorder::~Recorder() {
+  try {
+    finish();
+  } catch (...) {
+  }
+}
+
+void Recorder::start() { status_.publish(dds::status::kReady); }
+
+bool Recorder::wanted(const std::string& topic) const {
+  return config_.topics.empty() || std::find(config_.topics.begin(), config_.topics.end(), topic) != config_.topics.end();
+}
+
+std::uint16_t Recorder::schemaFor(const std::string& type_name) {
+  if (!dds::isKnownType(type_name)) return 0;
+  auto it = schemas_.find(type_name);
+  if (it != schemas_.end()) return it->second;
+  const std::uint16_t id = writer_.addSchema(type_name, "omgidl", walk::msg::kIdlText);
+  schemas_[type_name] = id;
+  return id;
+}
+
+void Recorder::discover() {
+  const auto endpoints = monitor_.endpoints();
+  std::map<std::string, bool> topics;
+  for (const auto& e : endpoints) {
+    if (e.is_writer && wanted(e.topic)) topics[e.topic] = true;
+  }
+  for (const auto& [topic, unused] : topics) {
+    auto rt = dds::rawTopicFor(endpoints, topic);
+    if (!rt) continue;
+    auto it = streams_.find(topic);
+    if (it != streams_.end()) {
+      const auto& cur = it->second.reader->topic();
+      if (cur.type_name != rt->type_name) continue;  // a second type on one topic: keep the first
+      // A new writer with weaker QoS than the reader asks for would never match: subscribe again
+      // with the weaker QoS (keeps the channel).
+      const bool weaker = (cur.reliable && !rt->reliable) || (cur.transient_local && !rt->transient_local);
+      if (!weaker) continue;
+      drain();
+      rt->reliable = cur.reliable && rt->reliable;
+      rt->transient_local = cur.transient_local && rt->transient_local;
+      it->second.reader.reset();
+      it->second.reader = std::make_unique<dds::RawReader>(participant_, *rt);
+      if (config_.verbose) std::cerr << "walk-recorder: resubscribed " << topic << " with weaker QoS\n";
+      continue;
+    }
+    Stream s;
+    s.reader = std::make_unique<dds::RawReader>(participant_, *rt);
+    std::map<std::string, std::string> meta = {
+        {"dds.type_name", rt->type_name},
+        {"dds.reliability", rt->reliable ? "reliable" : "best_effort"},
+        {"dds.durability", rt->transient_local ? "transient_local" : "volatile"},
+        {"dds.keyed", rt->keyed ? "true" : "false"},
+        {"dds.ownership", rt->exclusive_ownership ? "exclusive" : "shared"},
+    };
+    s.channel = writer_.addChannel(schemaFor(rt->type_name), topic, "cdr", meta);
+    if (config_.verbose) {
+      std::cerr << "walk-recorder: recording " << topic << " (" << rt->type_name << ")\n";
+    }
+    streams_.emplace(topic, std::move(s));
+  }
+}
+
+void Recorder::drain() {
+  struct Item {
+    std::int64_t log;
+    Stream* stream;
+    dds::RawSample sample;
+  };
+  std::vector<Item> batch;
+  for (auto& [topic, s] : streams_) {
+    dds::RawSample sample;
+    while (s.reader->take(sample)) {
+      const std::int64_t log = sample.meta.reception_time_ns > 0 ? sample.meta.reception_time_ns : nowNs();
+      batch.push_back(Item{log, &s, std::move(sample)});
+    }
+  }
+  std::stable_sort(batch.begin(), batch.end(), [](const Item& a, const Item& b) { return a.log < b.log; });
+  for (auto& item : batch) {
+    const std::int64_t pub = item.sample.meta.source_time_ns > 0 ? item.sample.meta.source_time_ns : item.log;
+    writer_.write(item.stream->channel, item.stream->sequence++, static_cast<std::uint64_t>(item.log),
+                  static_cast<std::uint64_t>(pub), item.sample.payload.data(), item.sample.payload.size());
+    ++item.stream->count;
+  }
+}
+
+void Recorder::progress() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_progress_ < config_.progress_period) return;
+  last_progress_ = now;
+  status_.publish(dds::status::kRunning, writer_.messageCount(),
+                  std::chrono::duration<double>(now - started_).count());
+  if (!config_.verbose) return;
+  std::ostringstream os;
+  os << "walk-recorder: " << std::fixed;
+  os.precision(1);
+  os << std::chrono::duration<double>(now - started_).count() << " s";
+  for (const auto& [topic, s] : streams_) os << "  " << topic << "=" << s.count;
+  if (const auto d = dropped(); d > 0) os << "  dropped=" << d;
+  std::cerr << os.str() << std::endl;
+}
+
+bool Recorder::step(std::chrono::milliseconds wait) {
+  const auto gen = participant_.waitDiscoveryChange(seen_generation_, wait);
+  if (gen != seen_generation_) {
+    seen_generation_ = gen;
+    discover();
+  }
+  drain();
+  writer_.maybeFlush();
+  progress();
+  if (config_.duration_s > 0.0) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    if (elapsed >= config_.duration_s) return false;
+  }
+  return true;
+}
+
+void Recorder::finish() {
+  if (finished_) return;
+  finished_ = true;
+  drain();
+  writer_.close();
+  status_.publish(dds::status::kDone, writer_.messageCount(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+  status_.writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+}
+
+std::map<std::string, std::uint64_t> Recorder::counts() const {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& [topic, s] : streams_) out[topic] = s.count;
+  return out;
+}
+
+std::uint64_t Recorder::dropped() const {
+  std::uint64_t d = 0;
+  for (const auto& [topic, s] : streams_) d += s.reader->dropped();
+  return d;
+}
+
+}  // namespace walk::recorder

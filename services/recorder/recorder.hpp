@@ -1,0 +1,89 @@
+#pragma once
+// walk-recorder: records every topic of a domain, discovered at run time, to an MCAP file.
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds/discovery_monitor.hpp"
+#include "dds/participant.hpp"
+#include "dds/raw.hpp"
+#include "dds/status_publisher.hpp"
+#include "mcap/mcap.hpp"
+
+namespace walk::recorder {
+
+struct RecorderConfig {
+  int domain = 0;
+  std::string out;                   ///< MCAP file path
+  double duration_s = 0.0;           ///< stop after this many seconds; 0: until stopped
+  std::vector<std::string> topics;   ///< record only these; empty: every topic
+  bool verbose = false;              ///< progress line on stderr every progress_period
+  std::chrono::milliseconds progress_period{1000};
+};
+
+/// Records raw CDR samples of every discovered topic (ours and foreign) with log time =
+/// reception time and publish time = source timestamp, both ns since the Unix epoch.
+///
+/// Topics:
+///   reads   <every topic on the domain>   raw, QoS matched to the discovered writers
+///   writes  system/status                 walk::msg::ServiceStatus, who = "recorder"
+///
+/// Known types (walk::msg::*) get an `omgidl` schema holding the whole walk_types.idl text.
+/// Foreign types get no schema (schema id 0, as the MCAP spec defines for schemaless
+/// channels); their bytes are kept and the DDS type name is in the channel metadata
+/// "dds.type_name".
+class Recorder {
+ public:
+  /// Setup-only: creates the participants, opens the file, publishes "starting". Throws
+  /// std::runtime_error / mcap::McapError.
+  explicit Recorder(const RecorderConfig& config);
+  ~Recorder();
+
+  /// Publishes "ready". Setup-only.
+  void start();
+  /// One pass: subscribes to newly discovered topics, writes the samples received since the
+  /// last pass (sorted by reception time), flushes at least every 100 ms, prints progress.
+  /// Waits up to `wait` for discovery changes first. Returns false once the duration is over.
+  bool step(std::chrono::milliseconds wait = std::chrono::milliseconds(5));
+  /// Drains the readers, writes the summary and footer, publishes "done". Idempotent.
+  void finish();
+
+  /// Messages written per topic so far.
+  std::map<std::string, std::uint64_t> counts() const;
+  std::uint64_t totalMessages() const { return writer_.messageCount(); }
+  /// Samples lost because a reader's queue overflowed.
+  std::uint64_t dropped() const;
+
+ private:
+  struct Stream {
+    std::unique_ptr<dds::RawReader> reader;
+    std::uint16_t channel = 0;
+    std::uint32_t sequence = 0;
+    std::uint64_t count = 0;
+  };
+
+  void discover();
+  void drain();
+  bool wanted(const std::string& topic) const;
+  std::uint16_t schemaFor(const std::string& type_name);
+  void progress();
+
+  RecorderConfig config_;
+  dds::Participant participant_;         // raw readers only
+  dds::Participant status_participant_;  // typed status writer (a participant uses a type raw or typed)
+  dds::DiscoveryMonitor monitor_;
+  dds::StatusPublisher status_;
+  mcap::McapWriter writer_;
+  std::map<std::string, Stream> streams_;  // by topic
+  std::map<std::string, std::uint16_t> schemas_;
+  std::uint64_t seen_generation_ = ~0ull;
+  std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point last_progress_;
+  bool finished_ = false;
+};
+
+}  // namespace walk::recorder
