@@ -97,6 +97,9 @@ void MpcParams::validate() const {
       os << "mpc.T = " << T << " s must be a whole multiple of control_period = " << control_period << " s";
     else if (N * T > 10.0)
       os << "qp horizon N*T = " << N * T << " s exceeds 10 s";
+    else if (plant_period < 0.0 || (plant_period > 0.0 && (plant_period > control_period + 1e-12 ||
+             std::fabs(control_period / plant_period - std::round(control_period / plant_period)) > 1e-6)))
+      os << "mpc.plant_period = " << plant_period << " s must be 0 or divide control_period = " << control_period << " s";
     if (!os.str().empty()) throw std::invalid_argument(os.str());
   } else {
     PreviewParams{T, N, r_over_q}.validate();
@@ -146,7 +149,10 @@ void Mpc::buildQpTables() {
   M_ = static_cast<int>(std::lround(params_.T / params_.control_period));
   const int n_fine = M_ - 1;
   const int n_mid = params_.midpoint_constraints ? N - 1 : 0;
-  rows_ = N + n_fine + n_mid;
+  const int n_sub = params_.plant_period > 0.0
+                        ? static_cast<int>(std::lround(params_.control_period / params_.plant_period)) - 1
+                        : 0;
+  rows_ = N + n_fine + n_mid + n_sub;
   const double dt = params_.control_period, T = params_.T;
   px_.resize(static_cast<std::size_t>(M_));
   pu_.resize(static_cast<std::size_t>(M_));
@@ -177,6 +183,10 @@ void Mpc::buildQpTables() {
     for (int i = 1; i <= n_mid; ++i, ++r) {
       kind(r) = 2;
       tau(r) = T0 + (i - 0.5) * T;
+    }
+    for (int m = 1; m <= n_sub; ++m, ++r) {
+      kind(r) = 3;
+      tau(r) = m * params_.plant_period;
     }
     for (r = 0; r < rows_; ++r) {
       if (std::isnan(tau(r))) continue;
@@ -235,6 +245,7 @@ void Mpc::setSchedule(const SupportSchedule& schedule, const State& x0, const St
 
 MpcStatus Mpc::step(std::int64_t tick, const State& xs, const State& ys, MpcResult& out) {
   const auto t_begin = std::chrono::steady_clock::now();
+  solve_end_ = {};
   MpcStatus st;
   if (!have_schedule_) {
     st = MpcStatus::NoSchedule;
@@ -252,7 +263,10 @@ MpcStatus Mpc::step(std::int64_t tick, const State& xs, const State& ys, MpcResu
     out.iterations = out.active_constraints = 0;
   }
   out.status = st;
-  out.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_begin).count();
+  const auto t_end = std::chrono::steady_clock::now();
+  const auto t_solve = solve_end_ == std::chrono::steady_clock::time_point{} ? t_end : solve_end_;
+  out.solve_us = std::chrono::duration<double, std::micro>(t_solve - t_begin).count();
+  out.step_us = std::chrono::duration<double, std::micro>(t_end - t_begin).count();
   return st;
 }
 
@@ -292,6 +306,7 @@ MpcStatus Mpc::stepPreview(std::int64_t tick, const State& xs, const State& ys, 
   out.next_x = integrate(xs, out.jerk_x, params_.control_period);
   out.next_y = integrate(ys, out.jerk_y, params_.control_period);
   out.iterations = out.active_constraints = 0;
+  solve_end_ = std::chrono::steady_clock::now();
   if (params_.predict_horizon) {
     // The open-loop plan of (11), sampled on at most horizon_.t.size() - 1 points.
     const int out_n = static_cast<int>(horizon_.t.size()) - 1;
@@ -338,7 +353,10 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
   const auto& Pu = pu_[static_cast<std::size_t>(p)];
   const auto& tau = tau_[static_cast<std::size_t>(p)];
   const int n_fine = M_ - 1;
-  const int n_mid = rows_ - N - n_fine;
+  const int n_sub = params_.plant_period > 0.0
+                        ? static_cast<int>(std::lround(params_.control_period / params_.plant_period)) - 1
+                        : 0;
+  const int n_mid = rows_ - N - n_fine - n_sub;
   // Circular slots keep each grid point's row and each interval's variable at a fixed index from
   // tick to tick, so the warm-start active set stays meaningful when the grid advances.
   for (int i = 0; i < N; ++i) col_slot_[static_cast<std::size_t>(i)] = static_cast<int>((base + i) % N);
@@ -347,6 +365,7 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
   for (int f = 0; f < n_fine; ++f, ++r) row_slot_[static_cast<std::size_t>(r)] = N + f;
   for (int i = 1; i <= n_mid; ++i, ++r)
     row_slot_[static_cast<std::size_t>(r)] = N + n_fine + static_cast<int>((base + i) % n_mid);
+  for (int m = 0; m < n_sub; ++m, ++r) row_slot_[static_cast<std::size_t>(r)] = N + n_fine + n_mid + m;
 
   const Box* last_box = nullptr;
   double last_t = kNaN;
@@ -417,6 +436,7 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
   last_jy_ = out.jerk_y;
   out.next_x = integrate(xs, out.jerk_x, params_.control_period);
   out.next_y = integrate(ys, out.jerk_y, params_.control_period);
+  solve_end_ = std::chrono::steady_clock::now();
   if (params_.predict_horizon && okx && oky) {
     State x = xs, y = ys;
     double th = t;

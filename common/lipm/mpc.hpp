@@ -9,13 +9,14 @@
 // T), so its first interval T0 = T - (t mod T) shrinks tick after tick and bound changes that lie on
 // the grid stay on samples. Its cost is the integral of the squared jerk, sum_i T_i j_i^2, so that
 // the short first interval gets no cheap jerk, and besides the N grid samples it constrains the CoP
-// at every control tick of the first interval (what gets executed) and at the midpoint of every
-// later interval. Variables y_i = sqrt(T_i) j_i make the Hessian the identity.
+// at every control tick of the first interval (what gets executed), at every plant tick of the
+// next control period, and at the midpoint of every later interval. Variables y_i = sqrt(T_i) j_i make the Hessian the identity.
 //
 // Model/workspace: MpcParams is immutable; an Mpc owns its preallocated workspace.
 
 #include <Eigen/Core>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -42,6 +43,9 @@ struct MpcParams {
   double control_period = 0.005;  ///< [s] the MPC runs every control_period (200 Hz)
   double inset = 0.04;            ///< [m] CoP safety inset inside the feet (online schemes)
   bool midpoint_constraints = true;  ///< qp: also constrain the CoP mid-interval
+  /// qp: the plant's period [s]; the CoP is also constrained at the plant ticks inside the next
+  /// control period (0 disables). Must divide control_period.
+  double plant_period = 0.001;
   bool predict_horizon = true;    ///< fill the predicted horizon every step
   qp::Settings qp;
 
@@ -77,7 +81,8 @@ struct MpcResult {
   int iterations = 0;                     ///< qp: both axes
   int active_constraints = 0;             ///< qp: both axes
   double relaxed_by = 0;                  ///< [m] bound widening used (Relaxed)
-  double solve_us = 0;                    ///< wall time of step()
+  double solve_us = 0;                    ///< wall time of the control computation of step()
+  double step_us = 0;                     ///< wall time of step(), predicted horizon included
 };
 
 class Mpc {
@@ -139,6 +144,7 @@ class Mpc {
   std::unique_ptr<QpAxis> qx_, qy_;
   std::vector<int> row_slot_, col_slot_;  // logical -> circular slot, this tick
   double last_jx_ = 0, last_jy_ = 0;
+  std::chrono::steady_clock::time_point solve_end_;
 };
 
 }  // namespace walk::lipm

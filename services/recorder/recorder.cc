@@ -26,7 +26,7 @@ Recorder::Recorder(const RecorderConfig& config)
       participant_("walk-recorder", config.domain),
       status_participant_("walk-recorder-status", config.domain),
       monitor_(participant_),
-      status_(status_participant_, "recorder") {
+      status_(status_participant_, "walk-recorder") {
   status_.publish(dds::status::kStarting);
   writer_.open(config_.out);
   started_ = std::chrono::steady_clock::now();

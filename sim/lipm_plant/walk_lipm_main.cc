@@ -77,27 +77,32 @@ void plotRun(const std::string& path, const std::string& title, const std::vecto
 
 int stabilitySweep() {
   const walk::lipm::LipmParams lp;
-  const double horizons[] = {0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 2.0, 3.0};
+  const double horizons[] = {0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.3, 1.4, 1.5, 2.0, 3.0};
   const int Ns[] = {10, 15, 20, 30, 50, 100, 300};
-  std::printf("# Spectral radius max|eig| of the closed loop (14), R/Q = 1e-6, control period = T = NT/N.\n");
-  std::printf("# '*' marks unstable (>= 1). Section III: stability depends on NT, hardly on N.\n");
-  std::printf("%8s", "NT [s]");
-  for (int N : Ns) std::printf(" %12s", ("N=" + std::to_string(N)).c_str());
-  std::printf("\n");
-  for (double H : horizons) {
-    std::printf("%8.2f", H);
-    for (int N : Ns) {
-      const double T = H / N;
-      if (T < 1e-4 || T > 1.0) {
-        std::printf(" %12s", "-");
-        continue;
-      }
-      walk::lipm::PreviewGains g(lp, walk::lipm::PreviewParams{T, N, 1e-6});
-      const auto m = walk::lipm::closedLoopEigenvalueMagnitudes(g, T);
-      std::printf(" %11.6f%s", m[0], m[0] >= 1.0 ? "*" : " ");
-    }
+  auto table = [&](bool tau) {
+    std::printf("%8s", "NT [s]");
+    for (int N : Ns) std::printf(" %11s", ("N=" + std::to_string(N)).c_str());
     std::printf("\n");
-  }
+    for (double H : horizons) {
+      std::printf("%8.2f", H);
+      for (int N : Ns) {
+        const double T = H / N;
+        walk::lipm::PreviewGains g(lp, walk::lipm::PreviewParams{T, N, 1e-6});
+        const double m = walk::lipm::closedLoopEigenvalueMagnitudes(g, T)[0];
+        if (!tau) std::printf(" %10.6f%s", m, m >= 1.0 ? "*" : " ");
+        else if (m >= 1.0) std::printf(" %11s", "unstable");
+        else std::printf(" %11.3f", -T / std::log(m));
+      }
+      std::printf("\n");
+    }
+  };
+  std::printf("# Closed loop (14) of preview control, R/Q = 1e-6, control period = T = NT/N.\n");
+  std::printf("# Spectral radius max|eig| ('*' = unstable, >= 1):\n");
+  table(false);
+  std::printf("\n# Slowest time constant -T/ln(max|eig|) [s]: the decay per second, comparable across N.\n");
+  table(true);
+  std::printf("\n# Section III: stability depends on the horizon length NT (unstable below ~1.3-1.5 s here,\n"
+              "# stable from 1.5 s) and hardly on N at fixed NT.\n");
   return 0;
 }
 

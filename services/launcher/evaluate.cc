@@ -1,0 +1,216 @@
+#include "services/launcher/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "dds/topics.hpp"
+#include "dds/types.hpp"
+#include "mcap/mcap.hpp"
+#include "plot/figure.hpp"
+#include "service/service.hpp"
+
+namespace walk::launcher {
+
+namespace {
+struct TickSet {
+  std::set<std::uint64_t> seen;
+  std::uint64_t count = 0, dup = 0;
+  void add(std::uint64_t t) {
+    ++count;
+    if (!seen.insert(t).second) ++dup;
+  }
+  TopicCount finish(std::uint64_t period) const {
+    TopicCount c;
+    c.count = count;
+    c.duplicates = dup;
+    c.distinct_ticks = seen.size();
+    if (seen.empty()) return c;
+    c.first_tick = *seen.begin();
+    c.last_tick = *seen.rbegin();
+    const std::uint64_t expected = (c.last_tick - c.first_tick) / period + 1;
+    c.missing_ticks = expected > seen.size() ? expected - seen.size() : 0;
+    return c;
+  }
+};
+}  // namespace
+
+std::string Evaluation::toJson() const {
+  std::ostringstream os;
+  os << std::setprecision(9) << "{\"file\":\"" << file << "\",\"truncated\":" << (truncated ? "true" : "false")
+     << ",\"survived\":" << (survived ? "true" : "false") << ",\"reason\":\"" << reason << "\",\"fell\":"
+     << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg << ",\"min_com_height\":" << min_com_height
+     << ",\"min_margin_true_outside_impact\":" << min_margin_true_outside_impact
+     << ",\"relaxed_plans\":" << relaxed_plans << ",\"failed_plans\":" << failed_plans << ",\"lipm_summary\":"
+     << summary.toJson() << ",\"messages\":{";
+  bool first = true;
+  for (const auto& [t, n] : messages) {
+    os << (first ? "" : ",") << "\"" << t << "\":" << n;
+    first = false;
+  }
+  os << "},\"ticks\":{";
+  first = true;
+  for (const auto& [t, c] : ticks) {
+    os << (first ? "" : ",") << "\"" << t << "\":{\"count\":" << c.count << ",\"first\":" << c.first_tick
+       << ",\"last\":" << c.last_tick << ",\"distinct\":" << c.distinct_ticks << ",\"missing\":" << c.missing_ticks
+       << ",\"duplicates\":" << c.duplicates << "}";
+    first = false;
+  }
+  os << "}}";
+  return os.str();
+}
+
+Evaluation evaluateRecording(const std::string& path, double inset, double impact_window) {
+  Evaluation e;
+  e.file = path;
+  const mcap::McapFile f = mcap::readMcap(path);
+  e.truncated = f.truncated;
+  std::map<std::string, TickSet> ticksets;
+  lipm::SupportSchedule schedule;
+  bool have_plan = false;
+  std::vector<std::pair<double, double>> impacts;
+  int period = 5;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch) continue;
+    const std::string& topic = ch->topic;
+    ++e.messages[topic];
+    if (topic == dds::topics::kGroundTruth) {
+      msg::GroundTruth gt;
+      if (!dds::decodeCdr(m.data, gt)) continue;
+      ticksets[topic].add(gt.tick());
+      lipm::TickRecord r;
+      r.t = gt.time();
+      r.x = lipm::State(gt.com_position().x(), gt.com_velocity().x(), 0);
+      r.y = lipm::State(gt.com_position().y(), gt.com_velocity().y(), 0);
+      r.cop_x = gt.cop().x();
+      r.cop_y = gt.cop().y();
+      if (have_plan) {
+        r.bounds_true = schedule.boundsAt(r.t);
+        r.bounds = r.bounds_true.inset(inset);
+      }
+      e.samples.push_back(r);
+      e.fell = e.fell || gt.fall();
+      e.max_tilt_deg = std::max(e.max_tilt_deg, gt.trunk_tilt() * 180.0 / M_PI);
+      e.min_com_height = std::min(e.min_com_height, gt.com_position().z());
+    } else if (topic == dds::topics::kPlantState) {
+      msg::PlantState s;
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick());
+    } else if (topic == dds::topics::kComState) {
+      msg::ComState s;
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick());
+    } else if (topic == dds::topics::kComPlan) {
+      msg::ComPlan p;
+      if (dds::decodeCdr(m.data, p)) {
+        ticksets[topic].add(p.tick());
+        period = std::max(1, static_cast<int>(std::lround(p.control_period() / service::kPlantDt)));
+        if (p.status() == "relaxed") ++e.relaxed_plans;
+        if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
+        if (!e.samples.empty() && std::fabs(e.samples.back().t - p.time()) < 1e-9) {
+          e.samples.back().jerk_x = p.jerk().x();
+          e.samples.back().jerk_y = p.jerk().y();
+        }
+      }
+    } else if (topic == dds::topics::kJointCommand) {
+      msg::JointCommand c;
+      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick());
+    } else if (topic == dds::topics::kFootstepPlan) {
+      msg::FootstepPlan p;
+      if (dds::decodeCdr(m.data, p)) {
+        try {
+          schedule = service::toSchedule(p);
+          have_plan = true;
+        } catch (const std::invalid_argument&) {
+        }
+      }
+    } else if (topic == dds::topics::kPerturbation) {
+      msg::Perturbation p;
+      if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+    }
+  }
+  for (const auto& [t, ts] : ticksets)
+    e.ticks[t] = ts.finish(t == dds::topics::kComPlan ? static_cast<std::uint64_t>(period) : 1u);
+  if (!impacts.empty()) {
+    e.impact_start = impacts.front().first;
+    e.impact_end = impacts.front().second;
+  }
+  // Samples recorded before the first plan get the first plan's bounds.
+  if (have_plan)
+    for (auto& r : e.samples)
+      if (r.bounds_true.x_max == 0 && r.bounds_true.x_min == 0) {
+        r.bounds_true = schedule.boundsAt(r.t);
+        r.bounds = r.bounds_true.inset(inset);
+      }
+  const lipm::Box final_support = have_plan ? schedule.phases().back().bounds : lipm::Box{};
+  e.summary = lipm::summarize("recorded", e.samples, final_support);
+  for (const auto& r : e.samples) {
+    bool in_impact = false;
+    for (const auto& [a, b] : impacts) in_impact = in_impact || (r.t >= a && r.t <= b);
+    if (in_impact) continue;
+    const double m = std::min({r.cop_x - r.bounds_true.x_min, r.bounds_true.x_max - r.cop_x,
+                               r.cop_y - r.bounds_true.y_min, r.bounds_true.y_max - r.cop_y});
+    e.min_margin_true_outside_impact = std::min(e.min_margin_true_outside_impact, m);
+  }
+  std::ostringstream why;
+  if (!have_plan) why << "no footstep plan recorded; ";
+  if (e.samples.empty()) why << "no ground truth recorded; ";
+  if (e.fell) why << "fall flag raised; ";
+  if (e.max_tilt_deg >= 20.0) why << "trunk tilt " << e.max_tilt_deg << " deg >= 20; ";
+  if (e.min_com_height <= 0.6) why << "CoM height " << e.min_com_height << " m <= 0.6; ";
+  if (e.min_margin_true_outside_impact < -1e-6)
+    why << "CoP left the support by " << -e.min_margin_true_outside_impact << " m; ";
+  if (!e.summary.com_in_final_support) why << "CoM not over the final support at the end; ";
+  e.reason = why.str();
+  if (!e.reason.empty()) e.reason.resize(e.reason.size() - 2);
+  e.survived = e.reason.empty();
+  return e;
+}
+
+void plotEvaluation(const Evaluation& e, const std::string& png, const std::string& title, double inset) {
+  plot::Figure fig(1400, 900, 2, 1);
+  for (int axis = 0; axis < 2; ++axis) {
+    const bool lat = axis == 0;
+    auto& ax = fig.axes(axis, 0);
+    ax.title = title + (lat ? ": lateral (y)" : ": sagittal (x)");
+    ax.xlabel = "time [s]";
+    ax.ylabel = lat ? "y [m]" : "x [m]";
+    plot::Series com, cop, lo, hi, tlo, thi;
+    for (const auto& r : e.samples) {
+      for (auto* s : {&com, &cop, &lo, &hi, &tlo, &thi}) s->x.push_back(r.t);
+      com.y.push_back(lat ? r.y(0) : r.x(0));
+      cop.y.push_back(lat ? r.cop_y : r.cop_x);
+      lo.y.push_back(lat ? r.bounds.y_min : r.bounds.x_min);
+      hi.y.push_back(lat ? r.bounds.y_max : r.bounds.x_max);
+      tlo.y.push_back(lat ? r.bounds_true.y_min : r.bounds_true.x_min);
+      thi.y.push_back(lat ? r.bounds_true.y_max : r.bounds_true.x_max);
+    }
+    com.label = "CoM";
+    com.color = {0.05, 0.2, 0.7};
+    com.width_px = 3.5;
+    cop.label = "CoP (ground truth)";
+    cop.color = {0.8, 0.1, 0.1};
+    cop.width_px = 1.0;
+    lo.label = inset > 0 ? "CoP limits (inset)" : "CoP limits (feet)";
+    lo.color = hi.color = {0.1, 0.1, 0.1};
+    lo.dashed = hi.dashed = true;
+    tlo.label = "feet";
+    tlo.color = thi.color = {0.55, 0.55, 0.55};
+    tlo.dashed = thi.dashed = true;
+    tlo.width_px = thi.width_px = 0.8;
+    if (inset > 0) {
+      ax.series.push_back(tlo);
+      ax.series.push_back(thi);
+    }
+    ax.series.push_back(lo);
+    ax.series.push_back(hi);
+    ax.series.push_back(cop);
+    ax.series.push_back(com);
+    if (e.impact_start >= 0) ax.vlines.push_back(e.impact_start);
+  }
+  fig.save(png);
+}
+
+}  // namespace walk::launcher

@@ -1,0 +1,49 @@
+#pragma once
+// Evaluation of a recorded run (MCAP): per-topic completeness and the survival criteria of
+// DESIGN.md, from ground truth and the footstep plan in force at each tick.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "lipm/simulate.hpp"
+
+namespace walk::launcher {
+
+struct TopicCount {
+  std::uint64_t count = 0;
+  std::uint64_t first_tick = 0, last_tick = 0;
+  std::uint64_t distinct_ticks = 0;
+  std::uint64_t missing_ticks = 0;  ///< between first and last, at the topic's period
+  std::uint64_t duplicates = 0;
+};
+
+struct Evaluation {
+  std::string file;
+  bool truncated = false;
+  std::map<std::string, std::uint64_t> messages;  ///< per topic, every topic in the file
+  std::map<std::string, TopicCount> ticks;        ///< per tick-carrying topic of ours
+  std::vector<lipm::TickRecord> samples;          ///< ground truth, one per plant tick
+  lipm::RunSummary summary;                       ///< CoP margins over every plant tick
+  bool fell = false;
+  double max_tilt_deg = 0;
+  double min_com_height = 1e9;
+  double impact_start = -1, impact_end = -1;      ///< window excluded from the CoP check
+  double min_margin_true_outside_impact = 1e9;
+  int relaxed_plans = 0, failed_plans = 0;
+  bool survived = false;
+  std::string reason;                             ///< why not, if not
+  std::string toJson() const;
+};
+
+/// Reads `path` and evaluates it. `inset` is the scheme's CoP inset [m]; `impact_window` [s]
+/// after each perturbation is excluded from the true-support check (the impact itself).
+/// Throws std::runtime_error if the file cannot be read.
+Evaluation evaluateRecording(const std::string& path, double inset, double impact_window = 0.05);
+
+/// Writes the paper-style figure of a run: CoM thick, CoP thin, limits dashed, lateral and
+/// sagittal, with the MPC's planned CoP when present.
+void plotEvaluation(const Evaluation& e, const std::string& png, const std::string& title, double inset);
+
+}  // namespace walk::launcher

@@ -1,0 +1,106 @@
+#include "services/launcher/launcher.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <stdexcept>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace walk::launcher {
+
+std::string Child::describe() const {
+  if (!exited) return "running";
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  return "unknown status";
+}
+
+bool Child::clean() const { return exited && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+Child startChild(const ProcessSpec& spec, const std::string& log_path) {
+  Child c;
+  c.spec = spec;
+  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open log file " + log_path + ": " + std::strerror(errno));
+  std::vector<char*> argv;
+  for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    ::close(fd);
+    throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    execv(argv[0], argv.data());
+    dprintf(STDERR_FILENO, "cannot start %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  ::close(fd);
+  c.pid = pid;
+  return c;
+}
+
+int reapOne(std::vector<Child>& children) {
+  for (std::size_t i = 0; i < children.size(); ++i) {
+    auto& c = children[i];
+    if (c.exited || c.pid <= 0) continue;
+    int st = 0;
+    const pid_t r = waitpid(c.pid, &st, WNOHANG);
+    if (r == c.pid) {
+      c.exited = true;
+      c.status = st;
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+void stopChildren(std::vector<Child>& children, double grace_s) {
+  for (auto& c : children)
+    if (!c.exited && c.pid > 0) kill(c.pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  for (;;) {
+    while (reapOne(children) >= 0) {
+    }
+    bool any = false;
+    for (const auto& c : children) any = any || (!c.exited && c.pid > 0);
+    if (!any) return;
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& c : children)
+    if (!c.exited && c.pid > 0) kill(c.pid, SIGKILL);
+  for (auto& c : children) {
+    if (c.exited || c.pid <= 0) continue;
+    int st = 0;
+    if (waitpid(c.pid, &st, 0) == c.pid) {
+      c.exited = true;
+      c.status = st;
+    }
+  }
+}
+
+void cleanSharedMemory() {
+  // Fast DDS's own tool removes only segments whose owner processes are gone.
+  if (std::system("command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1") != 0) {
+    // Nothing to clean or the tool is missing: both are fine.
+  }
+}
+
+}  // namespace walk::launcher

@@ -1,0 +1,41 @@
+#pragma once
+// walk-launch: starts a scenario's processes, waits for them to be ready, runs to the end, stops
+// everything, evaluates the recording. Every child gets PR_SET_PDEATHSIG, so none outlives the
+// launcher even if it is killed; on SIGINT/SIGTERM the launcher stops its children (SIGTERM, then
+// SIGKILL after a grace period) and removes stale Fast DDS shared-memory segments.
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace walk::launcher {
+
+struct ProcessSpec {
+  std::string name;               ///< service name, e.g. walk-mpc
+  std::vector<std::string> argv;  ///< argv[0] is the executable path
+  bool is_plant = false;          ///< the run ends when the plant exits
+};
+
+struct Child {
+  ProcessSpec spec;
+  pid_t pid = -1;
+  bool exited = false;
+  int status = 0;                 ///< waitpid status
+  std::string describe() const;   ///< "exit code 0", "killed by signal 9 (Killed)"
+  bool clean() const;             ///< exited with code 0
+};
+
+/// Starts `spec` with stdout and stderr appended to `log_path`. Throws std::runtime_error.
+Child startChild(const ProcessSpec& spec, const std::string& log_path);
+
+/// Sends SIGTERM to every running child, waits up to `grace_s`, then SIGKILLs what is left and
+/// reaps everything.
+void stopChildren(std::vector<Child>& children, double grace_s);
+
+/// Reaps children that exited (non-blocking). Returns the index of one that exited, or -1.
+int reapOne(std::vector<Child>& children);
+
+/// Removes Fast DDS shared-memory segments whose owners are gone (`fastdds shm clean`).
+void cleanSharedMemory();
+
+}  // namespace walk::launcher
