@@ -152,6 +152,22 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
               << " s (is the service running on domain " << p.domainId() << "?)\n";
     return 2;
   }
+  // The first reader to match may be a recorder: give discovery time to match the others too
+  // (until the matched count has been stable for 300 ms, at most 2 s).
+  {
+    int n = writer.matched();
+    auto stable_since = std::chrono::steady_clock::now();
+    const auto limit = stable_since + std::chrono::seconds(2);
+    while (std::chrono::steady_clock::now() < limit &&
+           std::chrono::steady_clock::now() - stable_since < std::chrono::milliseconds(300)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const int m = writer.matched();
+      if (m != n) {
+        n = m;
+        stable_since = std::chrono::steady_clock::now();
+      }
+    }
+  }
   if (!writer.write(sample)) {
     std::cerr << "walkctl " << what << ": write on '" << topic << "' failed\n";
     return 1;

@@ -1,0 +1,233 @@
+// The distributed system on the reduced plant, end to end: every process from deploy/, over DDS,
+// checked through the recording and against walk-lipm on the same scenario.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "../common/harness.hpp"
+#include "dds/participant.hpp"
+#include "dds/raw.hpp"
+#include "dds/topics.hpp"
+#include "mcap/mcap.hpp"
+#include "services/launcher/evaluate.hpp"
+
+namespace fs = std::filesystem;
+using walk::testing::run;
+using walk::testing::start;
+
+namespace {
+
+const std::string kSrc = WALK_SOURCE_DIR;
+const std::string kBin = WALK_BIN_DIR;
+
+std::string outDir(const std::string& name) {
+  const auto d = fs::path(WALK_TEST_OUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::vector<std::map<std::string, double>> readCsv(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, double> r;
+    std::size_t i = 0;
+    for (std::string c; std::getline(ls, c, ',') && i < cols.size(); ++i) {
+      try {
+        r[cols[i]] = std::stod(c);
+      } catch (...) {
+        r[cols[i]] = NAN;
+      }
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+class SchemeWalk : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SchemeWalk, CanonicalWalkCompletesAndMatchesWalkLipm) {
+  const std::string scheme = GetParam();
+  const std::string out = outDir("canonical-" + scheme);
+  const std::string scenario = kSrc + "/deploy/scenarios/canonical-" + scheme + ".yaml";
+  const auto r = run({kSrc + "/deploy/launch.sh", scenario, "--out", out}, 120, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Every process ended cleanly.
+  for (const char* p : {"walk-recorder", "walk-planner", "walk-estimator", "walk-mpc", "walk-lipm-plant"})
+    EXPECT_NE(r.output.find(std::string(p) + " "), std::string::npos) << p;
+  EXPECT_EQ(r.output.find("killed by signal"), std::string::npos) << r.output;
+  // The recording: one sample per tick, no tick missing, on every stream.
+  const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", scheme == "qp" ? 0.04 : 0.0);
+  EXPECT_FALSE(ev.truncated);
+  for (const char* t : {"plant/state", "plant/ground_truth", "estimator/com_state"}) {
+    ASSERT_TRUE(ev.ticks.count(t)) << t;
+    const auto& c = ev.ticks.at(t);
+    EXPECT_EQ(c.first_tick, 0u) << t;
+    EXPECT_EQ(c.last_tick, 10000u) << t;
+    EXPECT_EQ(c.count, 10001u) << t;
+    EXPECT_EQ(c.missing_ticks, 0u) << t;
+    EXPECT_EQ(c.duplicates, 0u) << t;
+  }
+  const auto& plans = ev.ticks.at("mpc/com_plan");
+  EXPECT_EQ(plans.count, 2001u);
+  EXPECT_EQ(plans.missing_ticks, 0u);
+  EXPECT_GE(ev.messages.at("planner/footstep_plan"), 1u);
+  EXPECT_GE(ev.messages.at("system/status"), 5u);
+  EXPECT_TRUE(ev.survived) << ev.reason;
+  if (scheme == "qp") {
+    EXPECT_GE(ev.summary.min_margin_inset, -1e-9) << "CoP left the inset bounds";
+  }
+  // Same scenario offline: the CoM at every control tick within 1 mm.
+  const std::string csv = out + "/walk-lipm.csv";
+  const auto w = run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", csv}, 60, out + "/walk-lipm.txt");
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  const auto rows = readCsv(csv);
+  ASSERT_EQ(rows.size(), 2001u);
+  double worst = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& s = ev.samples.at(5 * k);
+    ASSERT_NEAR(s.t, rows[k].at("t"), 1e-9);
+    worst = std::max({worst, std::fabs(s.y(0) - rows[k].at("com_y")), std::fabs(s.x(0) - rows[k].at("com_x"))});
+  }
+  EXPECT_LT(worst, 1e-3);
+  std::printf("scheme %s: largest CoM difference to walk-lipm %.3g m\n", scheme.c_str(), worst);
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, SchemeWalk, ::testing::Values("tracking", "preview", "qp"));
+
+// A scenario that runs in real time for `duration` seconds, for tests that act during the run.
+std::string realtimeScenario(const std::string& out, double duration, double push = 0.0) {
+  const std::string path = out + "/scenario.yaml";
+  std::ofstream f(path);
+  f << "name: rt\nduration: " << duration << "\nmpc: {scheme: qp}\nplant: {mode: realtime}\n"
+    << "walk: {steps: 2, start_time: 1.5, end_time: " << duration << "}\n";
+  if (push > 0) f << "push: {fraction: " << push << ", time: 1.0}\n";
+  return path;
+}
+
+int waitForPid(const std::string& pids_file, const std::string& name, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream f(pids_file);
+    std::string n;
+    int pid;
+    while (f >> n >> pid)
+      if (n == name) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return -1;
+}
+
+TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
+  const std::string out = outDir("walkctl-push");
+  const int domain = 200 + static_cast<int>(getpid() % 30);
+  auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 5.0), "--out", out, "--realtime", "--domain",
+                       std::to_string(domain)},
+                      out + "/launch.txt");
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto p = run({kBin + "/walkctl", "push", "--domain", std::to_string(domain), "--fraction", "0.02", "--dir",
+                      "1", "--wait", "10"},
+                     30, out + "/walkctl.txt");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  const auto r = launch.wait(90);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
+  const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
+  ASSERT_GE(ev.messages.count("injector/perturbation"), 1u);
+  // The plant applied it: the CoM velocity jumps by M v / m = 0.02 * sqrt(2 g 0.5) at one tick.
+  const double dv = 0.02 * std::sqrt(2 * 9.81 * 0.5);
+  double best = 0;
+  for (std::size_t i = 1; i < ev.samples.size(); ++i)
+    best = std::max(best, ev.samples[i].y(1) - ev.samples[i - 1].y(1));
+  EXPECT_NEAR(best, dv, 0.1 * dv);
+  const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  EXPECT_NE(plant_log.find("1 perturbations applied"), std::string::npos) << plant_log;
+  EXPECT_NE(plant_log.find("missed deadlines"), std::string::npos) << plant_log;
+}
+
+TEST(LipmSystem, UnrelatedParticipantTopicIsRecorded) {
+  const std::string out = outDir("foreign-topic");
+  const int domain = 170 + static_cast<int>(getpid() % 30);
+  auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 4.0), "--out", out, "--realtime", "--domain",
+                       std::to_string(domain)},
+                      out + "/launch.txt");
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+  std::uint64_t sent = 0;
+  {
+    walk::dds::Participant other("foreign-tool", domain);
+    walk::dds::RawWriter w(other, "tool/chatter", "tool::Chatter");
+    w.waitForMatched(1, std::chrono::seconds(10));
+    for (int i = 0; i < 20; ++i) {
+      // CDR little endian encapsulation, then one uint32.
+      std::vector<std::uint8_t> bytes{0x00, 0x01, 0x00, 0x00, static_cast<std::uint8_t>(i), 0, 0, 0};
+      sent += w.write(bytes) ? 1 : 0;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    w.waitForAcknowledgments(std::chrono::seconds(2));
+  }
+  const auto r = launch.wait(90);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  std::uint64_t got = 0;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (ch && ch->topic == "tool/chatter") ++got;
+  }
+  EXPECT_EQ(sent, 20u);
+  EXPECT_EQ(got, sent);
+}
+
+TEST(LipmSystem, KilledServiceStopsEverythingAndIsNamed) {
+  const std::string out = outDir("killed-mpc");
+  auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 8.0), "--out", out, "--realtime"},
+                      out + "/launch.txt");
+  const int mpc = waitForPid(out + "/pids.txt", "walk-mpc", 30);
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+  ASSERT_GT(mpc, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  ASSERT_EQ(kill(mpc, SIGKILL), 0);
+  const auto r = launch.wait(60);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("walk-mpc (pid " + std::to_string(mpc) + ") died: killed by signal 9"), std::string::npos)
+      << r.output;
+  // Nothing left behind.
+  std::ifstream f(out + "/pids.txt");
+  std::string n;
+  int pid;
+  while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n << " " << pid;
+}
+
+TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
+  const std::string out = outDir("realtime");
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/canonical-qp.yaml", "--out", out,
+                      "--realtime"},
+                     120, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
+  const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  EXPECT_NE(plant_log.find("10000 ticks"), std::string::npos) << plant_log;
+  const auto pos = plant_log.find("missed deadlines");
+  ASSERT_NE(pos, std::string::npos) << plant_log;
+  std::printf("real time: %s\n", plant_log.substr(0, plant_log.find('\n')).c_str());
+  // Real time means about 10 s of wall time for 10 s of walk.
+  EXPECT_NE(plant_log.find("real-time factor 1.0"), std::string::npos) << plant_log;
+}
+
+}  // namespace
