@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -498,6 +499,65 @@ TEST(DenseQp, RedundantConstraintsAreHandled) {
   expectKkt(p, qp.x(), qp.lambda(), 1e-9);
   ASSERT_EQ(qp.solve(p.g, p.C, p.lb, p.ub), Status::Solved);
   EXPECT_EQ(qp.info().iterations, 0);
+}
+
+}  // namespace
+}  // namespace walk::qp
+
+namespace walk::qp {
+namespace {
+
+// Closed loop of a LIPM MPC (the use case): every tick the QP of the measured state is solved,
+// the first jerk applied; a lateral push at t = 1 s makes the CoP constraints bind. Warm and
+// cold solves agree and satisfy the KKT conditions; warm solves need few iterations.
+TEST(DenseQp, LipmMpcClosedLoopWarmEqualsCold) {
+  for (const auto& [N, T] : {std::pair<int, double>{16, 0.1}, std::pair<int, double>{30, 0.05}}) {
+    const testing::LipmQp mpc(N, T);
+    Settings cold_settings;
+    cold_settings.warm_start = false;
+    DenseQp warm(N, N);
+    DenseQp cold(N, N, cold_settings);
+    warm.setHessian(mpc.H);
+    cold.setHessian(mpc.H);
+    Eigen::Vector3d x(0.0, 0.0, 0.0);
+    Problem p;
+    p.H = mpc.H;
+    p.C = mpc.Pzu;
+    long warm_iter = 0, cold_iter = 0, active = 0;
+    int max_warm_iter = 0;
+    const double dt = 0.005;
+    const int ticks = 700;
+    for (int k = 0; k < ticks; ++k) {
+      const double t = k * dt;
+      if (k == 200) x[1] += 0.2;  // pushes, m/s
+      if (k == 400) x[1] -= 0.25;
+      p.g = mpc.gradient(x);
+      mpc.bounds(x, t, 0.03, 0.2, 1.4, p.lb, p.ub);
+      ASSERT_EQ(warm.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "N " << N << " tick " << k;
+      ASSERT_EQ(cold.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "N " << N << " tick " << k;
+      const double scale = std::max(1.0, cold.x().lpNorm<Eigen::Infinity>());
+      ASSERT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9 * scale)
+          << "N " << N << " tick " << k;
+      // Stationarity scaled by the size of the terms it balances.
+      const double lscale = std::max(1.0, cold.lambda().lpNorm<Eigen::Infinity>());
+      SCOPED_TRACE("N " + std::to_string(N) + " tick " + std::to_string(k));
+      expectKkt(p, warm.x(), warm.lambda(), 1e-9 * lscale);
+      warm_iter += warm.info().iterations;
+      cold_iter += cold.info().iterations;
+      max_warm_iter = std::max(max_warm_iter, warm.info().iterations);
+      active += warm.activeSetSize();
+      // Apply the first jerk for one control period of dt (the plant runs faster than T).
+      const double u = warm.x()[0];
+      x = Eigen::Vector3d(x[0] + dt * x[1] + dt * dt / 2 * x[2] + dt * dt * dt / 6 * u,
+                          x[1] + dt * x[2] + dt * dt / 2 * u, x[2] + dt * u);
+    }
+    EXPECT_GT(active, 100);  // constraints do bind
+    EXPECT_LT(warm_iter, cold_iter / 3) << "N " << N;
+    EXPECT_LT(static_cast<double>(warm_iter) / ticks, 1.0) << "N " << N;
+    std::printf("N %d: mean warm iterations %.3f (max %d), cold %.3f, mean active %.2f\n", N,
+                static_cast<double>(warm_iter) / ticks, max_warm_iter,
+                static_cast<double>(cold_iter) / ticks, static_cast<double>(active) / ticks);
+  }
 }
 
 }  // namespace

@@ -74,4 +74,53 @@ inline double objective(const Problem& p, const Eigen::VectorXd& x) {
   return 0.5 * x.dot(p.H * x) + p.g.dot(x);
 }
 
+// One axis of a LIPM MPC with jerk inputs (section V of the paper): state (c, c', c''),
+// CoP z = c - (h/g) c''. Minimizes 1/2 |velocities|^2 + 1/2 r |jerks|^2 over N samples of
+// period T subject to zmin <= CoP <= zmax. Built independently of the MPC library.
+struct LipmQp {
+  int N;
+  double T;
+  double h_over_g;
+  Eigen::Matrix3d A;
+  Eigen::Vector3d B;
+  Eigen::MatrixXd Pzs, Pzu, Pvs, Pvu, H;
+
+  LipmQp(int n, double period, double r = 1e-6, double height = 0.8, double gravity = 9.81)
+      : N(n), T(period), h_over_g(height / gravity) {
+    A << 1, T, T * T / 2, 0, 1, T, 0, 0, 1;
+    B << T * T * T / 6, T * T / 2, T;
+    Pzs.resize(N, 3);
+    Pvs.resize(N, 3);
+    Pzu = Eigen::MatrixXd::Zero(N, N);
+    Pvu = Eigen::MatrixXd::Zero(N, N);
+    for (int i = 1; i <= N; ++i) {
+      Pzs.row(i - 1) << 1, i * T, i * i * T * T / 2 - h_over_g;
+      Pvs.row(i - 1) << 0, 1, i * T;
+      for (int j = 1; j <= i; ++j) {
+        const double d = i - j;
+        Pzu(i - 1, j - 1) = (1 + 3 * d + 3 * d * d) * T * T * T / 6 - T * h_over_g;
+        Pvu(i - 1, j - 1) = (1 + 2 * d) * T * T / 2;
+      }
+    }
+    H = Pvu.transpose() * Pvu + r * Eigen::MatrixXd::Identity(N, N);
+  }
+  Eigen::VectorXd gradient(const Eigen::Vector3d& x) const {
+    return Pvu.transpose() * (Pvs * x);
+  }
+  // CoP bounds of the QP for state x at time t0: a support region of `width` whose centre
+  // sways as amplitude * sin(2 pi t / period_s), all in m and s.
+  void bounds(const Eigen::Vector3d& x, double t0, double amplitude, double width,
+              double period_s, Eigen::VectorXd& lb, Eigen::VectorXd& ub) const {
+    const Eigen::VectorXd zfree = Pzs * x;
+    lb.resize(N);
+    ub.resize(N);
+    for (int i = 0; i < N; ++i) {
+      const double t = t0 + (i + 1) * T;
+      const double centre = amplitude * std::sin(2.0 * M_PI * t / period_s);
+      lb[i] = centre - 0.5 * width - zfree[i];
+      ub[i] = centre + 0.5 * width - zfree[i];
+    }
+  }
+};
+
 }  // namespace walk::qp::testing

@@ -21,8 +21,9 @@ using walk::qp::DenseQp;
 using walk::qp::Status;
 using walk::qp::testing::Problem;
 
-// Ticks per period of the drift; `steps` must be a multiple.
+// Ticks per period of the drift; kSteps must be a multiple.
 constexpr int kPeriod = 250;
+constexpr int kSteps = 2000;
 
 // A periodic sequence of `steps` problems: g and the feasible point x_f move along smooth
 // closed curves, so consecutive problems differ a little and the sequence wraps smoothly.
@@ -52,6 +53,44 @@ Sequence makeSequence(int n, int m, int steps, unsigned seed) {
   return s;
 }
 
+// The closed loop of a LIPM MPC (one axis, jerk inputs, N samples of period T, CoP bounds
+// swaying, two lateral pushes), replayed tick by tick: the QP sequence the MPC service sees.
+Sequence makeLipmSequence(int N, int steps) {
+  const double T = 1.5 / N;
+  const walk::qp::testing::LipmQp mpc(N, T);
+  Sequence s;
+  s.H = mpc.H;
+  s.C = mpc.Pzu;
+  DenseQp qp(N, N);
+  qp.setHessian(mpc.H);
+  Eigen::Vector3d x(0.0, 0.0, 0.0);
+  const double dt = 0.005;
+  for (int k = 0; k < steps; ++k) {
+    if (k % 400 == 100) x[1] += 0.15;
+    if (k % 400 == 300) x[1] -= 0.15;
+    Eigen::VectorXd lb, ub;
+    const Eigen::VectorXd g = mpc.gradient(x);
+    mpc.bounds(x, k * dt, 0.03, 0.2, 1.4, lb, ub);
+    qp.solve(g, s.C, lb, ub);
+    s.g.push_back(g);
+    s.lb.push_back(lb);
+    s.ub.push_back(ub);
+    const double u = qp.x()[0];
+    x = Eigen::Vector3d(x[0] + dt * x[1] + dt * dt / 2 * x[2] + dt * dt * dt / 6 * u,
+                        x[1] + dt * x[2] + dt * dt / 2 * u, x[2] + dt * u);
+  }
+  return s;
+}
+
+Sequence makeSequenceOfKind(int n, int m, int kind) {
+  return kind == 0 ? makeSequence(n, m, kSteps, 42u + static_cast<unsigned>(n))
+                   : makeLipmSequence(n, kSteps);
+}
+
+std::string key(const char* solver, int n, int kind) {
+  return std::string(solver) + (kind == 0 ? " random" : " lipm") + " n" + std::to_string(n);
+}
+
 std::map<std::string, std::vector<double>>& samples() {
   static std::map<std::string, std::vector<double>> s;
   return s;
@@ -63,16 +102,16 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-constexpr int kSteps = 2000;
 
 void BM_DenseQpWarm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int m = static_cast<int>(state.range(1));
-  const Sequence s = makeSequence(n, m, kSteps, 42u + static_cast<unsigned>(n));
+  const int kind = static_cast<int>(state.range(2));
+  const Sequence s = makeSequenceOfKind(n, m, kind);
   DenseQp qp(n, m);
   qp.setHessian(s.H);
   for (int k = 0; k < kSteps; ++k) qp.solve(s.g[k], s.C, s.lb[k], s.ub[k]);  // warm up
-  std::vector<double>& t = samples()["qp_n" + std::to_string(n)];
+  std::vector<double>& t = samples()[key("qp", n, kind)];
   t.clear();
   t.reserve(static_cast<std::size_t>(state.max_iterations));
   long iterations = 0;
@@ -101,10 +140,11 @@ void BM_DenseQpWarm(benchmark::State& state) {
 void BM_ClosedForm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int m = static_cast<int>(state.range(1));
-  const Sequence s = makeSequence(n, m, kSteps, 42u + static_cast<unsigned>(n));
+  const int kind = static_cast<int>(state.range(2));
+  const Sequence s = makeSequenceOfKind(n, m, kind);
   const Eigen::LLT<Eigen::MatrixXd> llt(s.H);
   Eigen::VectorXd x(n);
-  std::vector<double>& t = samples()["closed_n" + std::to_string(n)];
+  std::vector<double>& t = samples()[key("closed", n, kind)];
   t.clear();
   t.reserve(static_cast<std::size_t>(state.max_iterations));
   std::size_t k = 0;
@@ -121,8 +161,19 @@ void BM_ClosedForm(benchmark::State& state) {
   state.counters["p99_us"] = percentile(t, 0.99);
 }
 
-BENCHMARK(BM_DenseQpWarm)->Args({16, 48})->Args({30, 90})->Iterations(20000);
-BENCHMARK(BM_ClosedForm)->Args({16, 48})->Args({30, 90})->Iterations(20000);
+// Args: n, m, sequence (0: random dense C, m = 3n; 1: LIPM MPC, m = n).
+BENCHMARK(BM_DenseQpWarm)
+    ->Args({16, 48, 0})
+    ->Args({30, 90, 0})
+    ->Args({16, 16, 1})
+    ->Args({30, 30, 1})
+    ->Iterations(20000);
+BENCHMARK(BM_ClosedForm)
+    ->Args({16, 48, 0})
+    ->Args({30, 90, 0})
+    ->Args({16, 16, 1})
+    ->Args({30, 30, 1})
+    ->Iterations(20000);
 
 }  // namespace
 
@@ -131,19 +182,23 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::printf("\n%-6s %-18s %12s %12s %14s %14s\n", "n", "solver", "median_us", "p99_us",
-              "median_ratio", "p99_ratio");
-  for (const int n : {16, 30}) {
-    const auto qp = samples().find("qp_n" + std::to_string(n));
-    const auto cf = samples().find("closed_n" + std::to_string(n));
-    if (qp == samples().end() || cf == samples().end()) continue;
-    const double qm = percentile(qp->second, 0.5);
-    const double q99 = percentile(qp->second, 0.99);
-    const double cm = percentile(cf->second, 0.5);
-    const double c99 = percentile(cf->second, 0.99);
-    std::printf("%-6d %-18s %12.3f %12.3f %14s %14s\n", n, "closed form", cm, c99, "1", "1");
-    std::printf("%-6d %-18s %12.3f %12.3f %14.1f %14.1f\n", n, "DenseQp warm", qm, q99, qm / cm,
-                q99 / c99);
+  std::printf("\n%-10s %-4s %-14s %10s %10s %13s %10s\n", "sequence", "n", "solver",
+              "median_us", "p99_us", "median_ratio", "p99_ratio");
+  for (const int kind : {0, 1}) {
+    for (const int n : {16, 30}) {
+      const auto qp = samples().find(key("qp", n, kind));
+      const auto cf = samples().find(key("closed", n, kind));
+      if (qp == samples().end() || cf == samples().end()) continue;
+      const double qm = percentile(qp->second, 0.5);
+      const double q99 = percentile(qp->second, 0.99);
+      const double cm = percentile(cf->second, 0.5);
+      const double c99 = percentile(cf->second, 0.99);
+      const char* name = kind == 0 ? "random" : "lipm";
+      std::printf("%-10s %-4d %-14s %10.3f %10.3f %13s %10s\n", name, n, "closed form", cm, c99,
+                  "1", "1");
+      std::printf("%-10s %-4d %-14s %10.3f %10.3f %13.1f %10.1f\n", name, n, "DenseQp warm", qm,
+                  q99, qm / cm, q99 / c99);
+    }
   }
   return 0;
 }
