@@ -562,3 +562,72 @@ TEST(DenseQp, LipmMpcClosedLoopWarmEqualsCold) {
 
 }  // namespace
 }  // namespace walk::qp
+
+namespace walk::qp {
+namespace {
+
+// Highly degenerate problems: small integer data, duplicated rows, zero-width bounds, rows
+// active with zero multipliers. x = 0 is feasible by construction, so Infeasible is wrong.
+TEST(DenseQp, DegenerateIntegerProblemsSatisfyKkt) {
+  for (int seed = 0; seed < 3000; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::uniform_int_distribution<int> d3(-1, 1), d5(-2, 2), nn(2, 12);
+    const int n = nn(rng);
+    const int m = 3 * n;
+    Problem p;
+    p.H = seed % 2 ? testing::randomSpd(n, rng) : Eigen::MatrixXd::Identity(n, n);
+    p.g.resize(n);
+    for (int i = 0; i < n; ++i) p.g[i] = 2.0 * d5(rng);
+    p.C.resize(m, n);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) p.C(i, j) = d3(rng);
+    p.lb.resize(m);
+    p.ub.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const int a = d5(rng);
+      p.lb[i] = a == 2 ? -kInf : -std::abs(a);
+      p.ub[i] = std::abs(d5(rng));
+      if (seed % 3 == 0 && i % 5 == 0) p.lb[i] = p.ub[i] = 0.0;
+    }
+    if (seed % 4 == 0) {
+      for (int i = 1; i < m; i += 3) {
+        p.C.row(i) = p.C.row(i - 1);
+        p.lb[i] = p.lb[i - 1];
+        p.ub[i] = p.ub[i - 1];
+      }
+    }
+    DenseQp qp = makeSolver(p);
+    ASSERT_EQ(qp.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "seed " << seed;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectKkt(p, qp.x(), qp.lambda(), 1e-9);
+    // Warm start on a changed gradient agrees with a cold solve.
+    Problem q = p;
+    q.g[0] += 1.0;
+    DenseQp cold = makeSolver(q);
+    ASSERT_EQ(qp.solve(q.g, q.C, q.lb, q.ub), Status::Solved);
+    ASSERT_EQ(cold.solve(q.g, q.C, q.lb, q.ub), Status::Solved);
+    EXPECT_LE((qp.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9);
+    if (HasFailure()) break;
+  }
+}
+
+// The factorization kept across warm starts gives the same answers as one rebuilt every solve.
+TEST(DenseQp, ReusedFactorizationMatchesRebuiltOne) {
+  std::mt19937 rng(31);
+  Problem p = testing::randomFeasibleProblem(30, 90, 3, rng);
+  Settings rebuild;
+  rebuild.refactorization_period = 0;
+  DenseQp reuse = makeSolver(p);
+  DenseQp fresh = makeSolver(p, rebuild);
+  for (int k = 0; k < 2000; ++k) {
+    perturb(p, rng, 0.01);
+    ASSERT_EQ(reuse.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << k;
+    ASSERT_EQ(fresh.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << k;
+    ASSERT_LE((reuse.x() - fresh.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k;
+    ASSERT_EQ(reuse.info().iterations, fresh.info().iterations) << k;
+  }
+  expectKkt(p, reuse.x(), reuse.lambda(), 1e-9);
+}
+
+}  // namespace
+}  // namespace walk::qp

@@ -103,15 +103,17 @@ double percentile(std::vector<double> v, double q) {
 }
 
 
-void BM_DenseQpWarm(benchmark::State& state) {
+void runDenseQp(benchmark::State& state, bool warm) {
   const int n = static_cast<int>(state.range(0));
   const int m = static_cast<int>(state.range(1));
   const int kind = static_cast<int>(state.range(2));
   const Sequence s = makeSequenceOfKind(n, m, kind);
-  DenseQp qp(n, m);
+  walk::qp::Settings settings;
+  settings.warm_start = warm;
+  DenseQp qp(n, m, settings);
   qp.setHessian(s.H);
   for (int k = 0; k < kSteps; ++k) qp.solve(s.g[k], s.C, s.lb[k], s.ub[k]);  // warm up
-  std::vector<double>& t = samples()[key("qp", n, kind)];
+  std::vector<double>& t = samples()[key(warm ? "qp" : "qp cold", n, kind)];
   t.clear();
   t.reserve(static_cast<std::size_t>(state.max_iterations));
   long iterations = 0;
@@ -136,6 +138,9 @@ void BM_DenseQpWarm(benchmark::State& state) {
   state.counters["active"] = static_cast<double>(active) / count;
   state.counters["failures"] = static_cast<double>(failures);
 }
+
+void BM_DenseQpWarm(benchmark::State& state) { runDenseQp(state, true); }
+void BM_DenseQpCold(benchmark::State& state) { runDenseQp(state, false); }
 
 void BM_ClosedForm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -168,6 +173,12 @@ BENCHMARK(BM_DenseQpWarm)
     ->Args({16, 16, 1})
     ->Args({30, 30, 1})
     ->Iterations(20000);
+BENCHMARK(BM_DenseQpCold)
+    ->Args({16, 48, 0})
+    ->Args({30, 90, 0})
+    ->Args({16, 16, 1})
+    ->Args({30, 30, 1})
+    ->Iterations(20000);
 BENCHMARK(BM_ClosedForm)
     ->Args({16, 48, 0})
     ->Args({30, 90, 0})
@@ -187,6 +198,7 @@ int main(int argc, char** argv) {
   for (const int kind : {0, 1}) {
     for (const int n : {16, 30}) {
       const auto qp = samples().find(key("qp", n, kind));
+      const auto qc = samples().find(key("qp cold", n, kind));
       const auto cf = samples().find(key("closed", n, kind));
       if (qp == samples().end() || cf == samples().end()) continue;
       const double qm = percentile(qp->second, 0.5);
@@ -198,6 +210,12 @@ int main(int argc, char** argv) {
                   "1", "1");
       std::printf("%-10s %-4d %-14s %10.3f %10.3f %13.1f %10.1f\n", name, n, "DenseQp warm", qm,
                   q99, qm / cm, q99 / c99);
+      if (qc != samples().end()) {
+        const double km = percentile(qc->second, 0.5);
+        const double k99 = percentile(qc->second, 0.99);
+        std::printf("%-10s %-4d %-14s %10.3f %10.3f %13.1f %10.1f\n", name, n, "DenseQp cold", km,
+                    k99, km / cm, k99 / c99);
+      }
     }
   }
   return 0;
