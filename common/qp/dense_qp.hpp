@@ -13,6 +13,16 @@
 //
 // with H symmetric positive definite (n x n), C (m x n). lb_i may be -inf, ub_i may be +inf,
 // lb_i == ub_i makes row i an equality.
+//
+// Method: H = L L' is factored once in setHessian(). The working set N (at most n linearly
+// independent rows of C, each signed by the bound that is tight) is kept as J = L^-T Q and an
+// upper triangular R with J' N = [R; 0]; adding or removing a row updates J and R with Givens
+// rotations, O(n^2), never a refactorization. Each iteration adds the most violated row through
+// a primal-dual step, dropping rows whose multipliers would change sign (Goldfarb-Idnani 1983).
+// A warm start begins from the previous working set, re-validated: rows whose bound became
+// infinite or that are now linearly dependent are dropped, then the most negative multiplier
+// is dropped until all have the right sign. Its factorization is reused as is when those rows of
+// C did not change, so an unchanged working set costs about two m x n products.
 namespace walk::qp {
 
 struct Settings {
@@ -103,7 +113,8 @@ class DenseQp {
   // Real-time safe. Forget the working set: the next solve starts cold.
   void resetWarmStart();
 
-  // Real-time safe. The working set of the last solve: k in [0, activeSetSize()).
+  // Real-time safe. The working set of the last solve: k in [0, activeSetSize()); an
+  // out-of-range k gives {-1, Bound::Lower}.
   int activeSetSize() const { return q_; }
   ActiveConstraint activeConstraint(int k) const;
 

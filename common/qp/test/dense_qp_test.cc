@@ -164,6 +164,14 @@ TEST(DenseQp, UnconstrainedMatchesLinearSolve) {
   const Eigen::VectorXd ref = p.H.ldlt().solve(-p.g);
   EXPECT_LE((qp.x() - ref).lpNorm<Eigen::Infinity>(), 1e-12);
   EXPECT_EQ(qp.info().iterations, 0);
+  // No constraint rows at all.
+  DenseQp none(16, 0);
+  none.setHessian(p.H);
+  const Eigen::MatrixXd C0(0, 16);
+  const Eigen::VectorXd b0(0);
+  ASSERT_EQ(none.solve(p.g, C0, b0, b0), Status::Solved);
+  EXPECT_LE((none.x() - ref).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(none.lambda().size(), 0);
 }
 
 class RandomKkt : public ::testing::TestWithParam<int> {};
