@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -163,6 +164,14 @@ TEST(DenseQp, UnconstrainedMatchesLinearSolve) {
   const Eigen::VectorXd ref = p.H.ldlt().solve(-p.g);
   EXPECT_LE((qp.x() - ref).lpNorm<Eigen::Infinity>(), 1e-12);
   EXPECT_EQ(qp.info().iterations, 0);
+  // No constraint rows at all.
+  DenseQp none(16, 0);
+  none.setHessian(p.H);
+  const Eigen::MatrixXd C0(0, 16);
+  const Eigen::VectorXd b0(0);
+  ASSERT_EQ(none.solve(p.g, C0, b0, b0), Status::Solved);
+  EXPECT_LE((none.x() - ref).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_EQ(none.lambda().size(), 0);
 }
 
 class RandomKkt : public ::testing::TestWithParam<int> {};
@@ -498,6 +507,134 @@ TEST(DenseQp, RedundantConstraintsAreHandled) {
   expectKkt(p, qp.x(), qp.lambda(), 1e-9);
   ASSERT_EQ(qp.solve(p.g, p.C, p.lb, p.ub), Status::Solved);
   EXPECT_EQ(qp.info().iterations, 0);
+}
+
+}  // namespace
+}  // namespace walk::qp
+
+namespace walk::qp {
+namespace {
+
+// Closed loop of a LIPM MPC (the use case): every tick the QP of the measured state is solved,
+// the first jerk applied; a lateral push at t = 1 s makes the CoP constraints bind. Warm and
+// cold solves agree and satisfy the KKT conditions; warm solves need few iterations.
+TEST(DenseQp, LipmMpcClosedLoopWarmEqualsCold) {
+  for (const auto& [N, T] : {std::pair<int, double>{16, 0.1}, std::pair<int, double>{30, 0.05}}) {
+    const testing::LipmQp mpc(N, T);
+    Settings cold_settings;
+    cold_settings.warm_start = false;
+    DenseQp warm(N, N);
+    DenseQp cold(N, N, cold_settings);
+    warm.setHessian(mpc.H);
+    cold.setHessian(mpc.H);
+    Eigen::Vector3d x(0.0, 0.0, 0.0);
+    Problem p;
+    p.H = mpc.H;
+    p.C = mpc.Pzu;
+    long warm_iter = 0, cold_iter = 0, active = 0;
+    int max_warm_iter = 0;
+    const double dt = 0.005;
+    const int ticks = 700;
+    for (int k = 0; k < ticks; ++k) {
+      const double t = k * dt;
+      if (k == 200) x[1] += 0.2;  // pushes, m/s
+      if (k == 400) x[1] -= 0.25;
+      p.g = mpc.gradient(x);
+      mpc.bounds(x, t, 0.03, 0.2, 1.4, p.lb, p.ub);
+      ASSERT_EQ(warm.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "N " << N << " tick " << k;
+      ASSERT_EQ(cold.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "N " << N << " tick " << k;
+      const double scale = std::max(1.0, cold.x().lpNorm<Eigen::Infinity>());
+      ASSERT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9 * scale)
+          << "N " << N << " tick " << k;
+      // Stationarity scaled by the size of the terms it balances.
+      const double lscale = std::max(1.0, cold.lambda().lpNorm<Eigen::Infinity>());
+      SCOPED_TRACE("N " + std::to_string(N) + " tick " + std::to_string(k));
+      expectKkt(p, warm.x(), warm.lambda(), 1e-9 * lscale);
+      warm_iter += warm.info().iterations;
+      cold_iter += cold.info().iterations;
+      max_warm_iter = std::max(max_warm_iter, warm.info().iterations);
+      active += warm.activeSetSize();
+      // Apply the first jerk for one control period of dt (the plant runs faster than T).
+      const double u = warm.x()[0];
+      x = Eigen::Vector3d(x[0] + dt * x[1] + dt * dt / 2 * x[2] + dt * dt * dt / 6 * u,
+                          x[1] + dt * x[2] + dt * dt / 2 * u, x[2] + dt * u);
+    }
+    EXPECT_GT(active, 100);  // constraints do bind
+    EXPECT_LT(warm_iter, cold_iter / 3) << "N " << N;
+    EXPECT_LT(static_cast<double>(warm_iter) / ticks, 1.0) << "N " << N;
+    std::printf("N %d: mean warm iterations %.3f (max %d), cold %.3f, mean active %.2f\n", N,
+                static_cast<double>(warm_iter) / ticks, max_warm_iter,
+                static_cast<double>(cold_iter) / ticks, static_cast<double>(active) / ticks);
+  }
+}
+
+}  // namespace
+}  // namespace walk::qp
+
+namespace walk::qp {
+namespace {
+
+// Highly degenerate problems: small integer data, duplicated rows, zero-width bounds, rows
+// active with zero multipliers. x = 0 is feasible by construction, so Infeasible is wrong.
+TEST(DenseQp, DegenerateIntegerProblemsSatisfyKkt) {
+  for (int seed = 0; seed < 3000; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::uniform_int_distribution<int> d3(-1, 1), d5(-2, 2), nn(2, 12);
+    const int n = nn(rng);
+    const int m = 3 * n;
+    Problem p;
+    p.H = seed % 2 ? testing::randomSpd(n, rng) : Eigen::MatrixXd::Identity(n, n);
+    p.g.resize(n);
+    for (int i = 0; i < n; ++i) p.g[i] = 2.0 * d5(rng);
+    p.C.resize(m, n);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) p.C(i, j) = d3(rng);
+    p.lb.resize(m);
+    p.ub.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const int a = d5(rng);
+      p.lb[i] = a == 2 ? -kInf : -std::abs(a);
+      p.ub[i] = std::abs(d5(rng));
+      if (seed % 3 == 0 && i % 5 == 0) p.lb[i] = p.ub[i] = 0.0;
+    }
+    if (seed % 4 == 0) {
+      for (int i = 1; i < m; i += 3) {
+        p.C.row(i) = p.C.row(i - 1);
+        p.lb[i] = p.lb[i - 1];
+        p.ub[i] = p.ub[i - 1];
+      }
+    }
+    DenseQp qp = makeSolver(p);
+    ASSERT_EQ(qp.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << "seed " << seed;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectKkt(p, qp.x(), qp.lambda(), 1e-9);
+    // Warm start on a changed gradient agrees with a cold solve.
+    Problem q = p;
+    q.g[0] += 1.0;
+    DenseQp cold = makeSolver(q);
+    ASSERT_EQ(qp.solve(q.g, q.C, q.lb, q.ub), Status::Solved);
+    ASSERT_EQ(cold.solve(q.g, q.C, q.lb, q.ub), Status::Solved);
+    EXPECT_LE((qp.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9);
+    if (HasFailure()) break;
+  }
+}
+
+// The factorization kept across warm starts gives the same answers as one rebuilt every solve.
+TEST(DenseQp, ReusedFactorizationMatchesRebuiltOne) {
+  std::mt19937 rng(31);
+  Problem p = testing::randomFeasibleProblem(30, 90, 3, rng);
+  Settings rebuild;
+  rebuild.refactorization_period = 0;
+  DenseQp reuse = makeSolver(p);
+  DenseQp fresh = makeSolver(p, rebuild);
+  for (int k = 0; k < 2000; ++k) {
+    perturb(p, rng, 0.01);
+    ASSERT_EQ(reuse.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << k;
+    ASSERT_EQ(fresh.solve(p.g, p.C, p.lb, p.ub), Status::Solved) << k;
+    ASSERT_LE((reuse.x() - fresh.x()).lpNorm<Eigen::Infinity>(), 1e-9) << k;
+    ASSERT_EQ(reuse.info().iterations, fresh.info().iterations) << k;
+  }
+  expectKkt(p, reuse.x(), reuse.lambda(), 1e-9);
 }
 
 }  // namespace
