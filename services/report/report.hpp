@@ -1,0 +1,66 @@
+#pragma once
+// walk-report: what a recording holds (counts, rates, pipeline latency), CSV/JSON/PNG exports.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mcap/mcap.hpp"
+
+namespace walk::report {
+
+struct TopicStats {
+  std::string topic;
+  std::string type_name;  ///< from the schema name or the dds.type_name channel metadata
+  std::uint64_t count = 0;
+  std::uint64_t first_ns = 0;  ///< log time of the first message [ns since the epoch]
+  std::uint64_t last_ns = 0;
+  double span_s = 0.0;    ///< last - first log time [s]
+  double rate_hz = 0.0;   ///< (count - 1) / (last - first); 0 with fewer than 2 messages
+  std::uint64_t undecodable = 0;  ///< messages of a known type that did not decode
+};
+
+/// Latency from the plant/state of tick k (its log time) to the first message of `topic` that
+/// answers tick k (its log time) [us].
+struct LatencyStats {
+  std::string topic;
+  std::size_t n = 0;
+  double median_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+};
+
+struct Report {
+  std::string file;
+  bool truncated = false;
+  std::string truncation;
+  std::vector<TopicStats> topics;
+  std::vector<LatencyStats> latency;
+};
+
+/// Builds the report of a read file. Setup/offline only.
+Report analyze(const mcap::McapFile& f, const std::string& path);
+/// Quantile q in [0, 1] of `v` by linear interpolation between order statistics (v is sorted).
+double quantile(std::vector<double> v, double q);
+nlohmann::json toJson(const Report& r);
+/// Human-readable table.
+std::string toText(const Report& r);
+/// One CSV per topic of a known type: log_time_ns, publish_time_ns, then every field (flattened,
+/// union over the messages; missing cells empty). Returns the files written.
+std::vector<std::string> writeCsv(const mcap::McapFile& f, const std::string& dir);
+
+/// Time series for the CoM/CoP figure: CoM y (estimator/com_state, else plant/ground_truth),
+/// CoP y (ground truth, else the estimator's), CoP y bounds from the latest footstep plan.
+struct LateralSeries {
+  std::vector<double> t_com, com_y;
+  std::vector<double> t_cop, cop_y;
+  std::vector<double> t_bounds, y_min, y_max;
+  std::string com_source, cop_source;
+};
+LateralSeries lateralSeries(const mcap::McapFile& f);
+
+}  // namespace walk::report
