@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -155,13 +156,32 @@ int main(int argc, char** argv) {
   int count = 20;
   std::string json_path;
   double wait = 15.0;
+  double stream_s = 0.0;
   app.add_option("--domain", domain)->required();
+  app.add_option("--stream", stream_s, "only publish plant/state at 1 kHz for this many seconds");
   app.add_option("--count", count)->check(CLI::Range(1, 10000));
   app.add_option("--json", json_path)->required();
   app.add_option("--wait", wait);
   CLI11_PARSE(app, argc, argv);
   try {
     dds::Participant p("mcap-test-publisher", domain);
+    const auto timeout = std::chrono::milliseconds(static_cast<long long>(wait * 1000));
+    if (stream_s > 0.0) {
+      dds::Writer<m::PlantState> w(p, dds::topics::kPlantState);
+      if (!w.waitForMatched(1, timeout)) {
+        std::cerr << "test publisher: no reader matched within " << wait << " s\n";
+        return 2;
+      }
+      const int n = static_cast<int>(stream_s * 1000.0);
+      auto next = std::chrono::steady_clock::now();
+      for (int i = 0; i < n; ++i) {
+        next += std::chrono::milliseconds(1);
+        if (!w.write(plantState(i))) return 1;
+        std::this_thread::sleep_until(next);
+      }
+      std::ofstream(json_path) << nlohmann::json{{"published", n}}.dump() << "\n";
+      return 0;
+    }
     dds::Writer<m::PlantState> ws(p, dds::topics::kPlantState);
     dds::Writer<m::GroundTruth> wg(p, dds::topics::kGroundTruth);
     dds::Writer<m::ComPlan> wc(p, dds::topics::kComPlan);
@@ -169,7 +189,6 @@ int main(int argc, char** argv) {
     dds::Writer<m::JointCommand> wj(p, dds::topics::kJointCommand);
     dds::Writer<m::WalkCommand> ww(p, dds::topics::kWalkCommand);
     dds::RawWriter wr(p, "foreign/blob", "foreign::pkg::Blob");
-    const auto timeout = std::chrono::milliseconds(static_cast<long long>(wait * 1000));
     if (!ws.waitForMatched(1, timeout) || !wg.waitForMatched(1, timeout) || !wc.waitForMatched(1, timeout) ||
         !wf.waitForMatched(1, timeout) || !wj.waitForMatched(1, timeout) || !ww.waitForMatched(1, timeout) ||
         !wr.waitForMatched(1, timeout)) {
