@@ -260,7 +260,7 @@ void applyNetworkOverrides(fdds::DomainParticipantQos& qos) {
     attr.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);
     attr.metatrafficUnicastLocatorList.push_back(loc);
     auto& disc = qos.wire_protocol().builtin.discovery_config;
-    disc.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+    disc.discoveryProtocol = frtps::DiscoveryProtocol_t::SUPER_CLIENT;
     disc.m_DiscoveryServers.push_back(attr);
   }
 }

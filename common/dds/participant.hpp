@@ -56,7 +56,9 @@ struct DiscoveredParticipant {
 /// A DomainParticipant on `domain_id` with the QoS profile "walk_participant" of the QoS file:
 /// UDPv4 on 127.0.0.1 plus shared memory, built-in transports off. Env WALK_DDS_INTERFACE=<ip>
 /// whitelists that address instead of 127.0.0.1; env WALK_DISCOVERY_SERVER=<ip>:<port> makes it a
-/// client of the Fast DDS discovery server with id 0 at that address.
+/// SUPER_CLIENT of the Fast DDS discovery server with id 0 at that address (a plain CLIENT only
+/// learns about participants whose endpoints match its own, so a recorder would see nothing;
+/// the server must run on the same domain id, see deploy/qos/walk_discovery_server.xml).
 /// The participant must outlive every Writer, Reader and RawReader created on it. Setup-only.
 class Participant {
  public:
