@@ -46,7 +46,8 @@ struct WriterBase::Impl {
 };
 
 WriterBase::WriterBase(Participant& participant, const std::string& topic, const std::string& type_name,
-                       const std::function<fdds::TopicDataType*()>& make, bool raw, TopicKind kind)
+                       const std::function<fdds::TopicDataType*()>& make, bool raw, TopicKind kind,
+                       const EndpointQosOverride& ov)
     : impl_(std::make_unique<Impl>()), topic_(topic) {
   impl_->participant = &participant;
   fdds::Topic* t = participant.topic(topic, type_name, make, raw);
@@ -58,6 +59,16 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
                              "' missing in the QoS file");
   }
   qos.endpoint().history_memory_policy = frtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  if (ov.set) {
+    qos.reliability().kind = ov.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.durability().kind = ov.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    qos.ownership().kind = ov.exclusive_ownership ? fdds::EXCLUSIVE_OWNERSHIP_QOS : fdds::SHARED_OWNERSHIP_QOS;
+    qos.ownership_strength().value = static_cast<uint32_t>(ov.ownership_strength);
+    if (ov.history_depth > 0) {
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.history().depth = ov.history_depth;
+    }
+  }
   impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");

@@ -18,8 +18,9 @@ struct EndpointQosOverride {
   bool reliable = true;
   bool transient_local = false;
   bool exclusive_ownership = false;
-  bool expects_inline_qos = false;
-  int history_depth = 0;  ///< 0 keeps the profile's
+  bool expects_inline_qos = false;  ///< readers only
+  int ownership_strength = 0;       ///< writers with exclusive ownership only
+  int history_depth = 0;            ///< 0 keeps the profile's
 };
 
 /// Metadata of a received sample. Times in ns since the Unix epoch; -1 if unknown.
@@ -34,7 +35,7 @@ class WriterBase {
  public:
   WriterBase(Participant& participant, const std::string& topic, const std::string& type_name,
              const std::function<eprosima::fastdds::dds::TopicDataType*()>& make, bool raw,
-             TopicKind kind);
+             TopicKind kind, const EndpointQosOverride& qos_override = {});
   ~WriterBase();
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;

@@ -104,6 +104,24 @@ RawWriter::RawWriter(Participant& participant, const std::string& topic, const s
     : base_(participant, topic, type_name, [type_name]() -> fdds::TopicDataType* { return new RawType(type_name, false); },
             true, kind) {}
 
+namespace {
+EndpointQosOverride writerOverride(const RawWriterOptions& o) {
+  EndpointQosOverride ov;
+  ov.set = true;
+  ov.reliable = !o.best_effort;
+  ov.transient_local = o.kind != TopicKind::kState;
+  ov.exclusive_ownership = o.exclusive_ownership;
+  ov.ownership_strength = o.ownership_strength;
+  return ov;
+}
+}  // namespace
+
+RawWriter::RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+                     const RawWriterOptions& o)
+    : base_(participant, topic, type_name,
+            [type_name, keyed = o.keyed]() -> fdds::TopicDataType* { return new RawType(type_name, keyed); }, true,
+            o.kind, writerOverride(o)) {}
+
 bool RawWriter::write(const std::vector<std::uint8_t>& payload) { return base_.write(&payload); }
 
 }  // namespace walk::dds

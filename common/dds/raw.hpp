@@ -67,12 +67,23 @@ class RawReader : private detail::SampleSink {
   std::unique_ptr<detail::ReaderBase> base_;
 };
 
+/// QoS of a RawWriter beyond its profile, to stand in for foreign writers in tests.
+struct RawWriterOptions {
+  TopicKind kind = TopicKind::kState;
+  bool keyed = false;                ///< WITH_KEY topic (all samples are one instance: the key is unknown)
+  bool exclusive_ownership = false;
+  int ownership_strength = 0;
+  bool best_effort = false;
+};
+
 /// Publishes serialized payloads (encapsulation header included) under any type name, e.g. to
 /// stand in for a foreign application. Not copyable or movable.
 class RawWriter {
  public:
   RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
             TopicKind kind = TopicKind::kState);
+  RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+            const RawWriterOptions& options);
   bool write(const std::vector<std::uint8_t>& payload);
   int matched() const { return base_.matched(); }
   bool waitForMatched(int n, std::chrono::milliseconds timeout) const { return base_.waitForMatched(n, timeout); }

@@ -292,6 +292,43 @@ TEST(Raw, ForeignTypeRoundTrip) {
   EXPECT_EQ(s.payload, bytes);
 }
 
+TEST(Raw, MatchesKeyedExclusiveBestEffortWriter) {
+  const int domain = uniqueTestDomainId();
+  Participant pub("foreign_pub", domain);
+  Participant rec("rec", domain);
+  RawWriterOptions o;
+  o.keyed = true;
+  o.exclusive_ownership = true;
+  o.ownership_strength = 10;
+  o.best_effort = true;
+  RawWriter writer(pub, "foreign/keyed", "foreign::pkg::Keyed", o);
+  DiscoveryMonitor monitor(rec);
+  ASSERT_TRUE(monitor.waitForTopic("foreign/keyed", 1, 0, 5s));
+  auto rt = rawTopicFor(monitor.endpoints(), "foreign/keyed");
+  ASSERT_TRUE(rt.has_value());
+  EXPECT_TRUE(rt->keyed);
+  EXPECT_TRUE(rt->exclusive_ownership);
+  EXPECT_FALSE(rt->reliable);
+  RawReader raw(rec, *rt);
+  ASSERT_TRUE(writer.waitForMatched(1, 5s));
+  ASSERT_TRUE(raw.waitForWriters(1, 5s));
+  // A reader with the other ownership kind does not match (why the raw reader copies it).
+  Participant other("other", domain);
+  RawTopic wrong = *rt;
+  wrong.exclusive_ownership = false;
+  RawReader mismatched(other, wrong);
+  const std::vector<std::uint8_t> bytes = {0, 1, 0, 0, 7, 0, 0, 0};
+  RawSample s;
+  for (int i = 0; i < 50 && raw.pending() == 0; ++i) {
+    ASSERT_TRUE(writer.write(bytes));  // best effort: repeat until one arrives
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(raw.waitForSample(s, 1s));
+  EXPECT_EQ(s.payload, bytes);
+  EXPECT_EQ(mismatched.matched(), 0);
+  EXPECT_EQ(mismatched.received(), 0u);
+}
+
 TEST(Json, DecodeToJsonHasAllFields) {
   const PlantState s = makeState(3);
   const auto bytes = encodeCdr(s);
