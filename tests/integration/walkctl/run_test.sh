@@ -49,7 +49,7 @@ assert abs(p['mass'] - 0.15 * 58) < 1e-12 and p['direction']['y'] == -1.0
 assert abs(p['impulse'] - p['mass'] * math.sqrt(2 * 9.81 * 0.5)) < 1e-9
 " || fail "push values"
 timeout 20 "$BIN/walkctl" status --domain "$DOMAIN" --wait 1.5 > "$WORK/status.txt" || fail "status exit $?"
-grep -qE "^recorder +(ready|running)" "$WORK/status.txt" || fail "status: $(cat "$WORK/status.txt")"
+grep -qE "^walk-recorder +(ready|running)" "$WORK/status.txt" || fail "status: $(cat "$WORK/status.txt")"
 timeout 20 "$BIN/walkctl" topics --domain "$DOMAIN" --wait 1.5 > "$WORK/topics.txt" || fail "topics exit $?"
 grep -qE "^system/status +walk::msg::ServiceStatus +1 " "$WORK/topics.txt" || fail "topics: $(cat "$WORK/topics.txt")"
 kill -INT "$REC"; wait "$REC" || fail "recorder exit $?"
