@@ -1,0 +1,92 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "plant/plant.hpp"
+
+namespace walk::sim {
+namespace {
+
+constexpr double kG = 9.81;
+
+TEST(Plant, StandsStillHoldingTheStartPosture) {
+  Plant plant;
+  const double mg = plant.model().totalMass() * kG;
+  JointCommand hold;
+  hold.hold = true;
+  double fz_sum = 0.0;
+  int fz_n = 0;
+  for (int k = 0; k < 2000; ++k) {
+    plant.step(hold);
+    const GroundTruth& t = plant.groundTruth();
+    ASSERT_FALSE(t.fall) << "t = " << t.time;
+    // Both soles span x in [-0.12, 0.12], y in [-0.17, 0.17] (centres at +-0.10, 0.14 wide).
+    if (t.time > 0.2) {
+      ASSERT_LT(std::abs(t.cop.x()), 0.12) << "t = " << t.time;
+      ASSERT_LT(std::abs(t.cop.y()), 0.17) << "t = " << t.time;
+      fz_sum += t.normal_force;
+      ++fz_n;
+    }
+  }
+  EXPECT_EQ(plant.tick(), 2000u);
+  EXPECT_NEAR(plant.time(), 2.0, 1e-9);
+  const GroundTruth& t = plant.groundTruth();
+  EXPECT_NEAR(t.normal_force, mg, 0.01 * mg);
+  EXPECT_NEAR(fz_sum / fz_n, mg, 0.01 * mg);
+  EXPECT_NEAR(t.com_position.z(), 0.80, 0.006);
+  EXPECT_LT(t.com_velocity.norm(), 1e-3);
+  EXPECT_LT(t.trunk_tilt, 0.01);
+  // Sensors: standing IMU measures +g up, ankle sensors carry the weight above the feet.
+  const Sensors& s = plant.sensors();
+  EXPECT_LT((s.imu_linear_acceleration - Eigen::Vector3d(0, 0, kG)).norm(), 0.05);
+  EXPECT_LT(s.imu_angular_velocity.norm(), 1e-3);
+  const double feet = (1.3) * 2 * kG;  // foot bodies below the sensors
+  EXPECT_NEAR(s.ankle_left.force.z() + s.ankle_right.force.z(), mg - feet, 0.01 * mg);
+  EXPECT_NEAR(s.ankle_left.force.z(), s.ankle_right.force.z(), 0.02 * mg);
+  std::printf("standing: %.2f x real time (%.3f s wall per simulated s)\n", plant.realTimeFactor(),
+              plant.wallTimePerSimSecond());
+}
+
+TEST(Plant, SystemCoMMatchesRobotModelKinematics) {
+  Plant plant;
+  JointCommand hold;
+  hold.hold = true;
+  robot::RobotModel model(robot::loadRobotConfig(plant.config().robot_config));
+  for (int k = 0; k < 50; ++k) plant.step(hold);
+  const GroundTruth& t = plant.groundTruth();
+  model.setState(t.q, t.v);
+  EXPECT_LT((plant.systemCom() - model.comPosition()).norm(), 1e-9);
+  EXPECT_LT((t.com_velocity - model.comVelocity()).norm(), 1e-9);
+}
+
+TEST(Plant, ImpulsePushChangesCoMVelocityByMvOverm) {
+  Plant plant;
+  const double m = plant.model().totalMass();
+  Perturbation p;
+  p.model = PerturbationModel::Impulse;
+  p.mass = 0.05 * m;
+  p.direction = 1;
+  p.time = 0.5;
+  p.duration = 0.02;
+  p.speed = std::sqrt(2 * kG * 0.5);
+  plant.schedulePerturbation(p);
+  JointCommand hold;
+  hold.hold = true;
+  while (plant.time() < p.time - 1e-9) plant.step(hold);
+  const double vy0 = plant.groundTruth().com_velocity.y();
+  while (plant.time() < p.time + p.duration - 1e-9) plant.step(hold);
+  const double dvy = plant.groundTruth().com_velocity.y() - vy0;
+  const double expected = p.mass * p.speed / m;
+  EXPECT_NEAR(dvy, expected, 0.05 * expected);
+  EXPECT_NEAR(plant.perturbations()[0].impulse.y(), p.mass * p.speed, 1e-9);
+}
+
+TEST(Plant, RejectsBadCommandSizes) {
+  Plant plant;
+  JointCommand c;
+  c.q_ref.assign(3, 0.0);
+  EXPECT_THROW(plant.step(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace walk::sim
