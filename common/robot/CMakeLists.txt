@@ -16,7 +16,8 @@ add_library(walk_robot
   robot_description.cc
   simbody_builder.cc
   robot_config.cc
-  robot_model.cc)
+  robot_model.cc
+  wbc.cc)
 walk_warnings(walk_robot)
 target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_include_directories(walk_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

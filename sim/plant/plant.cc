@@ -27,6 +27,7 @@ struct Inputs {
   SimTK::Vector q_ref, qd_ref, tau_ff;
   SimTK::Vec3 push_force{0};   // world
   SimTK::Vec3 push_station{0}; // trunk body frame
+  double t_command = 0.0;       // start of the tick the references belong to
 };
 
 class PlantForces : public SimTK::Force::Custom::Implementation {
@@ -65,7 +66,10 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
       const int ji = static_cast<int>(j);
       const int qi = robot_.joint_q[j];
       const int ui = robot_.joint_u[j];
-      double tau = in.tau_ff[ji] + kp_[j] * (in.q_ref[ji] - q[qi]) + kd_[j] * (in.qd_ref[ji] - u[ui]);
+      // The position reference moves with the velocity reference inside the tick, as a motor
+      // driver interpolating its set-points; consecutive commands then join continuously.
+      const double q_ref = in.q_ref[ji] + in.qd_ref[ji] * (state.getTime() - in.t_command);
+      double tau = in.tau_ff[ji] + kp_[j] * (q_ref - q[qi]) + kd_[j] * (in.qd_ref[ji] - u[ui]);
       tau = std::max(-effort_[j], std::min(effort_[j], tau));
       mobility_forces[ui] += tau;
     }
@@ -334,6 +338,7 @@ struct Plant::Impl {
       }
     }
     const double t0 = s.getTime();
+    in.t_command = t0;
     applyPerturbations(s, t0);
     stepper->stepTo(t0 + config.dt);
     ++tick;
@@ -533,6 +538,8 @@ std::uint64_t Plant::tick() const { return impl_->tick; }
 double Plant::wallTimePerSimSecond() const {
   return impl_->sim_elapsed > 0 ? impl_->wall / impl_->sim_elapsed : 0.0;
 }
+long Plant::integratorSteps() const { return impl_->integ->getNumStepsTaken(); }
+long Plant::integratorErrorTestFailures() const { return impl_->integ->getNumErrorTestFailures(); }
 double Plant::realTimeFactor() const { return impl_->wall > 0 ? impl_->sim_elapsed / impl_->wall : 0.0; }
 
 }  // namespace walk::sim

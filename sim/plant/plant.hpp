@@ -19,9 +19,10 @@
 
 namespace walk::sim {
 
-/// Servo references for every joint, in the plant's joint order (jointNames()).
+/// Servo references for every joint, in the plant's joint order (jointNames()), for the tick
+/// [t, t + dt] that step() advances: the position reference is q_ref + qd_ref (time - t).
 struct JointCommand {
-  std::vector<double> q_ref;   ///< [rad]
+  std::vector<double> q_ref;   ///< [rad] at the start of the tick
   std::vector<double> qd_ref;  ///< [rad/s]
   std::vector<double> tau_ff;  ///< [N m]
   bool hold = false;           ///< true: ignore the rest, hold the posture of reset() with no feed-forward
@@ -94,7 +95,9 @@ struct PlantConfig {
   double contact_dissipation = 10.0; ///< [s/m] Hunt-Crossley
   double static_friction = 0.9;
   double dynamic_friction = 0.8;
-  double transition_velocity = 1e-3; ///< [m/s]
+  /// [m/s] stiction-to-sliding transition; 1e-3 made single support 5-10x slower (the
+  /// stance foot under yaw/shear loads made CPodes fail error tests) for no visible foot creep.
+  double transition_velocity = 1e-2;
   double sphere_radius = 0.01;       ///< [m] sole corner spheres
   bool sole_edge_midpoints = false;  ///< 8 spheres per sole instead of 4
   /// Servo gains per joint [N m/rad], [N m s/rad]; empty: defaultGains() of each effort limit.
@@ -146,6 +149,9 @@ class Plant {
   /// Wall-clock seconds spent in step() per simulated second, and its inverse.
   double wallTimePerSimSecond() const;
   double realTimeFactor() const;
+  /// Integrator statistics since reset: internal steps taken and failed error tests.
+  long integratorSteps() const;
+  long integratorErrorTestFailures() const;
 
  private:
   struct Impl;

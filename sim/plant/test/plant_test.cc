@@ -43,8 +43,8 @@ TEST(Plant, StandsStillHoldingTheStartPosture) {
   const double feet = (1.3) * 2 * kG;  // foot bodies below the sensors
   EXPECT_NEAR(s.ankle_left.force.z() + s.ankle_right.force.z(), mg - feet, 0.01 * mg);
   EXPECT_NEAR(s.ankle_left.force.z(), s.ankle_right.force.z(), 0.02 * mg);
-  std::printf("standing: %.2f x real time (%.3f s wall per simulated s)\n", plant.realTimeFactor(),
-              plant.wallTimePerSimSecond());
+  std::printf("standing: %.2f x real time (%.3f s wall per simulated s), integrator steps %ld\n",
+              plant.realTimeFactor(), plant.wallTimePerSimSecond(), plant.integratorSteps());
 }
 
 TEST(Plant, SystemCoMMatchesRobotModelKinematics) {

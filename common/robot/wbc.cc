@@ -1,0 +1,204 @@
+#include "robot/wbc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace walk::robot {
+namespace {
+
+// Rotation vector of r (log map).
+Eigen::Vector3d logRotation(const Eigen::Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d yawRotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+// World-frame angular velocity integration of the base quaternion.
+void integrate(Eigen::VectorXd& q, const Eigen::VectorXd& v, double dt) {
+  q.head<3>() += dt * v.segment<3>(3);
+  const Eigen::Vector3d w = v.head<3>();
+  const double angle = w.norm() * dt;
+  Eigen::Quaterniond qb(q(3), q(4), q(5), q(6));
+  if (angle > 1e-15) qb = Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / w.norm())) * qb;
+  qb.normalize();
+  q.segment<4>(3) << qb.w(), qb.x(), qb.y(), qb.z();
+  q.tail(q.size() - 7) += dt * v.tail(v.size() - 6);
+}
+
+}  // namespace
+
+FootTarget footTarget(const FootstepPlan& plan, Side side, const Eigen::Vector3d& initial,
+                      double initial_yaw, double t, double height) {
+  FootTarget f;
+  f.position = initial;
+  f.yaw = initial_yaw;
+  for (const Footstep& s : plan.steps) {
+    if (s.side != side) continue;
+    if (t >= s.touchdown_time) {
+      f.position = s.position;
+      f.yaw = s.yaw;
+      continue;
+    }
+    if (t > s.liftoff_time) {
+      const double span = s.touchdown_time - s.liftoff_time;
+      const double u = (t - s.liftoff_time) / span;
+      const double sig = u * u * u * (10 - 15 * u + 6 * u * u);
+      const double dsig = 30 * u * u * (1 - u) * (1 - u) / span;
+      const double bump = 64 * std::pow(u * (1 - u), 3);
+      const double dbump = 192 * std::pow(u * (1 - u), 2) * (1 - 2 * u) / span;
+      const Eigen::Vector3d p0 = f.position;
+      const double y0 = f.yaw;
+      f.position = p0 + sig * (s.position - p0);
+      f.position.z() += height * bump;
+      f.velocity = dsig * (s.position - p0);
+      f.velocity.z() += height * dbump;
+      f.yaw = y0 + sig * (s.yaw - y0);
+      f.yaw_rate = dsig * (s.yaw - y0);
+      f.in_contact = false;
+    }
+    break;
+  }
+  return f;
+}
+
+WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSettings& settings)
+    : model_(config), settings_(settings) {
+  left_sole_ = model_.frameIndex(config.left.sole_frame);
+  right_sole_ = model_.frameIndex(config.right.sole_frame);
+  trunk_ = model_.frameIndex(config.trunk_frame);
+  const int nv = model_.nv(), nj = model_.numJoints();
+  jac_.resize(18, nv);
+  jjt_.resize(18, 18);
+  rhs_.resize(18);
+  vd_ = Eigen::VectorXd::Zero(nv);
+  zero_v_ = Eigen::VectorXd::Zero(nv);
+  out_.q_ref.resize(static_cast<size_t>(nj));
+  out_.qd_ref.resize(static_cast<size_t>(nj));
+  out_.tau_ff.resize(static_cast<size_t>(nj));
+  wrenches_.resize(2);
+  reset(model_.startConfiguration());
+}
+
+void WholeBodyController::reset(const Eigen::VectorXd& q) {
+  if (q.size() != model_.nq()) {
+    std::ostringstream os;
+    os << "WholeBodyController::reset: expected q of size " << model_.nq() << ", got " << q.size();
+    throw std::invalid_argument(os.str());
+  }
+  q_ik_ = q;
+  v_ik_ = Eigen::VectorXd::Zero(model_.nv());
+  v_prev_ = v_ik_;
+  model_.setState(q_ik_, v_ik_);
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Isometry3d x = model_.framePose(s == 0 ? left_sole_ : right_sole_);
+    initial_[s] = x.translation();
+    const Eigen::Matrix3d& r = x.linear();
+    initial_yaw_[s] = std::atan2(r(1, 0), r(0, 0));
+  }
+  first_ = true;
+}
+
+void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
+
+FootTarget WholeBodyController::target(Side side, double t) const {
+  const int s = static_cast<int>(side);
+  return footTarget(plan_, side, initial_[s], initial_yaw_[s], t, settings_.swing_height);
+}
+
+const WbcOutput& WholeBodyController::step(const WbcInput& in) {
+  const int nv = model_.nv(), nj = model_.numJoints();
+  const double dt = settings_.dt, g = settings_.gravity;
+  ComReference ref = in.com;
+  if (settings_.stabilizer) {
+    if (in.q.size() != model_.nq()) throw std::invalid_argument("WbcInput::q: wrong size for the stabilizer");
+    ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - in.measured_com.head<2>());
+  }
+  const FootTarget ft[2] = {target(Side::Left, in.time), target(Side::Right, in.time)};
+
+  // Task rows: CoM (3), left sole (6), right sole (6), trunk orientation (3).
+  model_.setState(q_ik_, v_ik_);
+  model_.comJacobian(jcom_);
+  jac_.block(0, 0, 3, nv) = jcom_;
+  rhs_.segment<3>(0) = ref.velocity + settings_.com_gain * (ref.position - model_.comPosition());
+  double err = (ref.position - model_.comPosition()).squaredNorm();
+  for (int s = 0; s < 2; ++s) {
+    const int frame = s == 0 ? left_sole_ : right_sole_;
+    model_.frameJacobian(frame, jframe_);
+    jac_.block(3 + 6 * s, 0, 6, nv) = jframe_;
+    const Eigen::Isometry3d x = model_.framePose(frame);
+    const Eigen::Vector3d e_rot = logRotation(yawRotation(ft[s].yaw) * x.linear().transpose());
+    const Eigen::Vector3d e_pos = ft[s].position - x.translation();
+    rhs_.segment<3>(3 + 6 * s) = Eigen::Vector3d(0, 0, ft[s].yaw_rate) + settings_.foot_gain * e_rot;
+    rhs_.segment<3>(6 + 6 * s) = ft[s].velocity + settings_.foot_gain * e_pos;
+    err += e_rot.squaredNorm() + e_pos.squaredNorm();
+  }
+  model_.frameJacobian(trunk_, jframe_);
+  jac_.block(15, 0, 3, nv) = jframe_.topRows<3>();
+  {
+    const double yaw = 0.5 * (ft[0].yaw + ft[1].yaw);
+    const Eigen::Vector3d e_rot = logRotation(yawRotation(yaw) * model_.framePose(trunk_).linear().transpose());
+    rhs_.segment<3>(15) = settings_.trunk_gain * e_rot;
+    err += e_rot.squaredNorm();
+  }
+  out_.ik_error = std::sqrt(err);
+  // Damped least squares: v = J^T (J J^T + lambda I)^-1 rhs.
+  jjt_.noalias() = jac_ * jac_.transpose();
+  jjt_.diagonal().array() += settings_.damping;
+  ldlt_.compute(jjt_);
+  v_ik_.noalias() = jac_.transpose() * ldlt_.solve(rhs_);
+  // Reference acceleration by finite differences of the IK velocity.
+  vd_ = (first_ || std::getenv("NOVD")) ? zero_v_ : Eigen::VectorXd((v_ik_ - v_prev_) / dt);
+  first_ = false;
+  v_prev_ = v_ik_;
+  // References for this tick: the configuration at its start and the IK velocity over it.
+  for (int j = 0; j < nj; ++j) {
+    out_.q_ref[static_cast<size_t>(j)] = q_ik_(7 + j);
+    out_.qd_ref[static_cast<size_t>(j)] = v_ik_(6 + j);
+  }
+
+  // Contact wrenches: total force m (g e_z + CoM acceleration) at the ZMP, split over stance feet.
+  model_.setState(q_ik_, v_ik_);
+  const double m = model_.totalMass();
+  const Eigen::Vector3d force = m * (ref.acceleration + Eigen::Vector3d(0, 0, g));
+  const Eigen::Vector3d c = ref.position;
+  const double ground_z = 0.5 * (ft[0].position.z() + ft[1].position.z());
+  Eigen::Vector3d zmp;
+  zmp.head<2>() = c.head<2>() - (c.z() - ground_z) / force.z() * force.head<2>();
+  zmp.z() = ground_z;
+  double share[2] = {0.0, 0.0};
+  if (ft[0].in_contact && ft[1].in_contact) {
+    const Eigen::Vector2d a = ft[0].position.head<2>(), b = ft[1].position.head<2>();
+    const Eigen::Vector2d ab = b - a;
+    const double s = std::clamp((zmp.head<2>() - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    share[0] = 1.0 - s;
+    share[1] = s;
+    out_.stance = 2;
+  } else if (ft[0].in_contact) {
+    share[0] = 1.0;
+    out_.stance = 0;
+  } else if (ft[1].in_contact) {
+    share[1] = 1.0;
+    out_.stance = 1;
+  }
+  out_.zmp = zmp;
+  const Eigen::Vector3d mid = share[0] * ft[0].position + share[1] * ft[1].position;
+  for (int s = 0; s < 2; ++s) {
+    FrameWrench& w = wrenches_[static_cast<size_t>(s)];
+    w.frame = s == 0 ? left_sole_ : right_sole_;
+    w.force = share[s] * force;
+    // Each foot's CoP is its sole centre shifted by the ZMP's offset from the weighted centre.
+    const Eigen::Vector3d cop = ft[s].position + (zmp - mid);
+    const Eigen::Vector3d sole = model_.framePose(w.frame).translation();
+    w.torque = (cop - sole).cross(w.force);
+  }
+  model_.inverseDynamics(vd_, wrenches_, tau_);
+  for (int j = 0; j < nj; ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
+  integrate(q_ik_, v_ik_, dt);
+  return out_;
+}
+
+}  // namespace walk::robot

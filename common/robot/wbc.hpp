@@ -1,0 +1,123 @@
+#pragma once
+// Whole-body controller: differential inverse kinematics with the floating base for the CoM,
+// both feet (6D) and the trunk orientation, integrated into joint references, plus inverse
+// dynamics feed-forward with the contact wrenches m (g + CoM acceleration) distributed over the
+// stance feet. The references drive the plant's joint servos.
+//
+// The IK integrates its own reference configuration (it starts from the measured one at
+// reset()); balance comes from the CoM reference (the MPC), not from this controller, unless
+// the optional stabilizer is on.
+// Setup-only: constructor, reset, setPlan. Loop-safe: step (no allocation after the first call).
+
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include "robot/robot_config.hpp"
+#include "robot/robot_model.hpp"
+
+namespace walk::robot {
+
+enum class Side { Left = 0, Right = 1 };
+
+/// One planned step: the foot `side` lifts off at `liftoff_time`, lands flat at `position`
+/// (sole centre on the ground, world) with `yaw` at `touchdown_time` [s].
+struct Footstep {
+  Side side = Side::Left;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  double liftoff_time = 0.0;
+  double touchdown_time = 0.0;
+};
+
+struct FootstepPlan {
+  std::vector<Footstep> steps;  ///< in time order; steps of one foot must not overlap
+};
+
+/// CoM reference [m, m/s, m/s^2], world.
+struct ComReference {
+  Eigen::Vector3d position = Eigen::Vector3d(0, 0, 0.8);
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+};
+
+struct WbcSettings {
+  double dt = 1e-3;              ///< [s] control period
+  double com_gain = 100.0;       ///< [1/s] IK CoM error gain
+  double foot_gain = 100.0;      ///< [1/s] IK foot pose error gain
+  double trunk_gain = 100.0;     ///< [1/s] IK trunk orientation error gain
+  double damping = 1e-8;         ///< damped least squares regularization
+  double swing_height = 0.05;    ///< [m] swing foot clearance
+  double gravity = 9.81;         ///< [m/s^2]
+  /// Optional CoM stabilizer: adds stabilizer_gain * (reference - measured) to the CoM
+  /// reference (x, y). Off by default; the MPC does balance.
+  bool stabilizer = false;
+  double stabilizer_gain = 0.5;
+};
+
+/// Measured state for one tick (RobotModel conventions for the base).
+struct WbcInput {
+  double time = 0.0;       ///< [s]
+  Eigen::VectorXd q;       ///< nq: base pose from the estimator, joints from the encoders
+  Eigen::VectorXd v;       ///< nv
+  ComReference com;
+  Eigen::Vector3d measured_com = Eigen::Vector3d::Zero();  ///< used by the stabilizer only
+};
+
+struct WbcOutput {
+  std::vector<double> q_ref;   ///< [rad]
+  std::vector<double> qd_ref;  ///< [rad/s]
+  std::vector<double> tau_ff;  ///< [N m]
+  int stance = 2;              ///< 0 left, 1 right, 2 double support
+  Eigen::Vector3d zmp = Eigen::Vector3d::Zero();  ///< ZMP used for the wrench distribution
+  double ik_error = 0.0;       ///< norm of the task error of the reference configuration
+};
+
+/// Foot pose and velocity targets from a plan (flat feet, swing clearance).
+struct FootTarget {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  double yaw_rate = 0.0;
+  bool in_contact = true;
+};
+
+/// Target of one foot at time t: on the ground at its last landing (or `initial`), or on the
+/// swing arc of the step in progress (quintic in x, y, yaw; z rises by `height` s^3 (1-s)^3 64).
+FootTarget footTarget(const FootstepPlan& plan, Side side, const Eigen::Vector3d& initial,
+                      double initial_yaw, double t, double height);
+
+class WholeBodyController {
+ public:
+  WholeBodyController(const RobotConfig& config, const WbcSettings& settings = WbcSettings());
+
+  /// Starts the reference configuration at the measured q (nq); feet targets start there.
+  void reset(const Eigen::VectorXd& q);
+  void setPlan(const FootstepPlan& plan);
+  /// One control tick. Throws std::invalid_argument on wrong input sizes (setup mistake).
+  const WbcOutput& step(const WbcInput& input);
+
+  const RobotModel& model() const { return model_; }
+  const Eigen::VectorXd& referenceConfiguration() const { return q_ik_; }
+  const WbcSettings& settings() const { return settings_; }
+  FootTarget target(Side side, double t) const;
+
+ private:
+  RobotModel model_;
+  WbcSettings settings_;
+  FootstepPlan plan_;
+  int left_sole_ = 0, right_sole_ = 0, trunk_ = 0;
+  Eigen::Vector3d initial_[2];
+  double initial_yaw_[2] = {0.0, 0.0};
+  Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, zero_v_;
+  Eigen::MatrixXd jac_, jjt_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jframe_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  std::vector<FrameWrench> wrenches_;
+  WbcOutput out_;
+  bool first_ = true;
+};
+
+}  // namespace walk::robot
