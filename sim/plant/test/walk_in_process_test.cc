@@ -160,24 +160,15 @@ struct WalkResult {
   long steps = 0, fails = 0;
 };
 
-WalkResult runWalk(double step_length, bool verbose) {
+WalkResult runWalk(double step_length, bool stabilizer, bool verbose) {
   PlantConfig pc;
-  if (std::getenv("TV")) pc.transition_velocity = std::atof(std::getenv("TV"));
-  if (std::getenv("DISS")) pc.contact_dissipation = std::atof(std::getenv("DISS"));
-  if (std::getenv("STIFF")) pc.contact_stiffness = std::atof(std::getenv("STIFF"));
-  if (std::getenv("ACC")) pc.accuracy = std::atof(std::getenv("ACC"));
-  if (std::getenv("KPM")) {
-    robot::RobotDescription d = robot::loadUrdfFile(robot::loadRobotConfig(pc.robot_config).urdf_path);
-    for (int j = 0; j < d.numJoints(); ++j) {
-      const double e = d.bodies[static_cast<size_t>(j) + 1].limits.effort;
-      pc.kp.push_back(std::atof(std::getenv("KPM")) * e);
-      pc.kd.push_back(std::atof(std::getenv("KDM")) * pc.kp.back());
-    }
-  }
   Plant plant(pc);
   plant.resetToStart();
   const robot::RobotConfig cfg = robot::loadRobotConfig(plant.config().robot_config);
-  robot::WholeBodyController wbc(cfg);
+  robot::WbcSettings ws;
+  ws.stabilizer = stabilizer;
+  ws.stabilizer_gain = 1.0;
+  robot::WholeBodyController wbc(cfg, ws);
   const GroundTruth& gt0 = plant.groundTruth();
   wbc.reset(gt0.q);
   const double t_end = 10.0;
@@ -252,11 +243,11 @@ WalkResult runWalk(double step_length, bool verbose) {
   return res;
 }
 
-void checkWalk(double step_length) {
+void checkWalk(double step_length, bool stabilizer) {
   const bool verbose = std::getenv("WALK_VERBOSE") != nullptr;
-  const WalkResult r = runWalk(step_length, verbose);
-  std::printf("step %.2f m: fell %d (t %.3f) cop-outside ticks %d, max tilt %.3f rad, final left (%.3f %.3f) right (%.3f %.3f), plant %.2f x real time, wbc %.1f us/tick, integrator steps %ld (%ld error-test failures)\n",
-              step_length, r.fell, r.fall_time, r.cop_outside, r.max_tilt, r.final_left.x(), r.final_left.y(),
+  const WalkResult r = runWalk(step_length, stabilizer, verbose);
+  std::printf("step %.2f m, stabilizer %d: fell %d (t %.3f) cop-outside ticks %d, max tilt %.3f rad, final left (%.3f %.3f) right (%.3f %.3f), plant %.2f x real time, wbc %.1f us/tick, integrator steps %ld (%ld error-test failures)\n",
+              step_length, stabilizer, r.fell, r.fall_time, r.cop_outside, r.max_tilt, r.final_left.x(), r.final_left.y(),
               r.final_right.x(), r.final_right.y(), r.rtf, r.wbc_us, r.steps, r.fails);
   EXPECT_FALSE(r.fell) << "fell at t = " << r.fall_time;
   EXPECT_EQ(r.cop_outside, 0);
@@ -268,8 +259,11 @@ void checkWalk(double step_length) {
   EXPECT_LT(r.max_tilt, 20.0 * M_PI / 180.0);
 }
 
-TEST(WalkInProcess, StepsInPlace) { checkWalk(0.0); }
-TEST(WalkInProcess, WalksForward) { checkWalk(0.2); }
+// Open loop on the CoM (the preview reference streamed as in the `tracking` scheme): works in
+// place; forward, the real CoM drifts from the reference and the robot falls after the last
+// step, so the forward walk turns on the WBC's CoM stabilizer.
+TEST(WalkInProcess, StepsInPlace) { checkWalk(0.0, false); }
+TEST(WalkInProcess, WalksForwardWithStabilizer) { checkWalk(0.2, true); }
 
 }  // namespace
 }  // namespace walk::sim
