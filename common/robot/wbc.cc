@@ -150,7 +150,11 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   ldlt_.compute(jjt_);
   v_ik_.noalias() = jac_.transpose() * ldlt_.solve(rhs_);
   // Reference acceleration by finite differences of the IK velocity.
-  vd_ = first_ ? zero_v_ : Eigen::VectorXd((v_ik_ - v_prev_) / dt);
+  if (first_) {
+    vd_.setZero();
+  } else {
+    vd_ = (v_ik_ - v_prev_) / dt;
+  }
   first_ = false;
   v_prev_ = v_ik_;
   // References for this tick: the configuration at its start and the IK velocity over it.

@@ -310,6 +310,8 @@ struct Plant::Impl {
         m.setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0, r.direction * r.speed, 0)));
         p.started = true;
         launch_velocity_ = Eigen::Vector3d(0, r.direction * r.speed, 0);
+        // q and u changed: CPodes must restart from this state (its history is stale).
+        integ->reinitialize(SimTK::Stage::Position, false);
       }
     }
   }
@@ -340,7 +342,11 @@ struct Plant::Impl {
     const double t0 = s.getTime();
     in.t_command = t0;
     applyPerturbations(s, t0);
-    stepper->stepTo(t0 + config.dt);
+    // After a reinitialize the first stepTo returns at once (start of a continuous interval).
+    for (int tries = 0; tries < 3 && integ->getTime() < t0 + config.dt - 1e-12; ++tries)
+      stepper->stepTo(t0 + config.dt);
+    if (integ->getTime() < t0 + config.dt - 1e-12)
+      throw std::runtime_error("Plant::step: the integrator did not reach t = " + std::to_string(t0 + config.dt));
     ++tick;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

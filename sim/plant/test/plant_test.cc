@@ -81,6 +81,54 @@ TEST(Plant, ImpulsePushChangesCoMVelocityByMvOverm) {
   EXPECT_NEAR(plant.perturbations()[0].impulse.y(), p.mass * p.speed, 1e-9);
 }
 
+TEST(Plant, ImpactorTransfersMomentumToTheRobot) {
+  PlantConfig c;
+  c.impactor_mass = 0.05 * 58.0;
+  Plant plant(c);
+  const double m = plant.model().totalMass();
+  Perturbation p;
+  p.model = PerturbationModel::Impactor;
+  p.mass = c.impactor_mass;
+  p.direction = -1;
+  p.time = 0.5;
+  plant.schedulePerturbation(p);
+  JointCommand hold;
+  hold.hold = true;
+  while (plant.time() < p.time - 0.06) plant.step(hold);
+  const Eigen::Vector3d p0 = plant.robotMomentum();
+  // Flies toward -y at v until it hits the trunk.
+  while (plant.time() < p.time - 0.04) plant.step(hold);
+  EXPECT_NEAR(plant.impactorVelocity().y(), -p.speed, 1e-6);
+  // Step until the impactor's velocity stops changing (contact over).
+  Eigen::Vector3d v_prev = plant.impactorVelocity();
+  bool touched = false;
+  double t_touch = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    plant.step(hold);
+    const Eigen::Vector3d v = plant.impactorVelocity();
+    const bool changing = (v - v_prev).norm() > 1e-6;
+    v_prev = v;
+    if (changing && !touched) t_touch = plant.time();
+    if (changing) touched = true;
+    if (touched && !changing) break;
+  }
+  const double contact_time = plant.time() - t_touch;
+  ASSERT_TRUE(touched);
+  const PerturbationReport& r = plant.perturbations()[0];
+  EXPECT_TRUE(r.started);
+  // Momentum given to the robot = momentum lost by the impactor: between M v (plastic) and
+  // 2 M v (elastic), toward -y.
+  EXPECT_LT(r.impulse.y(), -0.9 * p.mass * p.speed);
+  EXPECT_GT(r.impulse.y(), -2.0 * p.mass * p.speed);
+  const Eigen::Vector3d dp = plant.robotMomentum() - p0;
+  // The robot gains that momentum less what the ground friction takes back during the contact
+  // (tens of ms with compliant contact): same sign, at least 60 %.
+  EXPECT_LT(dp.y(), 0.6 * r.impulse.y());
+  EXPECT_GT(dp.y(), 1.05 * r.impulse.y());
+  std::printf("impactor %.1f kg at %.2f m/s: impulse %.2f N s (M v = %.2f), contact %.3f s, robot dp %.2f N s, dv_com %.3f m/s\n",
+              p.mass, p.speed, r.impulse.y(), p.mass * p.speed, contact_time, dp.y(), dp.y() / m);
+}
+
 TEST(Plant, RejectsBadCommandSizes) {
   Plant plant;
   JointCommand c;
