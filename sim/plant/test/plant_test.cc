@@ -129,6 +129,38 @@ TEST(Plant, ImpactorTransfersMomentumToTheRobot) {
               p.mass, p.speed, r.impulse.y(), p.mass * p.speed, contact_time, dp.y(), dp.y() / m);
 }
 
+TEST(Plant, ImuNoiseIsSeededGaussian) {
+  PlantConfig c;
+  c.imu_gyro_noise = 0.01;
+  c.imu_accel_noise = 0.05;
+  c.seed = 7;
+  Plant a(c), b(c);
+  c.seed = 8;
+  Plant other(c);
+  c.imu_gyro_noise = 0.0;
+  c.imu_accel_noise = 0.0;
+  Plant clean(c);  // noise does not touch the dynamics: clean is the same motion
+  JointCommand hold;
+  hold.hold = true;
+  double sum = 0, sum2 = 0;
+  const int n = 400;
+  bool differs = false;
+  for (int k = 0; k < n; ++k) {
+    a.step(hold);
+    b.step(hold);
+    other.step(hold);
+    clean.step(hold);
+    ASSERT_EQ(a.sensors().imu_angular_velocity, b.sensors().imu_angular_velocity);
+    differs |= a.sensors().imu_angular_velocity != other.sensors().imu_angular_velocity;
+    const double w = a.sensors().imu_linear_acceleration.x() - clean.sensors().imu_linear_acceleration.x();
+    sum += w;
+    sum2 += w * w;
+  }
+  EXPECT_TRUE(differs);
+  const double mean = sum / n;
+  EXPECT_NEAR(std::sqrt(sum2 / n - mean * mean), 0.05, 0.01);
+}
+
 TEST(Plant, RejectsBadCommandSizes) {
   Plant plant;
   JointCommand c;
