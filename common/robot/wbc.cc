@@ -113,8 +113,11 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   const double dt = settings_.dt, g = settings_.gravity;
   ComReference ref = in.com;
   if (settings_.stabilizer) {
-    if (in.q.size() != model_.nq()) throw std::invalid_argument("WbcInput::q: wrong size for the stabilizer");
-    ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - in.measured_com.head<2>());
+    // Low-passed measured CoM, so estimator noise does not reach the servo references.
+    if (first_) com_filtered_ = in.measured_com;
+    const double alpha = dt / (settings_.stabilizer_filter_time + dt);
+    com_filtered_ += alpha * (in.measured_com - com_filtered_);
+    ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - com_filtered_.head<2>());
   }
   const FootTarget ft[2] = {target(Side::Left, in.time), target(Side::Right, in.time)};
 

@@ -54,7 +54,8 @@ struct WbcSettings {
   /// Optional CoM stabilizer: adds stabilizer_gain * (reference - measured) to the CoM
   /// reference (x, y). Off by default; the MPC does balance.
   bool stabilizer = false;
-  double stabilizer_gain = 0.5;
+  double stabilizer_gain = 1.0;
+  double stabilizer_filter_time = 0.02;  ///< [s] first-order low-pass on the measured CoM
 };
 
 /// Measured state for one tick (RobotModel conventions for the base).
@@ -118,6 +119,7 @@ class WholeBodyController {
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   std::vector<FrameWrench> wrenches_;
   WbcOutput out_;
+  Eigen::Vector3d com_filtered_ = Eigen::Vector3d::Zero();
   bool first_ = true;
 };
 

@@ -1,6 +1,7 @@
 #include "plant/plant.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -21,6 +22,12 @@ void defaultGains(double effort, double& kp, double& kd) {
 namespace {
 
 constexpr double kGravity = 9.81;
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Discrete state read by the force element: servo references and the external push.
 struct Inputs {
@@ -126,6 +133,7 @@ struct Plant::Impl {
   std::vector<PerturbationReport> perturbations;
   std::mt19937 rng;
   double wall = 0.0;
+  double cpu = 0.0;
   double sim_elapsed = 0.0;
   bool fall = false;
 
@@ -263,6 +271,7 @@ struct Plant::Impl {
     tick = 0;
     fall = false;
     wall = 0.0;
+    cpu = 0.0;
     sim_elapsed = 0.0;
     for (auto& p : perturbations) {
       p.started = p.finished = false;
@@ -319,6 +328,7 @@ struct Plant::Impl {
   void step(const JointCommand& cmd) {
     const int nj = d.numJoints();
     const auto t_start = std::chrono::steady_clock::now();
+    const double cpu_start = threadCpuSeconds();
     SimTK::State& s = state();
     Inputs& in = plant_forces->upd(s);
     if (cmd.hold) {
@@ -351,6 +361,7 @@ struct Plant::Impl {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     wall += elapsed;
+    cpu += threadCpuSeconds() - cpu_start;
     sim_elapsed += config.dt;
     measure();
   }
@@ -543,6 +554,9 @@ double Plant::time() const { return impl_->cstate().getTime(); }
 std::uint64_t Plant::tick() const { return impl_->tick; }
 double Plant::wallTimePerSimSecond() const {
   return impl_->sim_elapsed > 0 ? impl_->wall / impl_->sim_elapsed : 0.0;
+}
+double Plant::cpuTimePerSimSecond() const {
+  return impl_->sim_elapsed > 0 ? impl_->cpu / impl_->sim_elapsed : 0.0;
 }
 long Plant::integratorSteps() const { return impl_->integ->getNumStepsTaken(); }
 long Plant::integratorErrorTestFailures() const { return impl_->integ->getNumErrorTestFailures(); }

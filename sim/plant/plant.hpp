@@ -149,6 +149,8 @@ class Plant {
   /// Wall-clock seconds spent in step() per simulated second, and its inverse.
   double wallTimePerSimSecond() const;
   double realTimeFactor() const;
+  /// CPU seconds of the stepping thread per simulated second (insensitive to other load).
+  double cpuTimePerSimSecond() const;
   /// Integrator statistics since reset: internal steps taken and failed error tests.
   long integratorSteps() const;
   long integratorErrorTestFailures() const;

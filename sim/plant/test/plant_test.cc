@@ -43,8 +43,9 @@ TEST(Plant, StandsStillHoldingTheStartPosture) {
   const double feet = (1.3) * 2 * kG;  // foot bodies below the sensors
   EXPECT_NEAR(s.ankle_left.force.z() + s.ankle_right.force.z(), mg - feet, 0.01 * mg);
   EXPECT_NEAR(s.ankle_left.force.z(), s.ankle_right.force.z(), 0.02 * mg);
-  std::printf("standing: %.2f x real time (%.3f s wall per simulated s), integrator steps %ld\n",
-              plant.realTimeFactor(), plant.wallTimePerSimSecond(), plant.integratorSteps());
+  std::printf("standing: %.2f x real time (%.3f s wall, %.3f s cpu per simulated s), integrator steps %ld\n",
+              plant.realTimeFactor(), plant.wallTimePerSimSecond(), plant.cpuTimePerSimSecond(),
+              plant.integratorSteps());
 }
 
 TEST(Plant, SystemCoMMatchesRobotModelKinematics) {

@@ -158,6 +158,7 @@ struct WalkResult {
   double wbc_us = 0;
   double max_tilt = 0;
   long steps = 0, fails = 0;
+  double cpu = 0;
 };
 
 WalkResult runWalk(double step_length, bool stabilizer, bool verbose) {
@@ -237,6 +238,7 @@ WalkResult runWalk(double step_length, bool stabilizer, bool verbose) {
   res.final_left = truth_model.framePose(lf).translation();
   res.final_right = truth_model.framePose(rf).translation();
   res.rtf = plant.realTimeFactor();
+  res.cpu = plant.cpuTimePerSimSecond();
   res.steps = plant.integratorSteps();
   res.fails = plant.integratorErrorTestFailures();
   res.wbc_us = 1e6 * wbc_time / ticks;
@@ -246,9 +248,9 @@ WalkResult runWalk(double step_length, bool stabilizer, bool verbose) {
 void checkWalk(double step_length, bool stabilizer) {
   const bool verbose = std::getenv("WALK_VERBOSE") != nullptr;
   const WalkResult r = runWalk(step_length, stabilizer, verbose);
-  std::printf("step %.2f m, stabilizer %d: fell %d (t %.3f) cop-outside ticks %d, max tilt %.3f rad, final left (%.3f %.3f) right (%.3f %.3f), plant %.2f x real time, wbc %.1f us/tick, integrator steps %ld (%ld error-test failures)\n",
+  std::printf("step %.2f m, stabilizer %d: fell %d (t %.3f) cop-outside ticks %d, max tilt %.3f rad, final left (%.3f %.3f) right (%.3f %.3f), plant %.2f x real time (cpu %.3f s per simulated s), wbc %.1f us/tick, integrator steps %ld (%ld error-test failures)\n",
               step_length, stabilizer, r.fell, r.fall_time, r.cop_outside, r.max_tilt, r.final_left.x(), r.final_left.y(),
-              r.final_right.x(), r.final_right.y(), r.rtf, r.wbc_us, r.steps, r.fails);
+              r.final_right.x(), r.final_right.y(), r.rtf, r.cpu, r.wbc_us, r.steps, r.fails);
   EXPECT_FALSE(r.fell) << "fell at t = " << r.fall_time;
   EXPECT_EQ(r.cop_outside, 0);
   const double x_end = step_length * 5;
