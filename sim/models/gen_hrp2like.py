@@ -92,8 +92,8 @@ def main():
     s += link('torso', 21.0, (-0.04, 0, 0.17), (0.26, 0.32, 0.45))
     s += joint('imu_fixed', 'fixed', 'torso', 'imu_link', (0, 0, 0.25))
     s += link('imu_link')
-    s += joint('neck_fixed', 'fixed', 'torso', 'head', (0, 0, 0.45))
-    s += link('head', 3.0, (0, 0, 0.15), (0.20, 0.18, 0.26))
+    s += joint('neck_fixed', 'fixed', 'torso', 'head', (0, 0, 0.40))
+    s += link('head', 3.0, (0, 0, 0.12), (0.20, 0.18, 0.24))
     for p, sign in (('l', 1), ('r', -1)):
         s += joint(f'{p}_shoulder_fixed', 'fixed', 'torso', f'{p}_arm', (0, sign * 0.21, 0.40))
         s += link(f'{p}_arm', 4.0, (0.0, 0, -0.24), (0.10, 0.08, 0.40))

@@ -38,17 +38,17 @@
   <joint name="neck_fixed" type="fixed">
     <parent link="torso"/>
     <child link="head"/>
-    <origin xyz="0 0 0.45" rpy="0 0 0"/>
+    <origin xyz="0 0 0.4" rpy="0 0 0"/>
   </joint>
   <link name="head">
     <inertial>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <origin xyz="0 0 0.12" rpy="0 0 0"/>
       <mass value="3"/>
-      <inertia ixx="0.025" ixy="0" ixz="0" iyy="0.0269" iyz="0" izz="0.0181"/>
+      <inertia ixx="0.0225" ixy="0" ixz="0" iyy="0.0244" iyz="0" izz="0.0181"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
-      <geometry><box size="0.2 0.18 0.26"/></geometry>
+      <origin xyz="0 0 0.12" rpy="0 0 0"/>
+      <geometry><box size="0.2 0.18 0.24"/></geometry>
     </visual>
   </link>
   <joint name="l_shoulder_fixed" type="fixed">

@@ -7,9 +7,9 @@ right_foot: {sole_frame: r_sole, ankle_frame: r_foot, link: r_foot}
 trunk_frame: torso
 imu_frame: imu_link
 start_posture:
-  l_hip_pitch: -0.404
-  l_knee: 0.808
-  l_ankle_pitch: -0.404
-  r_hip_pitch: -0.404
-  r_knee: 0.808
-  r_ankle_pitch: -0.404
+  l_hip_pitch: -0.383
+  l_knee: 0.766
+  l_ankle_pitch: -0.383
+  r_hip_pitch: -0.383
+  r_knee: 0.766
+  r_ankle_pitch: -0.383

@@ -197,14 +197,18 @@ struct Plant::Impl {
     if (c.impactor_mass > 0) {
       // The trunk gets a sphere as its side surface; the impactor is a free sphere.
       const double r_trunk = trunkHalfWidth();
+      // Trunk and impactor: little dissipation (Hunt-Crossley at 3 m/s with the sole value
+      // would glue the bodies together).
+      const SimTK::ContactMaterial impact_mat(c.contact_stiffness, c.impact_dissipation,
+                                              c.static_friction, c.dynamic_friction);
       matter.updMobilizedBody(robot.mobods[static_cast<size_t>(trunk_body)])
           .updBody()
           .addContactSurface(SimTK::Transform(trunk_centre),
-                             SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(r_trunk), mat).joinClique(clique));
+                             SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(r_trunk), impact_mat).joinClique(clique));
       const double ri = c.impactor_radius, mi = c.impactor_mass;
       SimTK::Body::Rigid ib(SimTK::MassProperties(mi, SimTK::Vec3(0), SimTK::UnitInertia::sphere(ri)));
       ib.addContactSurface(SimTK::Transform(),
-                           SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(ri), mat));
+                           SimTK::ContactSurface(SimTK::ContactGeometry::Sphere(ri), impact_mat));
       SimTK::MobilizedBody::Free imp(matter.Ground(), SimTK::Transform(), ib, SimTK::Transform());
       impactor = imp.getMobilizedBodyIndex();
     }

@@ -92,7 +92,9 @@ struct PlantConfig {
   double dt = 1e-3;                  ///< [s] per step()
   double accuracy = 1e-3;            ///< CPodes relative accuracy
   double contact_stiffness = 5e7;    ///< [Pa] Hertz stiffness of soles and ground
-  double contact_dissipation = 10.0; ///< [s/m] Hunt-Crossley
+  /// [s/m] Hunt-Crossley; 10 left a lightly damped contact mode ringing after each touchdown
+  /// (4-5x more integrator steps while stepping in place).
+  double contact_dissipation = 100.0;
   double static_friction = 0.9;
   double dynamic_friction = 0.8;
   /// [m/s] stiction-to-sliding transition; 1e-3 made single support 5-10x slower (the
@@ -106,6 +108,7 @@ struct PlantConfig {
   /// Impactor body mass [kg]; > 0 adds the body (its mass is fixed at construction).
   double impactor_mass = 0.0;
   double impactor_radius = 0.1;      ///< [m]
+  double impact_dissipation = 0.3;   ///< [s/m] Hunt-Crossley of the trunk and impactor spheres
   double imu_gyro_noise = 0.0;       ///< [rad/s] standard deviation
   double imu_accel_noise = 0.0;      ///< [m/s^2]
   double imu_orientation_noise = 0.0;///< [rad] small-angle standard deviation

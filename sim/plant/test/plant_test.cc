@@ -68,7 +68,7 @@ TEST(Plant, ImpulsePushChangesCoMVelocityByMvOverm) {
   p.mass = 0.05 * m;
   p.direction = 1;
   p.time = 0.5;
-  p.duration = 0.02;
+  p.duration = 0.01;
   p.speed = std::sqrt(2 * kG * 0.5);
   plant.schedulePerturbation(p);
   JointCommand hold;
