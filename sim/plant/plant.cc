@@ -233,11 +233,9 @@ struct Plant::Impl {
     resetTo(model.startConfiguration());
   }
 
+  // Trunk box of hrp2like (centre in the trunk frame, half width): where pushes and the
+  // impactor hit, at mid-height on the side.
   Eigen::Vector3d trunkCentreInBody() const {
-    // Trunk centre: the trunk link's own inertial centre is not kept after merging; use the
-    // collision-free definition: the trunk frame origin raised to the trunk's mid-height.
-    const robot::BodyDescription& b = d.bodies[static_cast<size_t>(trunk_body)];
-    (void)b;
     return trunk_frame.body_to_frame * Eigen::Vector3d(-0.04, 0.0, 0.17);
   }
   static double trunkHalfWidth() { return 0.16; }
