@@ -107,8 +107,8 @@ void MpcParams::validate() const {
 }
 
 struct Mpc::QpAxis {
-  QpAxis(int n, int m, const qp::Settings& s)
-      : solver(n, m, s), C(Eigen::MatrixXd::Zero(m, n)), g(Eigen::VectorXd::Zero(n)), lb(m), ub(m), lb0(m), ub0(m) {
+  QpAxis(int n, int m, qp::Settings s)
+      : solver(n, m, (s.check_matrix = false, s)), C(Eigen::MatrixXd::Zero(m, n)), g(Eigen::VectorXd::Zero(n)), lb(m), ub(m), lb0(m), ub0(m) {
     solver.setHessian(Eigen::MatrixXd::Identity(n, n));
   }
   qp::DenseQp solver;
@@ -152,7 +152,10 @@ void Mpc::buildQpTables() {
   const int n_sub = params_.plant_period > 0.0
                         ? static_cast<int>(std::lround(params_.control_period / params_.plant_period)) - 1
                         : 0;
-  rows_ = N + n_fine + n_mid + n_sub;
+  lrows_ = N + n_fine + n_mid + n_sub;
+  // Solver rows: the N grid samples, one row for the first interval (its fine and plant-tick rows
+  // depend on the first jerk alone, so together they are one interval on it), the midpoints.
+  rows_ = N + 1 + n_mid;
   const double dt = params_.control_period, T = params_.T;
   px_.resize(static_cast<std::size_t>(M_));
   pu_.resize(static_cast<std::size_t>(M_));
@@ -169,10 +172,10 @@ void Mpc::buildQpTables() {
     auto& Pu = pu_[static_cast<std::size_t>(p)];
     auto& tau = tau_[static_cast<std::size_t>(p)];
     auto& kind = slot_kind_[static_cast<std::size_t>(p)];
-    Px = Eigen::MatrixXd::Zero(rows_, 3);
-    Pu = Eigen::MatrixXd::Zero(rows_, N);
-    tau = Eigen::VectorXd::Constant(rows_, kNaN);
-    kind = Eigen::VectorXi::Zero(rows_);
+    Px = Eigen::MatrixXd::Zero(lrows_, 3);
+    Pu = Eigen::MatrixXd::Zero(lrows_, N);
+    tau = Eigen::VectorXd::Constant(lrows_, kNaN);
+    kind = Eigen::VectorXi::Zero(lrows_);
     int r = 0;
     for (int i = 0; i < N; ++i, ++r) tau(r) = T0 + i * T;
     for (int f = 0; f < n_fine; ++f, ++r) {
@@ -188,7 +191,7 @@ void Mpc::buildQpTables() {
       kind(r) = 3;
       tau(r) = m * params_.plant_period;
     }
-    for (r = 0; r < rows_; ++r) {
+    for (r = 0; r < lrows_; ++r) {
       if (std::isnan(tau(r))) continue;
       Eigen::RowVector3d rx;
       Eigen::RowVectorXd ru(N);
@@ -202,7 +205,9 @@ void Mpc::buildQpTables() {
   }
   qx_ = std::make_unique<QpAxis>(N, rows_, params_.qp);
   qy_ = std::make_unique<QpAxis>(N, rows_, params_.qp);
-  row_slot_.assign(static_cast<std::size_t>(rows_), 0);
+  row_slot_.assign(static_cast<std::size_t>(lrows_), 0);
+  first_c_.assign(static_cast<std::size_t>(n_fine + n_sub), 0.0);
+  first_lo_x_ = first_hi_x_ = first_lo_y_ = first_hi_y_ = first_c_;
   col_slot_.assign(static_cast<std::size_t>(N), 0);
 }
 
@@ -356,62 +361,88 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
   const int n_sub = params_.plant_period > 0.0
                         ? static_cast<int>(std::lround(params_.control_period / params_.plant_period)) - 1
                         : 0;
-  const int n_mid = rows_ - N - n_fine - n_sub;
+  const int n_mid = rows_ - N - 1;
   // Circular slots keep each grid point's row and each interval's variable at a fixed index from
   // tick to tick, so the warm-start active set stays meaningful when the grid advances.
   for (int i = 0; i < N; ++i) col_slot_[static_cast<std::size_t>(i)] = static_cast<int>((base + i) % N);
   int r = 0;
   for (int i = 0; i < N; ++i, ++r) row_slot_[static_cast<std::size_t>(r)] = static_cast<int>((base + i) % N);
-  for (int f = 0; f < n_fine; ++f, ++r) row_slot_[static_cast<std::size_t>(r)] = N + f;
+  for (int f = 0; f < n_fine; ++f, ++r) row_slot_[static_cast<std::size_t>(r)] = -1;
   for (int i = 1; i <= n_mid; ++i, ++r)
-    row_slot_[static_cast<std::size_t>(r)] = N + n_fine + static_cast<int>((base + i) % n_mid);
-  for (int m = 0; m < n_sub; ++m, ++r) row_slot_[static_cast<std::size_t>(r)] = N + n_fine + n_mid + m;
+    row_slot_[static_cast<std::size_t>(r)] = N + 1 + static_cast<int>((base + i) % n_mid);
+  for (int m = 0; m < n_sub; ++m, ++r) row_slot_[static_cast<std::size_t>(r)] = -1;
 
-  const Box* last_box = nullptr;
   double last_t = kNaN;
   Box box;
-  for (r = 0; r < rows_; ++r) {
+  n_first_ = 0;
+  const int c0 = col_slot_[0];
+  for (r = 0; r < lrows_; ++r) {
     const int s = row_slot_[static_cast<std::size_t>(r)];
+    if (std::isnan(tau(r))) continue;
+    const double ts = t + tau(r);
+    if (ts != last_t) {
+      box = schedule_.sampleBounds(ts, 1e-7).inset(params_.inset);
+      last_t = ts;
+    }
+    const double ox = Px.row(r).dot(xs), oy = Px.row(r).dot(ys);
+    if (s < 0) {
+      // A first-interval row: c y0 in [lo, hi].
+      const auto f = static_cast<std::size_t>(n_first_++);
+      first_c_[f] = Pu(r, 0);
+      first_lo_x_[f] = box.x_min - ox;
+      first_hi_x_[f] = box.x_max - ox;
+      first_lo_y_[f] = box.y_min - oy;
+      first_hi_y_[f] = box.y_max - oy;
+      continue;
+    }
     for (int i = 0; i < N; ++i) {
       const double v = Pu(r, i);
       qx_->C(s, col_slot_[static_cast<std::size_t>(i)]) = v;
       qy_->C(s, col_slot_[static_cast<std::size_t>(i)]) = v;
     }
-    if (std::isnan(tau(r))) {
-      qx_->lb0(s) = qy_->lb0(s) = -kInf;
-      qx_->ub0(s) = qy_->ub0(s) = kInf;
-      continue;
-    }
-    const double ts = t + tau(r);
-    if (ts != last_t) {
-      box = schedule_.sampleBounds(ts, 1e-7).inset(params_.inset);
-      last_t = ts;
-      last_box = &box;
-    }
-    const double ox = Px.row(r).dot(xs), oy = Px.row(r).dot(ys);
-    qx_->lb0(s) = last_box->x_min - ox;
-    qx_->ub0(s) = last_box->x_max - ox;
-    qy_->lb0(s) = last_box->y_min - oy;
-    qy_->ub0(s) = last_box->y_max - oy;
+    qx_->lb0(s) = box.x_min - ox;
+    qx_->ub0(s) = box.x_max - ox;
+    qy_->lb0(s) = box.y_min - oy;
+    qy_->ub0(s) = box.y_max - oy;
   }
+  for (auto* q : {qx_.get(), qy_.get()}) {
+    q->C.row(N).setZero();
+    q->C(N, c0) = 1.0;
+  }
+  // The first-interval interval on y0 for a bound widening delta; false if empty.
+  auto firstBounds = [&](bool axis_x, double delta, double& lo, double& hi) {
+    lo = -kInf;
+    hi = kInf;
+    const auto& L = axis_x ? first_lo_x_ : first_lo_y_;
+    const auto& U = axis_x ? first_hi_x_ : first_hi_y_;
+    for (int f = 0; f < n_first_; ++f) {
+      const auto i = static_cast<std::size_t>(f);
+      const double a = (L[i] - delta) / first_c_[i], b = (U[i] + delta) / first_c_[i];
+      lo = std::max(lo, std::min(a, b));
+      hi = std::min(hi, std::max(a, b));
+    }
+    return lo <= hi;
+  };
 
   MpcStatus status = MpcStatus::Ok;
   out.relaxed_by = 0.0;
   out.iterations = 0;
   out.active_constraints = 0;
-  auto solveAxis = [&](QpAxis& q, qp::Status& qs) {
-    q.lb = q.lb0;
-    q.ub = q.ub0;
-    qs = q.solver.solve(q.g, q.C, q.lb, q.ub);
+  auto solveAxis = [&](QpAxis& q, bool axis_x, qp::Status& qs) {
+    auto attempt = [&](double delta) {
+      q.lb.array() = q.lb0.array() - delta;
+      q.ub.array() = q.ub0.array() + delta;
+      if (!firstBounds(axis_x, delta, q.lb(N), q.ub(N))) return qp::Status::Infeasible;
+      return q.solver.solve(q.g, q.C, q.lb, q.ub);
+    };
+    qs = attempt(0.0);
     // Infeasible: widen the bounds step by step, spending the safety inset first, so the CoP
     // leaves the inset bounds as little as possible and the feet only when it must.
     const double step0 = params_.inset > 0.0 ? 0.25 * params_.inset : 0.01;
     double delta = step0;
     while (qs == qp::Status::Infeasible && delta <= 16.0 * step0 + 1e-12) {
-      q.lb.array() = q.lb0.array() - delta;
-      q.ub.array() = q.ub0.array() + delta;
       q.solver.resetWarmStart();
-      qs = q.solver.solve(q.g, q.C, q.lb, q.ub);
+      qs = attempt(delta);
       if (qs == qp::Status::Solved) {
         status = status == MpcStatus::Failed ? status : MpcStatus::Relaxed;
         out.relaxed_by = std::max(out.relaxed_by, delta);
@@ -426,10 +457,9 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
     }
     return true;
   };
-  const bool okx = solveAxis(*qx_, out.qp_status_x);
-  const bool oky = solveAxis(*qy_, out.qp_status_y);
+  const bool okx = solveAxis(*qx_, true, out.qp_status_x);
+  const bool oky = solveAxis(*qy_, false, out.qp_status_y);
   const double s0 = sqrtT0_[static_cast<std::size_t>(p)];
-  const int c0 = col_slot_[0];
   out.jerk_x = okx ? qx_->solver.x()(c0) / s0 : last_jx_;
   out.jerk_y = oky ? qy_->solver.x()(c0) / s0 : last_jy_;
   last_jx_ = out.jerk_x;

@@ -105,7 +105,9 @@ class Mpc {
   const MpcParams& params() const { return params_; }
   const HorizonPrediction& horizon() const { return horizon_; }
   const SupportSchedule& schedule() const { return schedule_; }
-  /// Qp only: number of constraint rows per axis.
+  /// Qp only: number of constraint rows per axis given to the solver (the N grid samples, one
+  /// row bounding the first jerk, which stands for every control and plant tick of the first
+  /// interval, and the N-1 midpoints).
   int constraintRows() const;
   /// Qp only, for tests: the last problem solved on an axis (C, lb, ub in scaled variables) and its
   /// solver.
@@ -134,7 +136,10 @@ class Mpc {
 
   // qp
   int M_ = 0;      // control ticks per interval, T / control_period
-  int rows_ = 0;   // constraint rows per axis
+  int rows_ = 0;   // solver rows per axis
+  int lrows_ = 0;  // logical rows of the tables (first-interval rows included)
+  int n_first_ = 0;
+  std::vector<double> first_c_, first_lo_x_, first_hi_x_, first_lo_y_, first_hi_y_;
   // Per phase p = tick mod M (first interval T0 = (M - p) dt), in logical order:
   std::vector<Eigen::MatrixXd> px_;   // rows x 3
   std::vector<Eigen::MatrixXd> pu_;   // rows x N, scaled variables

@@ -171,7 +171,7 @@ bool DenseQp::validInput(const Eigen::Ref<const Eigen::VectorXd>& g,
       ub.size() != m_) {
     return false;
   }
-  if (!g.allFinite() || !C.allFinite()) return false;
+  if (!g.allFinite() || (settings_.check_matrix && !C.allFinite())) return false;
   for (int i = 0; i < m_; ++i) {
     const double l = lb[i];
     const double u = ub[i];

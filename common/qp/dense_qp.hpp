@@ -37,6 +37,9 @@ struct Settings {
   // A constraint whose normal, in the metric of H^-1, has a component orthogonal to the working
   // set smaller than this fraction of its norm is treated as linearly dependent on it.
   double linear_dependence_tolerance = 1e-10;
+  // Check C for NaN/inf on every solve. A caller whose C comes from tables it validated at
+  // setup (the MPC) may turn this off; g, lb and ub are always checked.
+  bool check_matrix = true;
   // Start from the previous solve's working set (re-validated) instead of the unconstrained
   // minimum.
   bool warm_start = true;
