@@ -69,6 +69,7 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
       qos.history().depth = ov.history_depth;
     }
   }
+  if (ov.strength >= 0) qos.ownership_strength().value = static_cast<uint32_t>(ov.strength);
   impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");

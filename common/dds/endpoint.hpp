@@ -21,6 +21,8 @@ struct EndpointQosOverride {
   bool expects_inline_qos = false;  ///< readers only
   int ownership_strength = 0;       ///< writers with exclusive ownership only
   int history_depth = 0;            ///< 0 keeps the profile's
+  /// Writers: ownership strength to use instead of the profile's, kept even when `set` is false.
+  int strength = -1;                ///< -1 keeps the profile's
 };
 
 /// Metadata of a received sample. Times in ns since the Unix epoch; -1 if unknown.

@@ -22,6 +22,10 @@ enum class TopicKind {
   kState,   ///< RELIABLE, VOLATILE, KEEP_LAST 50: walk_state_writer / walk_state_reader
   kPlan,    ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: walk_plan_writer / walk_plan_reader
   kStatus,  ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: walk_status_writer / walk_status_reader
+  /// RELIABLE, VOLATILE, KEEP_LAST 50, EXCLUSIVE ownership with a deadline: walk_owned_writer /
+  /// walk_owned_reader. mpc/com_plan, so a hot-standby MPC of lower strength takes over when the
+  /// primary stops (the reader's deadline sets how fast).
+  kOwnedState,
 };
 
 /// The kind of one of our topics: plans and commands are kPlan, system/status is kStatus,
@@ -32,6 +36,7 @@ constexpr TopicKind kindOfTopic(std::string_view topic) {
     return TopicKind::kPlan;
   }
   if (topic == topics::kStatus) return TopicKind::kStatus;
+  if (topic == topics::kComPlan) return TopicKind::kOwnedState;
   return TopicKind::kState;
 }
 
@@ -40,6 +45,7 @@ constexpr const char* writerProfile(TopicKind kind) {
   switch (kind) {
     case TopicKind::kPlan: return "walk_plan_writer";
     case TopicKind::kStatus: return "walk_status_writer";
+    case TopicKind::kOwnedState: return "walk_owned_writer";
     case TopicKind::kState: break;
   }
   return "walk_state_writer";
@@ -48,6 +54,7 @@ constexpr const char* readerProfile(TopicKind kind) {
   switch (kind) {
     case TopicKind::kPlan: return "walk_plan_reader";
     case TopicKind::kStatus: return "walk_status_reader";
+    case TopicKind::kOwnedState: return "walk_owned_reader";
     case TopicKind::kState: break;
   }
   return "walk_state_reader";

@@ -21,6 +21,11 @@ class Writer {
       : base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kind) {}
   Writer(Participant& participant, const std::string& topic)
       : Writer(participant, topic, kindOfTopic(topic)) {}
+  /// Setup-only. An exclusive-ownership stream (kOwnedState) written with `strength`: among live
+  /// writers the strongest one's samples are delivered.
+  Writer(Participant& participant, const std::string& topic, int strength)
+      : base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kindOfTopic(topic),
+              strengthOverride(strength)) {}
 
   /// Publishes one sample. Loop-safe (may block briefly on a full reliable history).
   bool write(const T& sample) { return base_.write(&sample); }
@@ -41,6 +46,11 @@ class Writer {
   const std::string& topicName() const { return base_.topicName(); }
 
  private:
+  static EndpointQosOverride strengthOverride(int strength) {
+    EndpointQosOverride o;
+    o.strength = strength;
+    return o;
+  }
   detail::WriterBase base_;
 };
 

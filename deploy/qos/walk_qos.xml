@@ -77,6 +77,37 @@
       </qos>
     </data_reader>
 
+    <!-- mpc/com_plan: a state stream with EXCLUSIVE ownership, so a hot-standby MPC (lower
+         strength) takes over when the primary stops. The reader's deadline (50 ms wall time) is
+         how long a silent owner keeps the stream; in lockstep the plans come well under 1 ms
+         apart, and the MPC repeats its last plan while the pipeline waits. -->
+    <data_writer profile_name="walk_owned_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="walk_owned_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
     <!-- system/status: the latest status of every service, also for late joiners. -->
     <data_writer profile_name="walk_status_writer">
       <topic>

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <csignal>
@@ -54,7 +55,7 @@ int main(int argc, char** argv) {
       "DDS, waits for them to be ready, runs to the end, stops everything and evaluates the recording."};
   std::string scenario_file, out, bin = exeDir();
   int domain = -1;
-  bool realtime = false, no_record = false;
+  bool realtime = false, no_record = false, standby = false;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
+  app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
   CLI11_PARSE(app, argc, argv);
 
@@ -88,7 +90,14 @@ int main(int argc, char** argv) {
     }
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
     specs.push_back({"walk-estimator", {exe("walk-estimator"), "--domain", dom, "--scenario", scen}, false});
-    specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen}, false});
+    specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--strength", "100"}, false});
+    if (standby) {
+      specs.push_back({"walk-mpc-standby",
+                       {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--name", "walk-mpc-standby",
+                        "--strength", "50"},
+                       false});
+      require += ",walk-mpc-standby";
+    }
     if (sc.push.push.fraction > 0) {
       specs.push_back({"walk-injector", {exe("walk-injector"), "--domain", dom, "--scenario", scen}, false});
       require += ",walk-injector";
@@ -128,6 +137,7 @@ int main(int argc, char** argv) {
     std::string failure;
     double last_progress = -1;
     const std::size_t plant_index = children.size() - 1;
+    std::vector<std::string> failovers;
     for (;;) {
       msg::ServiceStatus st;
       while (status.take(st)) {
@@ -141,6 +151,19 @@ int main(int argc, char** argv) {
       if (i >= 0) {
         const auto& c = children[static_cast<std::size_t>(i)];
         if (static_cast<std::size_t>(i) == plant_index && c.clean()) break;
+        // A dead MPC with its partner alive is a failover, not a failure.
+        const bool mpc = c.spec.name == "walk-mpc" || c.spec.name == "walk-mpc-standby";
+        bool partner_alive = false;
+        for (const auto& o : children)
+          if (&o != &c && !o.exited && (o.spec.name == "walk-mpc" || o.spec.name == "walk-mpc-standby"))
+            partner_alive = true;
+        if (mpc && partner_alive) {
+          const double at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::fprintf(stderr, "walk-launch: FAILOVER: %s (pid %d) died (%s) at %.2f s wall; the other MPC goes on\n",
+                       c.spec.name.c_str(), c.pid, c.describe().c_str(), at);
+          failovers.push_back(c.spec.name);
+          continue;
+        }
         failure = c.spec.name + " (pid " + std::to_string(c.pid) + ") died: " + c.describe();
         rc = 3;
         break;
@@ -167,7 +190,9 @@ int main(int argc, char** argv) {
     launcher::cleanSharedMemory();
     for (const auto* group : {&services, &recorder})
       for (const auto& c : *group) {
-        const bool ok = c.clean() || (rc != 0 && c.exited && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGTERM);
+        const bool failed_over = std::find(failovers.begin(), failovers.end(), c.spec.name) != failovers.end();
+        const bool ok = c.clean() || failed_over ||
+                        (rc != 0 && c.exited && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGTERM);
         std::fprintf(stderr, "walk-launch: %-16s pid %-7d %s\n", c.spec.name.c_str(), c.pid, c.describe().c_str());
         if (!ok && rc == 0) {
           rc = 3;

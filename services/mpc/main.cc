@@ -13,12 +13,15 @@ int main(int argc, char** argv) {
   walk::service::addCommonOptions(app, common);
   std::string scheme;
   std::string name = "walk-mpc";
+  int strength = 100;
   std::optional<int> N;
   std::optional<double> T;
   app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp"}));
   app.add_option("--T", T, "override the horizon interval [s]");
   app.add_option("--N", N, "override the horizon length");
   app.add_option("--name", name, "service name on system/status");
+  app.add_option("--strength", strength, "ownership strength of mpc/com_plan (a hot standby runs lower)")
+      ->check(CLI::Range(0, 1000000));
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain(name, [&] {
     walk::service::installStopHandlers();
@@ -34,13 +37,13 @@ int main(int argc, char** argv) {
     if (N) sc.mpc.N = *N;
     sc.validate();
     walk::dds::Participant participant(name, common.domain);
-    walk::mpc::MpcService svc(participant, sc, name);
+    walk::mpc::MpcService svc(participant, sc, name, strength);
     if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
       svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");
       throw std::runtime_error("no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout");
     }
     svc.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(100));
+    while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(20));
     svc.status().publish(walk::dds::status::kDone);
     svc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;

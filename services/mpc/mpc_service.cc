@@ -10,13 +10,14 @@ namespace walk::mpc {
 
 using service::vec3;
 
-MpcService::MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name)
+MpcService::MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name,
+                       int strength)
     : sc_(sc),
       period_ticks_(service::ticksPerControl(sc.mpc.control_period)),
       mpc_(sc.mpc),
       com_reader_(participant, dds::topics::kComState, 4096),
       plan_reader_(participant, dds::topics::kFootstepPlan, 16),
-      plan_writer_(participant, dds::topics::kComPlan),
+      plan_writer_(participant, dds::topics::kComPlan, strength),
       status_(participant, name) {
   out_.scheme(lipm::to_string(sc.mpc.scheme));
   out_.control_period(sc.mpc.control_period);
@@ -57,7 +58,13 @@ bool MpcService::waitForPeers(std::chrono::milliseconds timeout) {
 
 bool MpcService::step(std::chrono::milliseconds timeout) {
   msg::ComState s;
-  if (!com_reader_.waitForSample(s, timeout)) return false;
+  if (!com_reader_.waitForSample(s, timeout)) {
+    if (have_out_) {
+      plan_writer_.write(out_);
+      ++repeated_;
+    }
+    return false;
+  }
   if (s.tick() % static_cast<std::uint64_t>(period_ticks_) != 0) return true;
   takePlans();
   const std::string err = service::checkComState(s);
@@ -95,6 +102,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   out_.iterations(result_.iterations);
   out_.active_constraints(result_.active_constraints);
   plan_writer_.write(out_);
+  have_out_ = true;
   ++published_;
   if (st == lipm::MpcStatus::Relaxed || st == lipm::MpcStatus::Failed) {
     status_.publishError(dds::status::kDegraded, std::string("qp ") + lipm::to_string(st) + " at tick " +

@@ -7,6 +7,11 @@
 //   writes  mpc/com_plan           ComPlan       one per control period, tick = the state's tick
 //           system/status          ServiceStatus
 //
+// mpc/com_plan has EXCLUSIVE ownership: a hot standby (a second walk-mpc with a lower
+// --strength) computes the same plans, and readers take the strongest live writer's. While the
+// pipeline waits (no new CoM state for `repeat_after`), the MPC repeats its last plan, so that
+// after a failover the standby's answer to the pending tick reaches the plant.
+//
 // A CoM state with NaN or out-of-range values is rejected: the plan for that tick repeats the
 // last valid plan's jerk (status "invalid_input"), so the lockstep plant never waits forever, and
 // system/status says degraded with the reason.
@@ -25,13 +30,15 @@ namespace walk::mpc {
 class MpcService {
  public:
   /// Setup-only. Allocates the MPC workspace.
-  MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name = "walk-mpc");
+  MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name = "walk-mpc",
+             int strength = 100);
   /// Setup-only: waits for the CoM state writer, the plan's reader and a footstep plan.
   bool waitForPeers(std::chrono::milliseconds timeout);
   /// One tick. Loop-safe (the MPC step allocates nothing; a new footstep plan reallocates).
   bool step(std::chrono::milliseconds timeout);
   dds::StatusPublisher& status() { return status_; }
   std::uint64_t plansPublished() const { return published_; }
+  std::uint64_t plansRepeated() const { return repeated_; }
 
  private:
   void takePlans();
@@ -49,7 +56,9 @@ class MpcService {
   msg::ComState last_state_;
   bool have_state_ = false;
   std::uint64_t published_ = 0;
+  std::uint64_t repeated_ = 0;
   std::uint64_t rejected_ = 0;
+  bool have_out_ = false;
 };
 
 }  // namespace walk::mpc

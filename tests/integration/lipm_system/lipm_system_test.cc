@@ -16,6 +16,7 @@
 #include "dds/raw.hpp"
 #include "dds/topics.hpp"
 #include "mcap/mcap.hpp"
+#include "dds/types.hpp"
 #include "services/launcher/evaluate.hpp"
 
 namespace fs = std::filesystem;
@@ -83,8 +84,12 @@ TEST_P(SchemeWalk, CanonicalWalkCompletesAndMatchesWalkLipm) {
     EXPECT_EQ(c.missing_ticks, 0u) << t;
     EXPECT_EQ(c.duplicates, 0u) << t;
   }
+  // One plan per control tick (the MPC may repeat its last plan while the pipeline waits, e.g.
+  // after the plant stopped: repeats carry the same tick).
   const auto& plans = ev.ticks.at("mpc/com_plan");
-  EXPECT_EQ(plans.count, 2001u);
+  EXPECT_EQ(plans.distinct_ticks, 2001u);
+  EXPECT_EQ(plans.first_tick, 0u);
+  EXPECT_EQ(plans.last_tick, 10000u);
   EXPECT_EQ(plans.missing_ticks, 0u);
   EXPECT_GE(ev.messages.at("planner/footstep_plan"), 1u);
   EXPECT_GE(ev.messages.at("system/status"), 5u);
@@ -212,6 +217,56 @@ TEST(LipmSystem, KilledServiceStopsEverythingAndIsNamed) {
   std::string n;
   int pid;
   while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n << " " << pid;
+}
+
+TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
+  // Kill the primary MPC with SIGKILL at several moments of the walk; the standby's plans take
+  // over (exclusive ownership), the walk goes on identical to walk-lipm.
+  const std::string scenario = kSrc + "/deploy/scenarios/canonical-qp.yaml";
+  const std::string ref_csv = outDir("failover-ref") + "/walk-lipm.csv";
+  ASSERT_EQ(run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", ref_csv}, 60, ref_csv + ".txt").exit_code, 0);
+  const auto rows = readCsv(ref_csv);
+  for (int delay_ms : {150, 600}) {
+    const std::string out = outDir("failover-" + std::to_string(delay_ms));
+    auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out, "--standby"}, out + "/launch.txt");
+    const int mpc = waitForPid(out + "/pids.txt", "walk-mpc", 30);
+    ASSERT_GT(mpc, 0);
+    ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+    // Wait until the plant runs (it announces running on system/status; the run.mcap grows).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline &&
+           walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    ASSERT_EQ(kill(mpc, SIGKILL), 0);
+    const auto r = launch.wait(120);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid " + std::to_string(mpc) + ")"), std::string::npos) << r.output;
+    const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
+    EXPECT_TRUE(ev.survived) << ev.reason;
+    EXPECT_EQ(ev.ticks.at("plant/state").count, 10001u);
+    double worst = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      worst = std::max(worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")));
+    EXPECT_LT(worst, 1e-3);
+    // Failover time: the longest wall-clock gap between consecutive new plans in the recording.
+    const auto f = walk::mcap::readMcap(out + "/run.mcap");
+    std::int64_t last = -1, gap = 0;
+    std::uint64_t last_tick = 0;
+    for (const auto& m : f.messages) {
+      const auto* ch = f.channel(m.channel_id);
+      if (!ch || ch->topic != "mpc/com_plan") continue;
+      walk::msg::ComPlan p;
+      if (!walk::dds::decodeCdr(m.data, p) || (last >= 0 && p.tick() <= last_tick)) continue;
+      if (last >= 0) gap = std::max(gap, static_cast<std::int64_t>(m.log_time) - last);
+      last = static_cast<std::int64_t>(m.log_time);
+      last_tick = p.tick();
+    }
+    std::printf("kill after %d ms: failover time (longest gap between new plans) %.1f ms, CoM vs walk-lipm %.2g m\n",
+                delay_ms, gap / 1e6, worst);
+    EXPECT_LT(gap, 2000000000);
+  }
 }
 
 TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
