@@ -11,12 +11,29 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <atomic>
+#include <iomanip>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 #include "lipm/preview.hpp"
 #include "lipm/simulate.hpp"
 #include "plot/figure.hpp"
 #include "scenario/scenario.hpp"
+
+namespace walk {
+inline std::string readText(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+}  // namespace walk
 
 namespace {
 
@@ -106,6 +123,81 @@ int stabilitySweep() {
   return 0;
 }
 
+// The largest survivable push per scheme and direction on the LIPM (fixed footsteps,
+// dv = f sqrt(2 g 0.5)), by bisection to `tol`, two runs at a time.
+int pushSweep(const std::string& dir, double tol, double inset) {
+  struct Job {
+    walk::lipm::Scheme scheme;
+    int direction;
+    int N;
+    double T;
+    double result = 0;
+    int runs = 0;
+    std::string label() const {
+      return N * T > 2.0 ? std::string(walk::lipm::to_string(scheme)) + " (NT = " + std::to_string(N * T).substr(0, 3) + " s)"
+                         : walk::lipm::to_string(scheme);
+    }
+  };
+  std::vector<Job> jobs;
+  // The paper's three schemes with its parameters, and the qp with a 3 s horizon (beyond the paper).
+  for (int d : {1, -1}) jobs.push_back({walk::lipm::Scheme::Tracking, d, 300, 0.005});
+  for (int d : {1, -1}) jobs.push_back({walk::lipm::Scheme::Preview, d, 300, 0.005});
+  for (int d : {1, -1}) jobs.push_back({walk::lipm::Scheme::Qp, d, 16, 0.1});
+  for (int d : {1, -1}) jobs.push_back({walk::lipm::Scheme::Qp, d, 30, 0.1});
+  std::atomic<std::size_t> next{0};
+  std::mutex io;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < jobs.size();) {
+      auto& j = jobs[i];
+      walk::lipm::LipmRunConfig c;
+      c.mpc = walk::lipm::MpcParams::defaults(j.scheme);
+      c.mpc.N = j.N;
+      c.mpc.T = j.T;
+      c.mpc.inset = inset;
+      c.mpc.predict_horizon = false;
+      j.result = walk::lipm::largestSurvivablePush(c, j.direction, 1.0, tol, &j.runs);
+      std::lock_guard<std::mutex> lock(io);
+      std::fprintf(stderr, "walk-lipm sweep: %-18s dir %+d: %.1f%% (%d runs, %.1f s)\n", j.label().c_str(),
+                   j.direction, 100 * j.result, j.runs,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  };
+  std::thread a(worker), b(worker);
+  a.join();
+  b.join();
+  std::filesystem::create_directories(dir);
+  std::ofstream md(dir + "/lipm-sweep.md"), js(dir + "/lipm-sweep.json");
+  md << std::fixed << std::setprecision(1);
+  md << "Largest survivable push (mass fraction, bisection to " << 100 * tol << "%), LIPM, fixed footsteps, push at 2.5 s\n\n";
+  md << "| scheme | push +y (toward the left foot) | push -y (toward the right foot) | paper (robot) |\n|---|---|---|---|\n";
+  const char* paper[] = {"4% survives (Fig. 5)", "20% survives (Fig. 6)", "33% survives (Figs. 8-9)", "-"};
+  js << "{\"model\":\"lipm\",\"tolerance\":" << tol << ",\"results\":[";
+  walk::plot::Figure fig(900, 520);
+  auto& bc = fig.barChart();
+  bc.title = "Largest survivable push on the LIPM (fixed footsteps, push at t = 2.5 s)";
+  bc.ylabel = "mass fraction [%]";
+  bc.groups = {"tracking", "preview", "qp", "qp, NT = 3 s"};
+  walk::plot::BarSeries plus{"push +y", walk::plot::Color{0.1, 0.3, 0.75}, {}}, minus{"push -y", walk::plot::Color{0.85, 0.4, 0.1}, {}};
+  for (std::size_t i = 0; i < jobs.size(); i += 2) {
+    md << "| " << jobs[i].label() << " | " << 100 * jobs[i].result << "% | "
+       << 100 * jobs[i + 1].result << "% | " << paper[i / 2] << " |\n";
+    plus.values.push_back(100 * jobs[i].result);
+    minus.values.push_back(100 * jobs[i + 1].result);
+  }
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    js << (i ? "," : "") << "{\"scheme\":\"" << walk::lipm::to_string(jobs[i].scheme) << "\",\"N\":" << jobs[i].N
+       << ",\"T\":" << jobs[i].T << ",\"direction\":"
+       << jobs[i].direction << ",\"largest_fraction\":" << jobs[i].result << ",\"runs\":" << jobs[i].runs << "}";
+  js << "]}\n";
+  bc.series = {plus, minus};
+  fig.save(dir + "/lipm-sweep.png");
+  md.close();
+  js.close();
+  std::printf("%s", walk::readText(dir + "/lipm-sweep.md").c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,6 +209,8 @@ int main(int argc, char** argv) {
   std::optional<double> T, rq, dt, inset, step_length, duration, push_fraction, push_time;
   std::optional<int> N, push_dir;
   bool stability = false, sweep = false;
+  std::string push_sweep_dir;
+  double sweep_tol = 0.01;
   app.add_option("--scheme", scheme_name, "tracking | preview | qp")->check(CLI::IsMember({"tracking", "preview", "qp"}));
   app.add_option("--scenario", scenario_file, "scenario YAML (flags given here override it)");
   app.add_option("--T", T, "horizon interval [s] (default: qp 0.1, preview/tracking 0.005)");
@@ -133,10 +227,16 @@ int main(int argc, char** argv) {
   app.add_option("--plot", png, "write a paper-style figure (PNG)");
   app.add_flag("--stability", stability, "print the 3 eigenvalue magnitudes of (14) for --T --N --rq [--dt], then stable/unstable");
   app.add_flag("--stability-sweep", sweep, "print the spectral radius of (14) over horizon length NT and N");
+  app.add_option("--push-sweep", push_sweep_dir,
+                 "find the largest survivable push of each scheme and direction by bisection; write "
+                 "lipm-sweep.{md,json,png} into this folder");
+  app.add_option("--sweep-tolerance", sweep_tol, "bisection tolerance of --push-sweep (mass fraction)")
+      ->check(CLI::Range(0.001, 0.2));
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (sweep) return stabilitySweep();
+    if (!push_sweep_dir.empty()) return pushSweep(push_sweep_dir, sweep_tol, inset.value_or(0.04));
     if (stability) {
       walk::lipm::PreviewParams pp{T.value_or(0.005), N.value_or(300), rq.value_or(1e-6)};
       walk::lipm::PreviewGains g(walk::lipm::LipmParams{}, pp);
