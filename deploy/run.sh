@@ -31,10 +31,23 @@ lipm fig5-lipm-tracking-4pct --scheme tracking --push-fraction 0.04 --inset 0
 lipm fig6-lipm-preview-20pct --scheme preview --push-fraction 0.20
 lipm fig8-lipm-qp-33pct      --scheme qp --push-fraction 0.33
 "$BIN/walk-lipm" --stability-sweep > "$OUT/stability-sweep.txt"
+"$BIN/walk-lipm" --push-sweep "$OUT" 2>/dev/null > /dev/null
+echo "  LIPM push sweep            $OUT/lipm-sweep.md"
 echo "  stability sweep            $OUT/stability-sweep.txt"
 
-if [ -x "$BIN/walk-launch" ] && [ -f "$ROOT/deploy/launch.sh" ]; then
-  echo "== Full system over DDS: $(basename "${WALK_MAIN_SCENARIO:-$ROOT/deploy/scenarios/main.yaml}")"
-  "$ROOT/deploy/launch.sh" "${WALK_MAIN_SCENARIO:-$ROOT/deploy/scenarios/main.yaml}" --out "$OUT/system"
+MAIN="${WALK_MAIN_SCENARIO:-$ROOT/deploy/scenarios/main.yaml}"
+[ -f "$MAIN" ] || MAIN="$ROOT/deploy/scenarios/canonical-qp.yaml"
+echo "== Full system over DDS: $(basename "$MAIN") (every service its own process)"
+rc=0
+"$ROOT/deploy/launch.sh" "$MAIN" --out "$OUT/system" > /dev/null || rc=$?
+case $rc in
+  0) echo "  survived: recording $OUT/system/run.mcap, summary $OUT/system/summary.json, figure $OUT/system/run.png" ;;
+  4) echo "  the walk did not survive (see $OUT/system/summary.json)" ;;
+  *) echo "  the run failed (exit $rc): logs in $OUT/system/logs" ;;
+esac
+if [ -f "$OUT/system/run.mcap" ]; then
+  "$BIN/walk-report" "$OUT/system/run.mcap" --json "$OUT/system/report.json" > "$OUT/system/report.txt" 2>&1 || true
+  echo "  pipeline report            $OUT/system/report.txt"
 fi
 echo "run: results in $OUT"
+exit $rc
