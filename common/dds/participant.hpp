@@ -22,8 +22,10 @@ namespace walk::dds {
 /// not an integer in [0, 232].
 int domainIdFromEnv();
 
-/// A domain id in [100, 232] unique to this process and call (pid and a counter), for tests that
-/// run in parallel.
+/// A domain id in [100, 232] that no other process on the machine holds: each call takes an
+/// exclusive flock on /tmp/walk-dds-domains/<id>.lock, released when the process exits. For
+/// tests that run in parallel (scripts: tests/integration/lib/domain.sh, same locks). Throws
+/// std::runtime_error if all are taken.
 int uniqueTestDomainId();
 
 /// Path of the QoS profiles file: env WALK_QOS_FILE, else deploy/qos/walk_qos.xml searched

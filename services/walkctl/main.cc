@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
   CLI::App app{"walkctl: inspect and command the walking controller over DDS."};
   app.require_subcommand(1);
   int domain = -1;
-  double wait = 1.0;
+  double wait = 2.0;
 
   auto addDomain = [&](CLI::App* sub) {
     sub->add_option("--domain", domain, "DDS domain id (default: env WALK_DOMAIN_ID, else 0)")

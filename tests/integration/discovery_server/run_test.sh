@@ -7,7 +7,8 @@ WORK=$3
 XML=$4
 command -v fast-discovery-server >/dev/null || { echo "SKIP: fast-discovery-server not installed"; exit 77; }
 mkdir -p "$WORK"
-DOMAIN=$(( 100 + ($$ % 120) ))
+source "$(dirname "$0")/../lib/domain.sh"
+walk_reserve_domain || exit 1
 PORT=$(( 20000 + ($$ % 20000) ))
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done; sleep 0.3; for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; }

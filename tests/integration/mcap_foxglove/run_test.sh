@@ -19,7 +19,8 @@ if [ ! -d "$NPM_DIR/node_modules/@foxglove/omgidl-serialization" ]; then
     echo "FAIL: npm install of @mcap/core / @foxglove/omgidl-serialization failed"; exit 1; }
 fi
 
-DOMAIN=$(( 100 + ($$ % 120) ))
+source "$(dirname "$0")/../lib/domain.sh"
+walk_reserve_domain || exit 1
 MCAP="$WORK/recording.mcap"
 EXPECTED="$WORK/expected.jsonl"
 rm -f "$MCAP" "$EXPECTED"

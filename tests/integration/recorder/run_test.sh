@@ -5,7 +5,8 @@ BIN=$1
 TBIN=$2
 WORK=$3
 mkdir -p "$WORK"
-DOMAIN=$(( 100 + ($$ % 120) ))
+source "$(dirname "$0")/../lib/domain.sh"
+walk_reserve_domain || exit 1
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; }
 trap cleanup EXIT

@@ -4,7 +4,8 @@ set -u
 BIN=$1
 WORK=$2
 mkdir -p "$WORK"
-DOMAIN=$(( 100 + ($$ % 120) ))
+source "$(dirname "$0")/../lib/domain.sh"
+walk_reserve_domain || exit 1
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; }
 trap cleanup EXIT
@@ -48,9 +49,9 @@ p = json.load(open('$WORK/push.json'))
 assert abs(p['mass'] - 0.15 * 58) < 1e-12 and p['direction']['y'] == -1.0
 assert abs(p['impulse'] - p['mass'] * math.sqrt(2 * 9.81 * 0.5)) < 1e-9
 " || fail "push values"
-timeout 20 "$BIN/walkctl" status --domain "$DOMAIN" --wait 1.5 > "$WORK/status.txt" || fail "status exit $?"
+timeout 20 "$BIN/walkctl" status --domain "$DOMAIN" --wait 3 > "$WORK/status.txt" || fail "status exit $?"
 grep -qE "^recorder +(ready|running)" "$WORK/status.txt" || fail "status: $(cat "$WORK/status.txt")"
-timeout 20 "$BIN/walkctl" topics --domain "$DOMAIN" --wait 1.5 > "$WORK/topics.txt" || fail "topics exit $?"
+timeout 20 "$BIN/walkctl" topics --domain "$DOMAIN" --wait 3 > "$WORK/topics.txt" || fail "topics exit $?"
 grep -qE "^system/status +walk::msg::ServiceStatus +1 " "$WORK/topics.txt" || fail "topics: $(cat "$WORK/topics.txt")"
 kill -INT "$REC"; wait "$REC" || fail "recorder exit $?"
 echo OK
