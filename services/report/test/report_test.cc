@@ -78,6 +78,43 @@ TEST(Report, CountsRatesAndLatency) {
   std::remove(path.c_str());
 }
 
+TEST(Report, LateralSeriesFromGroundTruthAndPlan) {
+  const std::string path = tempPath("report_lateral") + ".mcap";
+  {
+    mcap::McapWriter w;
+    w.open(path);
+    const auto cg = w.addChannel(w.addSchema("walk::msg::GroundTruth", "omgidl", "-"), "plant/ground_truth", "cdr");
+    const auto cp = w.addChannel(w.addSchema("walk::msg::FootstepPlan", "omgidl", "-"), "planner/footstep_plan", "cdr");
+    for (std::uint32_t k = 0; k < 10; ++k) {
+      msg::GroundTruth g;
+      g.time(0.001 * k);
+      g.com_position().y(0.01 * k);
+      g.cop().y(-0.02 * k);
+      const auto b = dds::encodeCdr(g);
+      w.write(cg, k, 1000 + k, 1000 + k, b.data(), b.size());
+    }
+    msg::FootstepPlan p;
+    msg::SupportPhase ph;
+    ph.t_start(0.0);
+    ph.t_end(2.5);
+    ph.y_min(-0.17);
+    ph.y_max(0.17);
+    p.phases().push_back(ph);
+    const auto b = dds::encodeCdr(p);
+    w.write(cp, 0, 2000, 2000, b.data(), b.size());
+    w.close();
+  }
+  const auto s = lateralSeries(mcap::readMcap(path));
+  ASSERT_EQ(s.t_com.size(), 10u);
+  EXPECT_EQ(s.com_source, "plant/ground_truth");
+  EXPECT_DOUBLE_EQ(s.com_y[4], 0.04);
+  EXPECT_DOUBLE_EQ(s.cop_y[4], -0.08);
+  ASSERT_EQ(s.t_bounds.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.t_bounds[1], 2.5);
+  EXPECT_DOUBLE_EQ(s.y_min[0], -0.17);
+  std::remove(path.c_str());
+}
+
 TEST(Report, QuantileInterpolates) {
   EXPECT_DOUBLE_EQ(quantile({3.0, 1.0, 2.0}, 0.5), 2.0);
   EXPECT_DOUBLE_EQ(quantile({1.0, 2.0}, 0.5), 1.5);
