@@ -8,3 +8,7 @@ add_executable(walk-recorder main.cc)
 walk_warnings(walk-recorder)
 target_link_libraries(walk-recorder PRIVATE walk_recorder_lib CLI11::CLI11)
 install(TARGETS walk-recorder RUNTIME DESTINATION bin)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(walk_recorder_test SOURCES test/recorder_test.cc LIBS walk_recorder_lib LABELS recorder)
+endif()
