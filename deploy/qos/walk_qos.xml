@@ -4,6 +4,12 @@
      Network: loopback only (UDPv4 on 127.0.0.1 plus shared memory, built-in transports off);
      WALK_DDS_INTERFACE and WALK_DISCOVERY_SERVER override it in code for multi-host runs. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Participants of one process talk through shared memory too: Fast DDS 2.9's intraprocess
+       delivery crashed (StatefulWriter::intraprocess_gap) when an endpoint was deleted after
+       another participant of the same process. -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
@@ -30,10 +36,12 @@
     </participant>
 
     <!-- State streams (plant/state, estimator/com_state, mpc/com_plan, wbc/joint_command, ...):
-         every sample matters for lockstep, late joiners do not need the past. -->
+         every sample matters for lockstep and the recording, late joiners do not need the past.
+         The writer keeps 1000 samples (1 s at 1 kHz) so that a reader that fell behind (the
+         recorder of a lockstep run at 10x real time) can still have lost packets repaired. -->
     <data_writer profile_name="walk_state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
@@ -45,7 +53,7 @@
     </data_writer>
     <data_reader profile_name="walk_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -1,4 +1,6 @@
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -161,21 +163,49 @@ TEST(WriterReader, ThousandStatesNoLoss) {
   ASSERT_TRUE(writer.waitForMatched(1, 5s));
   ASSERT_TRUE(reader.waitForWriters(1, 5s));
   constexpr int kN = 1000;
+  // KEEP_LAST 50 keeps every sample only while the writer is less than 50 ahead of the
+  // acknowledgements (as in lockstep); the writer waits for them every 25 samples.
+  bool writes_ok = true;
   std::thread producer([&] {
-    for (int i = 0; i < kN; ++i) ASSERT_TRUE(writer.write(makeState(static_cast<std::uint64_t>(i))));
+    for (int i = 0; i < kN && writes_ok; ++i) {
+      writes_ok = writer.write(makeState(static_cast<std::uint64_t>(i)));
+      if (i % 25 == 24) writes_ok = writes_ok && writer.waitForAcknowledgments(5s);
+    }
   });
-  int got = 0;
+  std::vector<PlantState> got;
   PlantState s;
-  while (got < kN && reader.waitForSample(s, 5s)) {
-    ASSERT_EQ(s.tick(), static_cast<std::uint64_t>(got));
-    if (got % 97 == 0) expectStateEq(s, makeState(static_cast<std::uint64_t>(got)));
-    ++got;
-  }
+  while (static_cast<int>(got.size()) < kN && reader.waitForSample(s, 5s)) got.push_back(s);
   producer.join();
-  EXPECT_EQ(got, kN);
+  EXPECT_TRUE(writes_ok);
+  ASSERT_EQ(static_cast<int>(got.size()), kN);
+  for (int i = 0; i < kN; ++i) {
+    ASSERT_EQ(got[static_cast<std::size_t>(i)].tick(), static_cast<std::uint64_t>(i));
+    expectStateEq(got[static_cast<std::size_t>(i)], makeState(static_cast<std::uint64_t>(i)));
+  }
   EXPECT_EQ(reader.dropped(), 0u);
   ASSERT_TRUE(reader.latest().has_value());
   EXPECT_EQ(reader.latest()->tick(), static_cast<std::uint64_t>(kN - 1));
+}
+
+// Deleting endpoints after another participant of the same process is gone (Fast DDS 2.9's
+// intraprocess delivery crashed here; walk_qos.xml turns it off).
+TEST(WriterReader, EndpointsOutliveAnotherParticipant) {
+  const int domain = uniqueTestDomainId();
+  Participant a("a", domain);
+  auto b = std::make_unique<Participant>("b", domain);
+  auto rb = std::make_unique<Reader<PlantState>>(*b, topics::kPlantState);
+  Writer<PlantState> wa(a, topics::kPlantState);
+  ASSERT_TRUE(wa.waitForMatched(1, 5s));
+  for (int i = 0; i < 5; ++i) {
+    Reader<PlantState> ra(a, "test/other_" + std::to_string(i));
+    ASSERT_TRUE(wa.write(makeState(1)));
+  }
+  rb.reset();
+  b.reset();
+  for (int i = 0; i < 20; ++i) {
+    Reader<PlantState> ra(a, "test/after_" + std::to_string(i));
+    ASSERT_TRUE(wa.write(makeState(2)));
+  }
 }
 
 TEST(WriterReader, LateJoinerGetsLatestCommand) {
