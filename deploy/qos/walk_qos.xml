@@ -35,29 +35,30 @@
       </rtps>
     </participant>
 
-    <!-- State streams (plant/state, estimator/com_state, mpc/com_plan, wbc/joint_command, ...):
-         every sample matters for lockstep and the recording, late joiners do not need the past.
-         The writer keeps 1000 samples (1 s at 1 kHz) so that a reader that fell behind (the
-         recorder of a lockstep run at 10x real time) can still have lost packets repaired. -->
+    <!-- State streams (plant/state, estimator/com_state, wbc/joint_command, ...): every sample
+         matters for lockstep and the recording. TRANSIENT_LOCAL because at start-up a reader
+         can see its match before the writer does; the writer's history then still reaches it.
+         Writer and reader keep 5000 samples (0.5 s of a lockstep run at 10x real time) so that a
+         reader that fell behind (the recorder on a loaded machine) loses nothing. -->
     <data_writer profile_name="walk_state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_writer>
     <data_reader profile_name="walk_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
 
@@ -91,7 +92,7 @@
          apart, and the MPC repeats its last plan while the pipeline waits. -->
     <data_writer profile_name="walk_owned_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
@@ -106,7 +107,7 @@
     </data_writer>
     <data_reader profile_name="walk_owned_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

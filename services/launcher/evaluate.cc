@@ -64,10 +64,28 @@ std::string Evaluation::toJson() const {
 }
 
 Evaluation evaluateRecording(const std::string& path, double inset, double impact_window) {
+  return evaluateRecordings({path}, inset, impact_window);
+}
+
+Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inset, double impact_window) {
   Evaluation e;
-  e.file = path;
-  const mcap::McapFile f = mcap::readMcap(path);
-  e.truncated = f.truncated;
+  mcap::McapFile f;
+  for (const auto& path : paths) {
+    e.file += (e.file.empty() ? "" : ",") + path;
+    mcap::McapFile part = mcap::readMcap(path);
+    e.truncated = e.truncated || part.truncated;
+    // Channel ids are per file: renumber this file's channels after the ones seen so far.
+    const std::uint16_t offset = static_cast<std::uint16_t>(f.channels.empty() ? 0 : f.channels.rbegin()->first + 1);
+    for (auto [id, ch] : part.channels) {
+      ch.id = static_cast<std::uint16_t>(id + offset);
+      ch.schema_id = 0;
+      f.channels[ch.id] = ch;
+    }
+    for (auto& m : part.messages) {
+      m.channel_id = static_cast<std::uint16_t>(m.channel_id + offset);
+      f.messages.push_back(std::move(m));
+    }
+  }
   std::map<std::string, TickSet> ticksets;
   lipm::SupportSchedule schedule;
   bool have_plan = false;

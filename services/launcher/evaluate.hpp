@@ -41,6 +41,8 @@ struct Evaluation {
 /// after each perturbation is excluded from the true-support check (the impact itself).
 /// Throws std::runtime_error if the file cannot be read.
 Evaluation evaluateRecording(const std::string& path, double inset, double impact_window = 0.05);
+/// The same over several files of one run (a recorder restarted after a crash), in order.
+Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inset, double impact_window = 0.05);
 
 /// Writes the paper-style figure of a run: CoM thick, CoP thin, limits dashed, lateral and
 /// sagittal, with the MPC's planned CoP when present.

@@ -85,7 +85,12 @@ int main(int argc, char** argv) {
     std::vector<launcher::ProcessSpec> specs;
     std::string require = "walk-estimator,walk-mpc,walk-planner";
     if (!no_record) {
-      specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap}, false});
+      // The recorder is ready once it has subscribed to every stream of the run, so the lockstep
+      // plant, which waits for it, loses no tick.
+      std::string expect = "plant/state,plant/ground_truth,estimator/com_state,mpc/com_plan,planner/footstep_plan";
+      if (robot) expect += ",wbc/joint_command";
+      if (sc.push.push.fraction > 0) expect += ",injector/perturbation";
+      specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap, "--expect", expect}, false});
       require += ",walk-recorder";
     }
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
@@ -138,6 +143,9 @@ int main(int argc, char** argv) {
     double last_progress = -1;
     const std::size_t plant_index = children.size() - 1;
     std::vector<std::string> failovers;
+    std::vector<launcher::Child> dead_recorders;
+    std::vector<std::string> recordings{mcap};
+    int recorder_restarts = 0;
     for (;;) {
       msg::ServiceStatus st;
       while (status.take(st)) {
@@ -157,6 +165,21 @@ int main(int argc, char** argv) {
         for (const auto& o : children)
           if (&o != &c && !o.exited && (o.spec.name == "walk-mpc" || o.spec.name == "walk-mpc-standby"))
             partner_alive = true;
+        if (c.spec.name == "walk-recorder" && rc == 0) {
+          // The recorder died: what it wrote reads back up to its last flush; start a new file
+          // and go on.
+          const std::string next = (fs::path(out) / ("run-" + std::to_string(++recorder_restarts) + ".mcap")).string();
+          launcher::ProcessSpec spec = c.spec;
+          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next};
+          std::fprintf(stderr, "walk-launch: RECORDER RESTART: walk-recorder (pid %d) died (%s); recording to %s\n",
+                       c.pid, c.describe().c_str(), next.c_str());
+          dead_recorders.push_back(c);
+          children[static_cast<std::size_t>(i)] =
+              launcher::startChild(spec, (fs::path(out) / "logs" / "walk-recorder.log").string());
+          pids << "walk-recorder " << children[static_cast<std::size_t>(i)].pid << std::endl;
+          recordings.push_back(next);
+          continue;
+        }
         if (mpc && partner_alive) {
           const double at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           std::fprintf(stderr, "walk-launch: FAILOVER: %s (pid %d) died (%s) at %.2f s wall; the other MPC goes on\n",
@@ -205,7 +228,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "walk-launch: run finished in %.2f s wall\n", wall);
     if (no_record) return 0;
-    const auto ev = launcher::evaluateRecording(mcap, sc.mpc.inset, 0.05);
+    const auto ev = launcher::evaluateRecordings(recordings, sc.mpc.inset, 0.05);
     {
       std::ofstream js(fs::path(out) / "summary.json");
       js << ev.toJson() << "\n";

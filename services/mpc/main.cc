@@ -1,6 +1,7 @@
 // walk-mpc: the tracking, preview or qp scheme as a service. See mpc_service.hpp.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <optional>
 
 #include "dds/participant.hpp"
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
     svc.status().publish(walk::dds::status::kReady);
     while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(20));
     svc.status().publish(walk::dds::status::kDone);
+    std::fprintf(stderr, "%s: published %llu plans and %llu repeats\n", name.c_str(),
+                 static_cast<unsigned long long>(svc.plansPublished()),
+                 static_cast<unsigned long long>(svc.plansRepeated()));
     svc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;
   });

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--topics", cfg.topics, "record only these topics (comma separated)")->delimiter(',');
   app.add_flag("--verbose", cfg.verbose, "print messages per topic to stderr every second");
+  app.add_option("--expect", cfg.expect,
+                 "announce ready on system/status only once these topics are subscribed (comma separated)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   if (!std::isfinite(cfg.duration_s)) {
     std::cerr << "walk-recorder: --duration must be a finite number of seconds >= 0, got " << cfg.duration_s << "\n";

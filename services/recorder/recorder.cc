@@ -40,7 +40,20 @@ Recorder::~Recorder() {
   }
 }
 
-void Recorder::start() { status_.publish(dds::status::kReady); }
+void Recorder::start() {
+  status_.publish(dds::status::kStarting);
+  announceWhenReady();
+}
+
+void Recorder::announceWhenReady() {
+  if (announced_ready_) return;
+  for (const auto& t : config_.expect) {
+    const auto it = streams_.find(t);
+    if (it == streams_.end() || !it->second.reader || it->second.reader->matched() < 1) return;
+  }
+  announced_ready_ = true;
+  status_.publish(dds::status::kReady);
+}
 
 bool Recorder::wanted(const std::string& topic) const {
   return config_.topics.empty() || std::find(config_.topics.begin(), config_.topics.end(), topic) != config_.topics.end();
@@ -143,6 +156,7 @@ bool Recorder::step(std::chrono::milliseconds wait) {
     discover();
   }
   drain();
+  announceWhenReady();
   writer_.maybeFlush();
   progress();
   if (config_.duration_s > 0.0) {

@@ -23,6 +23,9 @@ struct RecorderConfig {
   std::vector<std::string> topics;   ///< record only these; empty: every topic
   bool verbose = false;              ///< progress line on stderr every progress_period
   std::chrono::milliseconds progress_period{1000};
+  /// Announce "ready" only once these topics are subscribed with a matched writer, so that a
+  /// lockstep plant waiting for the recorder loses no sample of them. Empty: ready at start.
+  std::vector<std::string> expect;
 };
 
 /// Records raw CDR samples of every discovered topic (ours and foreign) with log time =
@@ -30,7 +33,7 @@ struct RecorderConfig {
 ///
 /// Topics:
 ///   reads   <every topic on the domain>   raw, QoS matched to the discovered writers
-///   writes  system/status                 walk::msg::ServiceStatus, who = "recorder"
+///   writes  system/status                 walk::msg::ServiceStatus, who = "walk-recorder"
 ///
 /// Known types (walk::msg::*) get an `omgidl` schema holding the whole walk_types.idl text.
 /// Foreign types get no schema (schema id 0, as the MCAP spec defines for schemaless
@@ -79,6 +82,8 @@ class Recorder {
   dds::StatusPublisher status_;
   mcap::McapWriter writer_;
   std::map<std::string, Stream> streams_;  // by topic
+  bool announced_ready_ = false;
+  void announceWhenReady();
   std::map<std::string, std::uint16_t> schemas_;
   std::uint64_t seen_generation_ = ~0ull;
   std::chrono::steady_clock::time_point started_;

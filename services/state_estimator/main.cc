@@ -1,6 +1,8 @@
 // walk-estimator: CoM state from the plant's sensors. See estimator.hpp.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+
 #include "dds/participant.hpp"
 #include "service/service.hpp"
 #include "services/state_estimator/estimator.hpp"
@@ -23,6 +25,7 @@ int main(int argc, char** argv) {
     est.status().publish(walk::dds::status::kReady);
     while (!walk::service::stopRequested()) est.step(std::chrono::milliseconds(100));
     est.status().publish(walk::dds::status::kDone);
+    std::fprintf(stderr, "walk-estimator: published %llu com states\n", static_cast<unsigned long long>(est.published()));
     est.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;
   });

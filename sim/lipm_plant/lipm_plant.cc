@@ -138,6 +138,12 @@ LipmPlantReport LipmPlant::run() {
     takePerturbations();
     applyPerturbations(k);
     publishTick(k);
+    // Lockstep: every 1000 ticks, wait until every reader (the recorder too) has acknowledged,
+    // so that no reader falls further behind than the writers' history: nothing is lost.
+    if (!opt_.realtime && k % 1000 == 999) {
+      state_writer_.waitForAcknowledgments(std::chrono::milliseconds(2000));
+      truth_writer_.waitForAcknowledgments(std::chrono::milliseconds(2000));
+    }
     if (k == K) break;
     if (k % static_cast<std::uint64_t>(per) == 0) {
       bool got = false;

@@ -44,10 +44,10 @@ int main(int argc, char** argv) {
       const auto r = plant.run();
       std::printf(
           "walk-lipm-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
-          "%llu perturbations applied\n",
+          "%llu perturbations applied, %llu states published\n",
           static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
           static_cast<unsigned long long>(r.missed_deadlines),
-          static_cast<unsigned long long>(r.perturbations_applied));
+          static_cast<unsigned long long>(r.perturbations_applied), static_cast<unsigned long long>(r.ticks + 1));
       std::fflush(stdout);
       plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
       plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));

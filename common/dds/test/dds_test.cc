@@ -269,7 +269,7 @@ TEST(Discovery, MonitorListsRemoteTopic) {
   for (const auto& e : monitor.endpoints()) {
     if (e.topic == "test/com_state_x" && e.is_writer) {
       EXPECT_TRUE(e.reliable);
-      EXPECT_FALSE(e.transient_local);
+      EXPECT_TRUE(e.transient_local);  // state streams keep their history for late readers
       EXPECT_FALSE(e.keyed);
       EXPECT_FALSE(e.exclusive_ownership);
     }

@@ -269,6 +269,80 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
   }
 }
 
+std::uint64_t numberAfter(const std::string& text, const std::string& before_word) {
+  // The integer just before `before_word` in `text`, e.g. "published 42 plans".
+  const auto pos = text.find(before_word);
+  if (pos == std::string::npos) return 0;
+  auto b = text.rfind(' ', pos - 2);
+  return std::stoull(text.substr(b + 1, pos - b - 2));
+}
+
+TEST(LipmSystem, RecorderLosesNothingOverSixtySeconds) {
+  const std::string out = outDir("sixty-seconds");
+  const std::string path = out + "/scenario.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: sixty\nduration: 60\nmpc: {scheme: qp}\n";
+  }
+  const auto r = run({kSrc + "/deploy/launch.sh", path, "--out", out}, 600, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
+  // What each writer says it sent, against what the recording holds.
+  const auto plant = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  const auto est = walk::testing::readFile(out + "/logs/walk-estimator.log");
+  const auto mpc = walk::testing::readFile(out + "/logs/walk-mpc.log");
+  const std::uint64_t states = numberAfter(plant, "states published");
+  const std::uint64_t coms = numberAfter(est, "com states");
+  const std::uint64_t plans = numberAfter(mpc, "plans and");
+  const std::uint64_t repeats = numberAfter(mpc, "repeats");
+  EXPECT_EQ(states, 60001u) << plant;
+  EXPECT_EQ(ev.messages.at("plant/state"), states);
+  EXPECT_EQ(ev.messages.at("plant/ground_truth"), states);
+  EXPECT_EQ(ev.messages.at("estimator/com_state"), coms);
+  EXPECT_EQ(ev.messages.at("mpc/com_plan"), plans + repeats);
+  EXPECT_EQ(ev.ticks.at("mpc/com_plan").distinct_ticks, 12001u);
+  std::printf("60 s: %llu states, %llu com states, %llu plans (+%llu repeats) sent and recorded\n",
+              static_cast<unsigned long long>(states), static_cast<unsigned long long>(coms),
+              static_cast<unsigned long long>(plans), static_cast<unsigned long long>(repeats));
+}
+
+TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {
+  const std::string out = outDir("recorder-kill");
+  auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 6.0), "--out", out, "--realtime"},
+                      out + "/launch.txt");
+  const int rec = waitForPid(out + "/pids.txt", "walk-recorder", 30);
+  ASSERT_GT(rec, 0);
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto kill_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  ASSERT_EQ(kill(rec, SIGKILL), 0);
+  const auto r = launch.wait(90);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("RECORDER RESTART"), std::string::npos) << r.output;
+  // The killed recorder's file reads back up to at most 100 ms before the kill.
+  const auto first = walk::mcap::readMcap(out + "/run.mcap");
+  ASSERT_FALSE(first.messages.empty());
+  std::uint64_t last = 0;
+  for (const auto& m : first.messages) last = std::max<std::uint64_t>(last, m.log_time);
+  const double lag_ms = (static_cast<double>(kill_ns) - static_cast<double>(last)) / 1e6;
+  std::printf("recorder killed: its file ends %.1f ms before the kill\n", lag_ms);
+  EXPECT_LT(lag_ms, 100.0 + 20.0);  // 100 ms flush period, plus the scheduling of a loaded machine
+  // The new file goes on to the end of the run.
+  const auto second = walk::mcap::readMcap(out + "/run-1.mcap");
+  EXPECT_FALSE(second.truncated);
+  std::uint64_t max_tick = 0;
+  for (const auto& m : second.messages) {
+    const auto* ch = second.channel(m.channel_id);
+    walk::msg::PlantState s;
+    if (ch && ch->topic == "plant/state" && walk::dds::decodeCdr(m.data, s)) max_tick = std::max<std::uint64_t>(max_tick, s.tick());
+  }
+  EXPECT_EQ(max_tick, 6000u);
+}
+
 TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
   const std::string out = outDir("realtime");
   const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/canonical-qp.yaml", "--out", out,
