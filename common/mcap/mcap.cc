@@ -449,6 +449,10 @@ std::size_t parseRecords(const std::uint8_t* p, std::size_t n, std::uint64_t bas
         break;
       }
       case Opcode::kChunk: {
+        // Chunks hold Schema, Channel and Message records only; refusing nesting also bounds
+        // the recursion (a crafted file of nested chunks would overflow the stack).
+        if (in_chunk)
+          throw McapError("malformed Chunk: a Chunk at offset " + std::to_string(rec_off) + " of the records of another Chunk (chunks do not nest)");
         c.u64();
         c.u64();
         const std::uint64_t usize = c.u64();

@@ -19,6 +19,11 @@ void checkKeys(const YAML::Node& n, const std::string& origin, const std::string
                const std::set<std::string>& allowed) {
   if (!n.IsMap()) fail(origin, section, "expected a mapping");
   for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) {
+      fail(origin, section.empty() ? "(top level)" : section,
+           "expected plain key names, got a " + std::string(kv.first.IsMap() ? "mapping" : kv.first.IsSequence() ? "sequence" : "null") +
+               " as a key");
+    }
     const std::string key = kv.first.as<std::string>();
     if (!allowed.count(key)) {
       std::string list;

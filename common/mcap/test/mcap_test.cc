@@ -174,6 +174,50 @@ TEST(Mcap, MalformedCompleteRecordIsAnError) {
   std::remove(path.c_str());
 }
 
+// The header of an uncompressed Chunk record whose records are `inner_size` bytes (MCAP spec:
+// opcode, length, then start, end, uncompressed size, crc, compression, records length).
+std::vector<std::uint8_t> chunkHeader(std::uint64_t inner_size) {
+  std::vector<std::uint8_t> h{0x06};
+  auto put = [&](std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) h.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  put(40 + inner_size, 8);
+  put(0, 8);
+  put(0, 8);
+  put(inner_size, 8);
+  put(0, 4);
+  put(0, 4);  // compression "" (length 0)
+  put(inner_size, 8);
+  return h;
+}
+
+TEST(Mcap, NestedChunksAreAnErrorNotADeepRecursion) {
+  // Found while fuzzing the reader: 30000 nested chunks (1.5 MB) overflowed the stack. One chunk
+  // level is fine; a chunk inside a chunk is malformed.
+  std::vector<std::uint8_t> one(kMagic, kMagic + 8);
+  const auto c = chunkHeader(0);
+  one.insert(one.end(), c.begin(), c.end());
+  const McapFile f = readMcapBytes(one);
+  EXPECT_TRUE(f.truncated);  // no footer
+  EXPECT_TRUE(f.messages.empty());
+
+  constexpr int kDepth = 30000;
+  std::vector<std::vector<std::uint8_t>> headers;  // innermost first
+  std::uint64_t size = 0;
+  for (int d = 0; d < kDepth; ++d) {
+    headers.push_back(chunkHeader(size));
+    size += headers.back().size();
+  }
+  std::vector<std::uint8_t> nested(kMagic, kMagic + 8);
+  for (auto it = headers.rbegin(); it != headers.rend(); ++it) nested.insert(nested.end(), it->begin(), it->end());
+  try {
+    readMcapBytes(nested, "nested");
+    FAIL() << "expected McapError";
+  } catch (const McapError& e) {
+    EXPECT_NE(std::string(e.what()).find("chunks do not nest"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Mcap, PeriodicFlushMakesDataVisibleWhileOpen) {
   const std::string path = tempPath("mcap_flush");
   McapWriter w;

@@ -55,6 +55,16 @@ TEST(Scenario, ErrorsNameFieldAndValue) {
   EXPECT_THROW(loadScenarioFile("/nonexistent/x.yaml"), ScenarioError);
 }
 
+TEST(Scenario, ComplexKeysAreAScenarioError) {
+  // Found by the scenario fuzz target: a YAML complex key ("? ") made yaml-cpp throw its own
+  // conversion error out of the loader.
+  EXPECT_NE(errorOf("? name: x\n").find("t.yaml: (top level): expected plain key names, got a mapping"),
+            std::string::npos)
+      << errorOf("? name: x\n");
+  EXPECT_NE(errorOf("walk: {[1, 2]: 3}").find("walk: expected plain key names, got a sequence"), std::string::npos)
+      << errorOf("walk: {[1, 2]: 3}");
+}
+
 TEST(Scenario, ShippedScenariosAllLoad) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(WALK_SCENARIO_DIR)) {
