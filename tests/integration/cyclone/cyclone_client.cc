@@ -125,6 +125,7 @@ struct Options {
   double step_width = 0.2;
   double single_support = 0.7;
   double double_support = 0.1;
+  double walk_rest = 2.0;
   std::string first_stance = "right";
   std::uint32_t walk_id = 7002;
 };
@@ -291,7 +292,7 @@ int run(const Options& o) {
       c.single_support = o.single_support;
       c.double_support = o.double_support;
       c.start_time = std::ceil((plant_time + o.walk_lead) * 10.0) / 10.0;
-      c.end_time = c.start_time + o.steps * o.single_support + (o.steps - 1) * o.double_support + 2.0;
+      c.end_time = c.start_time + o.steps * o.single_support + (o.steps - 1) * o.double_support + o.walk_rest;
       c.first_side = o.first_stance == "left" ? 0 : 1;
       check(dds_write(w_cmd, &c), "write walk/command");
       out << json{{"topic", "walk/command"}, {"sent", toJson(c)}, {"matched_readers", matchedReaders(w_cmd)}}.dump()
@@ -334,6 +335,7 @@ int main(int argc, char** argv) {
   app.add_option("--step-width", o.step_width, "lateral distance between the feet centres [m]")->check(CLI::Range(0.05, 1.0))->capture_default_str();
   app.add_option("--single-support", o.single_support, "[s]")->check(CLI::Range(0.05, 10.0))->capture_default_str();
   app.add_option("--double-support", o.double_support, "[s]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--walk-rest", o.walk_rest, "final double support after the last step [s]")->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   app.add_option("--first-stance", o.first_stance, "left|right")->check(CLI::IsMember({"left", "right"}))->capture_default_str();
   app.add_option("--walk-id", o.walk_id, "its id")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -1,0 +1,304 @@
+// A second DDS implementation: walk-cyclone-client (Cyclone DDS, types from Cyclone's idlc) joins
+// a running system (Fast DDS) and must receive the CoM states and plans the recorder saw, and
+// its walk command and perturbation must act on the system. References are independent of the
+// client: the recording decoded with the Fast DDS types, the plant's own log, the LIPM physics
+// (a jump of impulse / mass in the CoM velocity) and the footstep geometry of the command.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <thread>
+
+#include "../common/harness.hpp"
+#include "dds/msg_json.hpp"
+#include "dds/participant.hpp"
+#include "dds/types.hpp"
+#include "mcap/mcap.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using walk::testing::start;
+
+namespace {
+
+const std::string kSrc = WALK_SOURCE_DIR;
+const std::string kBin = WALK_BIN_DIR;
+
+constexpr double kRobotMass = 58.0;    // plant.robot_mass default, what the LIPM plant divides by
+constexpr double kPushAt = 3.5;        // plant time at which the client publishes the push
+constexpr double kPushImpulse = 5.0;   // [N s]
+constexpr double kWalkAt = 4.0;        // plant time at which the client publishes the walk
+constexpr int kSteps = 3;
+constexpr double kStepLength = 0.15;
+constexpr double kScenarioStepLength = 0.2;  // the scenario's walk: 2 steps of 0.2 m
+
+std::string outDir(const std::string& name) {
+  const auto d = fs::path(WALK_TEST_OUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+int waitForPid(const std::string& pids_file, const std::string& name, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream f(pids_file);
+    std::string n;
+    int pid;
+    while (f >> n >> pid)
+      if (n == name) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return -1;
+}
+
+/// "01107b9a.049fedaa.4e808f48.000001c1" (the client's log) -> "01.10.7b.9a.04.9f.ed.aa.4e.80.8f.48"
+/// (how Fast DDS prints a GUID prefix).
+std::string fastDdsPrefix(const std::string& cyclone_guid) {
+  std::string hex;
+  for (char c : cyclone_guid)
+    if (c != '.') hex += c;
+  std::string out;
+  for (std::size_t i = 0; i + 1 < 24 && i + 1 < hex.size(); i += 2) {
+    if (!out.empty()) out += '.';
+    out += hex.substr(i, 2);
+  }
+  return out;
+}
+
+template <class T>
+std::map<std::uint64_t, json> recordedByTick(const walk::mcap::McapFile& f, const std::string& topic) {
+  std::map<std::uint64_t, json> out;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (ch == nullptr || ch->topic != topic) continue;
+    T s;
+    if (!walk::dds::decodeCdr(m.data, s)) {
+      ADD_FAILURE() << "a recorded " << topic << " sample does not decode";
+      continue;
+    }
+    out[s.tick()] = json(s);
+  }
+  return out;
+}
+
+template <class T>
+std::vector<T> recorded(const walk::mcap::McapFile& f, const std::string& topic) {
+  std::vector<T> out;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (ch == nullptr || ch->topic != topic) continue;
+    T s;
+    if (walk::dds::decodeCdr(m.data, s)) out.push_back(s);
+  }
+  return out;
+}
+
+TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
+  const std::string out = outDir("cyclone-client");
+  const int domain = 110 + static_cast<int>(getpid() % 30);
+  // 11 s in real time: the scenario's 2 steps end at 3.0 s, then it stands until the client's
+  // push (applied at ~3.8 s) and walk command (first lift-off at ~5.0 s, 3 steps of 0.15 m).
+  const std::string scenario = out + "/scenario.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "name: cyclone-client\nduration: 11.0\nmpc: {scheme: qp}\nplant: {type: lipm, mode: realtime}\n"
+      << "walk: {steps: 2, step_length: " << kScenarioStepLength << ", start_time: 1.5, end_time: 11.0}\n";
+  }
+  auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out, "--realtime", "--domain",
+                       std::to_string(domain)},
+                      out + "/launch.txt");
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0) << walk::testing::readFile(out + "/launch.txt");
+  // The shipped loopback configuration, with Cyclone's own trace of what it configured.
+  const std::string config = out + "/walk_cyclone_traced.xml";
+  {
+    std::string xml = walk::testing::readFile(kSrc + "/deploy/qos/walk_cyclone.xml");
+    const auto at = xml.find("</General>");
+    ASSERT_NE(at, std::string::npos);
+    xml.insert(at + 10, "<Tracing><Verbosity>config</Verbosity><OutputFile>" + out +
+                            "/cyclone-trace.log</OutputFile></Tracing>");
+    std::ofstream(config) << xml;
+  }
+  const std::string jsonl = out + "/cyclone.jsonl";
+  auto client = start({kBin + "/walk-cyclone-client", "--domain", std::to_string(domain), "--config", config, "--out", jsonl,
+                       "--push-at", std::to_string(kPushAt), "--push-impulse", std::to_string(kPushImpulse),
+                       "--walk-at", std::to_string(kWalkAt), "--steps", std::to_string(kSteps), "--step-length",
+                       std::to_string(kStepLength), "--walk-rest", "10", "--max-time", "60", "--idle-exit", "3"},
+                      out + "/cyclone.txt");
+
+  // What the Cyclone participant announces, seen from a Fast DDS participant: loopback only.
+  std::vector<std::string> unicast, multicast;
+  std::string cyclone_guid;
+  {
+    walk::dds::Participant probe("cyclone-probe", domain);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    const std::regex guid_re("participant ([0-9a-f.]+) on domain");
+    while (std::chrono::steady_clock::now() < deadline && unicast.empty()) {
+      std::smatch m;
+      const std::string log = walk::testing::readFile(out + "/cyclone.txt");
+      if (cyclone_guid.empty() && std::regex_search(log, m, guid_re)) cyclone_guid = fastDdsPrefix(m[1]);
+      if (!cyclone_guid.empty()) {
+        for (const auto& p : probe.participants()) {
+          if (p.guid.rfind(cyclone_guid, 0) != 0) continue;
+          unicast = p.unicast_locators;
+          multicast = p.multicast_locators;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
+  const auto c = client.wait(90);
+  const auto r = launch.wait(90);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_FALSE(c.timed_out) << c.output;
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+
+  ASSERT_FALSE(cyclone_guid.empty()) << c.output;
+  ASSERT_FALSE(unicast.empty()) << "the Fast DDS probe never discovered the Cyclone participant " << cyclone_guid;
+  for (const auto& l : unicast) EXPECT_EQ(l.rfind("UDPv4:127.0.0.1:", 0), 0u) << "non-loopback locator " << l;
+  EXPECT_TRUE(multicast.empty()) << "the Cyclone participant announced multicast " << multicast.front();
+  std::string locs;
+  for (const auto& l : unicast) locs += " " + l;
+  std::printf("Cyclone participant %s announced:%s\n", cyclone_guid.c_str(), locs.c_str());
+  // Cyclone's trace: it selected the loopback interface alone, sends from 127.0.0.1 and looks for
+  // peers only there.
+  {
+    const std::string trace = walk::testing::readFile(out + "/cyclone-trace.log");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(trace, m, std::regex("selected interfaces: ([^\n]*)"))) << trace.substr(0, 2000);
+    EXPECT_EQ(m[1].str().rfind("lo (", 0), 0u) << m[1];
+    EXPECT_EQ(m[1].str().find(", "), std::string::npos) << "more than one interface: " << m[1];
+    EXPECT_NE(trace.find("ownip: udp/127.0.0.1\n"), std::string::npos);
+    EXPECT_NE(trace.find("AllowMulticast/#text: false"), std::string::npos);
+    ASSERT_TRUE(std::regex_search(trace, m, std::regex("add_peer_addresses: add ([^\n]*)")));
+    EXPECT_EQ(m[1].str().rfind("udp/127.0.0.1:", 0), 0u) << m[1];
+    EXPECT_EQ(m[1].str().find("udp/", 4), std::string::npos) << "a peer other than 127.0.0.1: " << m[1];
+  }
+
+  // The client's output.
+  std::map<std::uint64_t, json> got_com, got_plan;
+  json sent_push, sent_walk;
+  int push_matched = 0, walk_matched = 0;
+  {
+    std::ifstream f(jsonl);
+    for (std::string line; std::getline(f, line);) {
+      const json j = json::parse(line);
+      const std::string topic = j.at("topic");
+      if (topic == "estimator/com_state") {
+        EXPECT_TRUE(got_com.emplace(j["sample"]["tick"].get<std::uint64_t>(), j["sample"]).second) << "duplicate";
+      } else if (topic == "mpc/com_plan") {
+        EXPECT_TRUE(got_plan.emplace(j["sample"]["tick"].get<std::uint64_t>(), j["sample"]).second) << "duplicate";
+      } else if (topic == "injector/perturbation") {
+        sent_push = j["sent"];
+        push_matched = j["matched_readers"];
+      } else if (topic == "walk/command") {
+        sent_walk = j["sent"];
+        walk_matched = j["matched_readers"];
+      }
+    }
+  }
+  const auto rec = walk::mcap::readMcap(out + "/run.mcap");
+  ASSERT_FALSE(rec.truncated) << rec.truncation;
+
+  // (a) Every CoM state and plan the client received is the recorder's sample of that tick, every
+  // field equal (doubles compared exactly), and nothing is missing from its first tick on.
+  const auto rec_com = recordedByTick<walk::msg::ComState>(rec, "estimator/com_state");
+  const auto rec_plan = recordedByTick<walk::msg::ComPlan>(rec, "mpc/com_plan");
+  ASSERT_GE(got_com.size(), 5000u) << "the client received too few CoM states";
+  ASSERT_GE(got_plan.size(), 1000u) << "the client received too few plans";
+  for (const auto& [name, got, want] : {std::tuple{"estimator/com_state", &got_com, &rec_com},
+                                        std::tuple{"mpc/com_plan", &got_plan, &rec_plan}}) {
+    std::size_t equal = 0;
+    for (const auto& [tick, sample] : *got) {
+      const auto it = want->find(tick);
+      ASSERT_NE(it, want->end()) << name << " tick " << tick << " received but not recorded";
+      if (it->second == sample) ++equal;
+      else ADD_FAILURE() << name << " tick " << tick << " differs: " << json::diff(it->second, sample).dump();
+    }
+    EXPECT_EQ(equal, got->size()) << name;
+    // Reliable: from the first tick the client saw to the recording's last, it has them all.
+    const std::size_t expected = static_cast<std::size_t>(
+        std::distance(want->find(got->begin()->first), want->end()));
+    EXPECT_EQ(got->size(), expected) << name << ": first tick " << got->begin()->first << ", recorder's last "
+                                     << want->rbegin()->first;
+    std::printf("%s: %zu samples received over Cyclone DDS (ticks %llu..%llu), %zu equal to the recording\n", name,
+                got->size(), static_cast<unsigned long long>(got->begin()->first),
+                static_cast<unsigned long long>(got->rbegin()->first), equal);
+  }
+
+  // (b) The perturbation: recorded as sent, applied by the plant, visible in the physics.
+  ASSERT_FALSE(sent_push.is_null()) << c.output;
+  EXPECT_GE(push_matched, 2) << "the plant and the recorder read injector/perturbation";
+  const auto perts = recorded<walk::msg::Perturbation>(rec, "injector/perturbation");
+  ASSERT_EQ(perts.size(), 1u);
+  EXPECT_EQ(json(perts[0]), sent_push);
+  const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  EXPECT_NE(plant_log.find("1 perturbations applied"), std::string::npos) << plant_log;
+  {
+    std::map<std::uint64_t, double> vy;
+    for (const auto& g : recorded<walk::msg::GroundTruth>(rec, "plant/ground_truth")) vy[g.tick()] = g.com_velocity().y();
+    // The plant applies it at the first tick whose time (1 ms ticks) reaches the requested time.
+    const auto k = static_cast<std::uint64_t>(std::ceil(perts[0].time() * 1000.0 - 1e-6));
+    ASSERT_TRUE(vy.count(k) && vy.count(k - 1)) << k;
+    const double dv = kPushImpulse / kRobotMass;
+    EXPECT_NEAR(vy.at(k) - vy.at(k - 1), dv, 0.1 * dv) << "at tick " << k;
+    double other = 0;
+    for (auto it = std::next(vy.begin()); it != vy.end(); ++it)
+      if (it->first != k) other = std::max(other, std::fabs(it->second - std::prev(it)->second));
+    EXPECT_LT(other, 0.2 * dv) << "a jump in the CoM velocity elsewhere";
+    std::printf("perturbation: CoM velocity jump %.6f m/s at tick %llu (impulse / mass = %.6f)\n",
+                vy.at(k) - vy.at(k - 1), static_cast<unsigned long long>(k), dv);
+  }
+
+  // (c) The walk command: recorded as sent, answered by a new footstep plan with its steps.
+  ASSERT_FALSE(sent_walk.is_null()) << c.output;
+  EXPECT_GE(walk_matched, 2) << "the planner and the recorder read walk/command";
+  const auto cmds = recorded<walk::msg::WalkCommand>(rec, "walk/command");
+  ASSERT_EQ(cmds.size(), 1u);
+  EXPECT_EQ(json(cmds[0]), sent_walk);
+  const auto plans = recorded<walk::msg::FootstepPlan>(rec, "planner/footstep_plan");
+  ASSERT_EQ(plans.size(), 2u) << "the initial plan and the answer to the command";
+  const auto& plan = plans.back();
+  EXPECT_GT(plan.plan_id(), plans.front().plan_id());
+  const double start = cmds[0].start_time();
+  std::vector<walk::msg::Footstep> fresh;
+  for (const auto& f : plan.footsteps())
+    if (f.liftoff_time() >= start - 1e-9) fresh.push_back(f);
+  ASSERT_EQ(fresh.size(), static_cast<std::size_t>(kSteps));
+  // The scenario's walk left both feet at x = 0.2 (its last step brings the feet together); the
+  // command's steps go from there: 0.15, 0.30, then the other foot alongside.
+  const double ox = kScenarioStepLength;
+  for (int i = 0; i < kSteps; ++i) {
+    const auto& f = fresh[static_cast<std::size_t>(i)];
+    const double want_x = ox + kStepLength * std::min(i + 1, kSteps - 1);
+    EXPECT_NEAR(f.position().x(), want_x, 1e-9) << "step " << i;
+    EXPECT_NEAR(f.liftoff_time(), start + i * (0.7 + 0.1), 1e-9) << "step " << i;
+    EXPECT_NEAR(f.touchdown_time() - f.liftoff_time(), 0.7, 1e-9) << "step " << i;
+  }
+  // And the robot walked there: the trajectory-free MPC brings the CoM to rest anywhere above the
+  // final double support, the feet side by side at x = 0.2 + 0.3 (foot length 0.24 m).
+  const auto truth = recorded<walk::msg::GroundTruth>(rec, "plant/ground_truth");
+  ASSERT_FALSE(truth.empty());
+  const double feet_x = ox + kStepLength * (kSteps - 1);
+  const double half_foot = 0.5 * plan.foot_length();
+  const double final_x = truth.back().com_position().x();
+  double x_at_start = NAN;
+  for (const auto& g : truth)
+    if (std::fabs(g.time() - start) < 5e-4) x_at_start = g.com_position().x();
+  EXPECT_GT(final_x, feet_x - half_foot);
+  EXPECT_LT(final_x, feet_x + half_foot);
+  EXPECT_LT(x_at_start, ox + half_foot) << "the CoM was above the old support when the new walk began";
+  EXPECT_GT(final_x - x_at_start, kStepLength) << "the CoM moved forward with the steps";
+  std::printf("walk command: plan %u with %d new steps from t = %.1f s, CoM x %.4f -> %.4f m (feet at %.2f m)\n",
+              plan.plan_id(), kSteps, start, x_at_start, final_x, feet_x);
+}
+
+}  // namespace
