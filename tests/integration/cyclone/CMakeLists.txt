@@ -54,4 +54,4 @@ set_target_properties(cyclone_client_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_dependencies(cyclone_client_test walk-cyclone-client walk-launch walk-lipm-plant walk-mpc walk-estimator
   walk-planner walk-injector walk-recorder)
 gtest_discover_tests(cyclone_client_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "integration;cyclone" RUN_SERIAL TRUE TIMEOUT 300)
+  PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)
