@@ -17,6 +17,9 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <!-- Announce every second (default 30 s): a participant that missed the first
+           announcement, or started later, is found within a second. -->
+      <SPDPInterval>1s</SPDPInterval>
       <MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>
       <Peers>
         <Peer Address="127.0.0.1"/>

@@ -3,7 +3,8 @@
 //
 // Topics
 //   reads   estimator/com_state    walk::msg::ComState      RELIABLE VOLATILE KEEP_LAST
-//           mpc/com_plan           walk::msg::ComPlan       RELIABLE VOLATILE KEEP_LAST
+//           mpc/com_plan           walk::msg::ComPlan       RELIABLE VOLATILE KEEP_LAST, EXCLUSIVE
+//                                                           ownership, deadline 50 ms (hot standby)
 //   writes  walk/command           walk::msg::WalkCommand   RELIABLE TRANSIENT_LOCAL KEEP_LAST 1
 //           injector/perturbation  walk::msg::Perturbation  RELIABLE TRANSIENT_LOCAL KEEP_LAST 1
 //
@@ -155,13 +156,19 @@ void check(dds_return_t rc, const char* what) {
   if (rc < 0) throw std::runtime_error(std::string(what) + ": " + dds_strretcode(rc));
 }
 
-/// QoS matching deploy/qos/walk_qos.xml: state streams RELIABLE VOLATILE, commands RELIABLE
-/// TRANSIENT_LOCAL KEEP_LAST 1; data representation XCDR1 (what Fast DDS 2.9 speaks).
+/// QoS matching deploy/qos/walk_qos.xml: state streams RELIABLE VOLATILE, mpc/com_plan also
+/// EXCLUSIVE ownership with a 50 ms deadline (a reader of the other ownership kind never matches),
+/// commands RELIABLE TRANSIENT_LOCAL KEEP_LAST 1; data representation XCDR1 (what Fast DDS 2.9
+/// speaks).
 struct Qos {
-  explicit Qos(bool transient_local, int depth) : q(dds_create_qos()) {
+  Qos(bool transient_local, int depth, bool exclusive = false) : q(dds_create_qos()) {
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
     dds_qset_durability(q, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+    if (exclusive) {
+      dds_qset_ownership(q, DDS_OWNERSHIP_EXCLUSIVE);
+      dds_qset_deadline(q, DDS_MSECS(50));
+    }
     const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
     dds_qset_data_representation(q, 1, &xcdr1);
   }
@@ -199,6 +206,7 @@ int run(const Options& o) {
   std::cerr << "walk-cyclone-client: participant " << guidString(pp) << " on domain " << o.domain << std::endl;
 
   Qos state_qos(false, 1000);
+  Qos owned_qos(false, 1000, true);
   Qos cmd_qos(true, 1);
   const dds_entity_t t_com = dds_create_topic(pp, &walk_msg_ComState_desc, "estimator/com_state", nullptr, nullptr);
   check(t_com, "topic estimator/com_state");
@@ -212,7 +220,7 @@ int run(const Options& o) {
 
   const dds_entity_t r_com = dds_create_reader(pp, t_com, state_qos.q, nullptr);
   check(r_com, "reader estimator/com_state");
-  const dds_entity_t r_plan = dds_create_reader(pp, t_plan, state_qos.q, nullptr);
+  const dds_entity_t r_plan = dds_create_reader(pp, t_plan, owned_qos.q, nullptr);
   check(r_plan, "reader mpc/com_plan");
   const dds_entity_t w_cmd = dds_create_writer(pp, t_cmd, cmd_qos.q, nullptr);
   check(w_cmd, "writer walk/command");
