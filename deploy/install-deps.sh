@@ -12,7 +12,8 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libcairo2-dev
   cyclonedds-dev cyclonedds-tools
-  iproute2 openssl procps psmisc
+  clang libclang-rt-14-dev
+  iproute2 openssl procps psmisc iptables
   nodejs npm
 )
 

@@ -180,6 +180,14 @@ int main(int argc, char** argv) {
           recordings.push_back(next);
           continue;
         }
+        if ((c.spec.name == "walk-planner" || c.spec.name == "walk-injector") && rc == 0) {
+          // Their last samples are TRANSIENT_LOCAL and already delivered: the plan (and a pending
+          // push) stay in force; the walk goes on without replanning.
+          std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s); its last plan stays in force\n",
+                       c.spec.name.c_str(), c.pid, c.describe().c_str());
+          failovers.push_back(c.spec.name);
+          continue;
+        }
         if (mpc && partner_alive) {
           const double at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           std::fprintf(stderr, "walk-launch: FAILOVER: %s (pid %d) died (%s) at %.2f s wall; the other MPC goes on\n",

@@ -219,6 +219,50 @@ TEST(LipmSystem, KilledServiceStopsEverythingAndIsNamed) {
   while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n << " " << pid;
 }
 
+TEST(LipmSystem, DeadPlannerLeavesItsPlanInForceDeadEstimatorStopsTheRun) {
+  // The planner's plan is TRANSIENT_LOCAL and already delivered: the walk completes without it.
+  {
+    // Lockstep (repeatable), long enough to kill the planner during the walk.
+    const std::string out = outDir("killed-planner");
+    const std::string path = out + "/scenario.yaml";
+    {
+      std::ofstream f(path);
+      f << "name: planner-dies\nduration: 40\nmpc: {scheme: qp}\nwalk: {steps: 6, end_time: 40}\n";
+    }
+    auto launch = start({kSrc + "/deploy/launch.sh", path, "--out", out}, out + "/launch.txt");
+    const int planner = waitForPid(out + "/pids.txt", "walk-planner", 30);
+    ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline &&
+           walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ASSERT_EQ(kill(planner, SIGKILL), 0);
+    const auto r = launch.wait(60);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("DEGRADED: walk-planner"), std::string::npos) << r.output;
+  }
+  // Without an estimator nothing can close the loop: the launcher stops everything and names it.
+  {
+    const std::string out = outDir("killed-estimator");
+    auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 6.0), "--out", out, "--realtime"},
+                        out + "/launch.txt");
+    const int est = waitForPid(out + "/pids.txt", "walk-estimator", 30);
+    ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    ASSERT_EQ(kill(est, SIGKILL), 0);
+    const auto r = launch.wait(60);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("walk-estimator (pid " + std::to_string(est) + ") died"), std::string::npos) << r.output;
+    std::ifstream f(out + "/pids.txt");
+    std::string n;
+    int pid;
+    while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n;
+  }
+}
+
 TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
   // Kill the primary MPC with SIGKILL at several moments of the walk; the standby's plans take
   // over (exclusive ownership), the walk goes on identical to walk-lipm.
