@@ -161,6 +161,29 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   return s;
 }
 
+std::string toYaml(const Scenario& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "name: " << s.name << "\n";
+  o << "duration: " << s.duration << "\n";
+  o << "mpc: {scheme: " << lipm::to_string(s.mpc.scheme) << ", T: " << s.mpc.T << ", N: " << s.mpc.N
+    << ", rq: " << s.mpc.r_over_q << ", dt: " << s.mpc.control_period << ", inset: " << s.mpc.inset
+    << ", midpoints: " << (s.mpc.midpoint_constraints ? "true" : "false") << "}\n";
+  o << "lipm: {gravity: " << s.mpc.lipm.gravity << ", com_height: " << s.mpc.lipm.com_height << "}\n";
+  const auto& w = s.walk;
+  o << "walk: {steps: " << w.steps << ", step_length: " << w.step_length << ", step_width: " << w.step_width
+    << ", single_support: " << w.single_support << ", double_support: " << w.double_support
+    << ", start_time: " << w.start_time << ", end_time: " << w.end_time << ", foot_length: " << w.foot_length
+    << ", foot_width: " << w.foot_width << ", first_stance: " << (w.first_stance == lipm::Stance::Left ? "left" : "right")
+    << "}\n";
+  o << "push: {fraction: " << s.push.push.fraction << ", time: " << s.push.push.time
+    << ", direction: " << s.push.push.direction << ", model: " << s.push.model
+    << ", drop_height: " << s.push.push.drop_height << ", duration: " << s.push.duration << "}\n";
+  o << "plant: {type: " << s.plant.type << ", mode: " << s.plant.mode << ", robot_mass: " << s.plant.robot_mass
+    << "}\n";
+  return o.str();
+}
+
 Scenario loadScenarioFile(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw ScenarioError(path + ": cannot open scenario file");

@@ -53,6 +53,8 @@ struct ScenarioError : std::invalid_argument {
 };
 
 Scenario loadScenarioFile(const std::string& path);
+/// The scenario as YAML that parseScenario reads back to the same values.
+std::string toYaml(const Scenario& s);
 /// `origin` names the text in messages.
 Scenario parseScenario(const std::string& yaml_text, const std::string& origin = "<string>");
 /// Scenario with the paper's defaults for a scheme (T, N per scheme).

@@ -65,6 +65,20 @@ TEST(Scenario, ComplexKeysAreAScenarioError) {
       << errorOf("walk: {[1, 2]: 3}");
 }
 
+TEST(Scenario, YamlRoundTrip) {
+  Scenario a = parseScenario("mpc: {scheme: preview}\npush: {fraction: 0.123, direction: -1, model: impactor}\n"
+                             "walk: {step_length: 0.15, first_stance: left}\nplant: {type: robot}\n");
+  const Scenario b = parseScenario(toYaml(a));
+  EXPECT_EQ(b.mpc.scheme, lipm::Scheme::Preview);
+  EXPECT_EQ(b.mpc.N, a.mpc.N);
+  EXPECT_DOUBLE_EQ(b.push.push.fraction, 0.123);
+  EXPECT_EQ(b.push.push.direction, -1);
+  EXPECT_EQ(b.push.model, "impactor");
+  EXPECT_DOUBLE_EQ(b.walk.step_length, 0.15);
+  EXPECT_EQ(b.walk.first_stance, lipm::Stance::Left);
+  EXPECT_EQ(b.plant.type, "robot");
+}
+
 TEST(Scenario, ShippedScenariosAllLoad) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(WALK_SCENARIO_DIR)) {
