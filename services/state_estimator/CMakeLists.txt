@@ -1,6 +1,6 @@
-add_library(walk_estimator_service estimator.cc)
+add_library(walk_estimator_service estimator.cc robot_source.cc)
 target_include_directories(walk_estimator_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walk_estimator_service PUBLIC walk_service)
+target_link_libraries(walk_estimator_service PUBLIC walk_service walk_robot)
 walk_warnings(walk_estimator_service)
 add_executable(walk-estimator main.cc)
 target_link_libraries(walk-estimator PRIVATE walk_estimator_service)

@@ -68,13 +68,16 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
   if (cart) err = cartComSource(s, out, sc_.mpc.lipm.com_height);
   else if (robot_source_) err = robot_source_(s, out);
   else err = "plant/state is not the reduced plant's and no robot model is loaded";
-  double zx = 0, zy = 0, fz = 0;
-  const bool contact = copFromWrenches(s.ankle_left(), s.ankle_left_position(), s.ankle_right(),
-                                       s.ankle_right_position(), zx, zy, fz);
-  out.cop(vec3(zx, zy, 0.0));
-  out.stance(have_plan_ ? static_cast<int32_t>(schedule_.phases()[static_cast<std::size_t>(
-                              schedule_.phaseAt(s.time()))].stance)
-                        : 2);
+  bool contact = true;
+  if (cart) {
+    double zx = 0, zy = 0, fz = 0;
+    contact = copFromWrenches(s.ankle_left(), s.ankle_left_position(), s.ankle_right(), s.ankle_right_position(),
+                              zx, zy, fz);
+    out.cop(vec3(zx, zy, 0.0));
+    out.stance(have_plan_ ? static_cast<int32_t>(schedule_.phases()[static_cast<std::size_t>(
+                                schedule_.phaseAt(s.time()))].stance)
+                          : 2);
+  }
   out.quality(err.empty() ? (contact ? 1.0 : 0.5) : 0.0);
   if (err.empty()) err = service::checkComState(out);
   if (!err.empty()) {

@@ -8,10 +8,10 @@
 //           system/status          ServiceStatus
 //
 // On the reduced plant ("joints" cart_x, cart_y) the cart encoders give the CoM position and
-// velocity and the IMU the acceleration. On the robot a RobotStateSource (kinematics anchored on
-// the stance feet) plugs in through the same interface. In both cases the measured CoP comes
-// from the ankle wrenches: the ground reaction's moment about the origin divided by its vertical
-// force.
+// velocity and the IMU the acceleration, and the measured CoP comes from the ankle wrenches (the
+// ground reaction's moment about the origin divided by its vertical force). On the robot a
+// RobotComSource (robot_source.hpp: IMU orientation, kinematics anchored on the feet in contact,
+// ground reactions from the ankle sensors) plugs in through the same interface.
 
 #include <functional>
 #include <memory>
@@ -32,8 +32,9 @@ namespace walk::estimator {
 bool copFromWrenches(const msg::Wrench& left, const msg::Vec3& p_left, const msg::Wrench& right,
                      const msg::Vec3& p_right, double& cop_x, double& cop_y, double& fz);
 
-/// Turns one PlantState into a ComState (CoM position, velocity, acceleration). Returns "" or
-/// the reason it could not.
+/// Turns one PlantState into a ComState (CoM position, velocity, acceleration; on the robot also
+/// the measured CoP and stance, which the source computes with its own kinematics). Returns ""
+/// or the reason it could not.
 using ComSource = std::function<std::string(const msg::PlantState&, msg::ComState&)>;
 
 /// The reduced plant's source: cart encoders and IMU.

@@ -1,20 +1,40 @@
 // walk-estimator: CoM state from the plant's sensors. See estimator.hpp.
 #include <CLI/CLI.hpp>
 
+#include <memory>
+
 #include "dds/participant.hpp"
+#include "robot/robot_config.hpp"
 #include "service/service.hpp"
 #include "services/state_estimator/estimator.hpp"
+#include "services/state_estimator/robot_source.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-estimator: CoM state and measured CoP from joint encoders, IMU and ankle wrenches"};
   walk::service::CommonOptions common;
   walk::service::addCommonOptions(app, common);
+  std::string robot;
+  walk::estimator::RobotSourceSettings rs;
+  app.add_option("--robot", robot,
+                 "robot YAML for the multibody plant (default: sim/models/hrp2like.yaml when the scenario's plant "
+                 "type is robot)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--velocity-filter", rs.velocity_filter, "CoM velocity low-pass time constant [s]")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--acceleration-filter", rs.acceleration_filter, "CoM acceleration low-pass time constant [s]")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-estimator", [&] {
     walk::service::installStopHandlers();
     const auto sc = walk::service::loadScenario(common);
+    walk::estimator::ComSource source;
+    if (!robot.empty() || sc.plant.type == "robot") {
+      auto src = std::make_shared<walk::estimator::RobotComSource>(
+          walk::robot::loadRobotConfig(robot.empty() ? walk::robot::defaultRobotConfigPath() : robot), rs);
+      source = [src](const walk::msg::PlantState& s, walk::msg::ComState& out) { return (*src)(s, out); };
+    }
     walk::dds::Participant participant("walk-estimator", common.domain);
-    walk::estimator::Estimator est(participant, sc);
+    walk::estimator::Estimator est(participant, sc, source);
     const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
     if (!est.waitForPeers(timeout)) {
       est.status().publishError(walk::dds::status::kFailed, "no plant/state writer or com_state reader appeared");

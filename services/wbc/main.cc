@@ -1,0 +1,43 @@
+// walk-wbc: the whole-body controller service. See wbc_service.hpp.
+#include <CLI/CLI.hpp>
+
+#include "dds/participant.hpp"
+#include "service/service.hpp"
+#include "services/wbc/wbc_service.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-wbc: tracks the MPC's CoM plan and the footstep plan with whole-body IK and inverse dynamics"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  walk::wbc::WbcServiceOptions o;
+  app.add_option("--robot", o.robot_config, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
+  app.add_flag("--stabilizer", o.settings.stabilizer,
+               "add the CoM stabilizer (gain x (reference - measured CoM)) on top of tracking (default off)");
+  app.add_option("--stabilizer-gain", o.settings.stabilizer_gain, "stabilizer gain (default 1)")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--plan-timeout", o.plan_timeout, "seconds to wait for one MPC plan before failing")
+      ->check(CLI::Range(0.01, 3600.0));
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-wbc", [&] {
+    walk::service::installStopHandlers();
+    o.scenario = walk::service::loadScenario(common);
+    walk::dds::Participant participant("walk-wbc", common.domain);
+    walk::wbc::WbcService wbc(participant, o);
+    const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
+    if (!wbc.waitForPeers(timeout)) {
+      wbc.status().publishError(walk::dds::status::kFailed, "no plant/state writer, joint command reader or footstep plan");
+      throw std::runtime_error("no plant/state writer, wbc/joint_command reader or footstep plan within the startup timeout");
+    }
+    wbc.status().publish(walk::dds::status::kReady);
+    try {
+      while (!walk::service::stopRequested()) wbc.step(std::chrono::milliseconds(100));
+    } catch (const std::exception& e) {
+      wbc.status().publishError(walk::dds::status::kFailed, e.what());
+      wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+      throw;
+    }
+    wbc.status().publish(walk::dds::status::kDone);
+    wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    return 0;
+  });
+}

@@ -1,0 +1,227 @@
+#include "services/wbc/wbc_service.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "dds/topics.hpp"
+#include "service/service.hpp"
+
+namespace walk::wbc {
+
+using namespace std::chrono;
+
+namespace {
+
+bool finite3(const msg::Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+robot::RobotConfig configFor(const std::string& path) {
+  return robot::loadRobotConfig(path.empty() ? robot::defaultRobotConfigPath() : path);
+}
+
+}  // namespace
+
+std::string checkPlanForRobot(const msg::ComPlan& p) {
+  std::string err = service::checkComPlan(p);
+  if (!err.empty()) return err;
+  if (p.horizon().empty()) return "com_plan.horizon is empty (horizon[0] is the state to integrate)";
+  const auto& h = p.horizon()[0];
+  if (!finite3(h.com_position()) || !finite3(h.com_velocity()) || !finite3(h.com_acceleration()))
+    return "com_plan.horizon[0] is not finite";
+  const auto big = [](const msg::Vec3& v, double lim) {
+    return std::fabs(v.x()) > lim || std::fabs(v.y()) > lim || std::fabs(v.z()) > lim;
+  };
+  if (big(h.com_position(), 100.0)) return "com_plan.horizon[0].com_position out of range (|c| <= 100 m)";
+  if (big(h.com_velocity(), 10.0)) return "com_plan.horizon[0].com_velocity out of range (|c'| <= 10 m/s)";
+  if (big(h.com_acceleration(), 100.0))
+    return "com_plan.horizon[0].com_acceleration out of range (|c''| <= 100 m/s^2)";
+  if (!(h.com_position().z() > 0.1)) return "com_plan.horizon[0].com_position.z must be > 0.1 m";
+  return "";
+}
+
+robot::ComReference referenceFromPlan(const msg::ComPlan& p, double t) {
+  const auto& h = p.horizon()[0];
+  robot::ComReference r;
+  const double jx = p.jerk().x(), jy = p.jerk().y();
+  const auto axis = [t](double c, double v, double a, double j, double& pc, double& pv, double& pa) {
+    pc = c + v * t + a * t * t / 2 + j * t * t * t / 6;
+    pv = v + a * t + j * t * t / 2;
+    pa = a + j * t;
+  };
+  axis(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x(), jx, r.position.x(), r.velocity.x(),
+       r.acceleration.x());
+  axis(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y(), jy, r.position.y(), r.velocity.y(),
+       r.acceleration.y());
+  r.position.z() = h.com_position().z();
+  r.velocity.z() = 0.0;
+  r.acceleration.z() = 0.0;
+  return r;
+}
+
+robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p) {
+  robot::FootstepPlan out;
+  double last[2] = {-1e9, -1e9};
+  for (std::size_t i = 0; i < p.footsteps().size(); ++i) {
+    const auto& f = p.footsteps()[i];
+    std::ostringstream where;
+    where << "footstep_plan " << p.plan_id() << " step " << i << ": ";
+    if (f.side() != msg::SIDE_LEFT && f.side() != msg::SIDE_RIGHT)
+      throw std::invalid_argument(where.str() + "side " + std::to_string(f.side()) + ", expected 0 or 1");
+    if (!finite3(f.position()) || !std::isfinite(f.yaw()) || !std::isfinite(f.liftoff_time()) ||
+        !std::isfinite(f.touchdown_time()))
+      throw std::invalid_argument(where.str() + "non-finite position, yaw or time");
+    if (!(f.touchdown_time() > f.liftoff_time()))
+      throw std::invalid_argument(where.str() + "touchdown " + std::to_string(f.touchdown_time()) +
+                                  " s must follow liftoff " + std::to_string(f.liftoff_time()) + " s");
+    if (f.liftoff_time() < last[f.side()])
+      throw std::invalid_argument(where.str() + "overlaps the previous step of the same foot");
+    last[f.side()] = f.touchdown_time();
+    robot::Footstep s;
+    s.side = f.side() == msg::SIDE_LEFT ? robot::Side::Left : robot::Side::Right;
+    s.position = Eigen::Vector3d(f.position().x(), f.position().y(), f.position().z());
+    s.yaw = f.yaw();
+    s.liftoff_time = f.liftoff_time();
+    s.touchdown_time = f.touchdown_time();
+    out.steps.push_back(s);
+  }
+  return out;
+}
+
+WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
+    : opt_(std::move(options)),
+      period_ticks_(service::ticksPerControl(opt_.scenario.mpc.control_period)),
+      wbc_(configFor(opt_.robot_config), opt_.settings),
+      state_reader_(participant, dds::topics::kPlantState, 4096),
+      plan_reader_(participant, dds::topics::kComPlan, 4096),
+      com_reader_(participant, dds::topics::kComState, 4096),
+      steps_reader_(participant, dds::topics::kFootstepPlan, 16),
+      command_writer_(participant, dds::topics::kJointCommand),
+      status_(participant, "walk-wbc") {
+  const auto& names = wbc_.model().jointNames();
+  cmd_.joint_names(names);
+  in_.q = wbc_.referenceConfiguration();
+  in_.v = Eigen::VectorXd::Zero(wbc_.model().nv());
+  status_.publish(dds::status::kStarting);
+}
+
+void WbcService::takeFootstepPlans() {
+  msg::FootstepPlan p;
+  while (steps_reader_.take(p)) {
+    if (have_steps_ && p.plan_id() == steps_id_) continue;
+    try {
+      pending_steps_ = toRobotPlan(p);
+      wbc_.setPlan(pending_steps_);
+      have_steps_ = true;
+      steps_id_ = p.plan_id();
+    } catch (const std::invalid_argument& e) {
+      status_.publishError(dds::status::kDegraded, std::string("footstep plan rejected: ") + e.what());
+    }
+  }
+}
+
+bool WbcService::waitForPeers(milliseconds timeout) {
+  const auto deadline = steady_clock::now() + timeout;
+  if (!state_reader_.waitForWriters(1, timeout) || !command_writer_.waitForMatched(1, timeout)) return false;
+  while (!have_steps_) {
+    steps_reader_.waitFor(milliseconds(50));
+    takeFootstepPlans();
+    if (steady_clock::now() > deadline || service::stopRequested()) return have_steps_;
+  }
+  return true;
+}
+
+bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out) {
+  const auto deadline = steady_clock::now() + duration<double>(opt_.plan_timeout);
+  for (;;) {
+    if (plan_reader_.waitForSample(out, milliseconds(100))) {
+      if (out.tick() == tick) return true;
+      continue;  // older ticks
+    }
+    if (service::stopRequested()) return false;
+    if (steady_clock::now() > deadline)
+      throw std::runtime_error("no com_plan for tick " + std::to_string(tick) + " from walk-mpc within " +
+                               std::to_string(opt_.plan_timeout) + " s");
+  }
+}
+
+bool WbcService::waitComState(std::uint64_t tick, msg::ComState& out) {
+  const auto deadline = steady_clock::now() + duration<double>(opt_.plan_timeout);
+  for (;;) {
+    if (com_reader_.waitForSample(out, milliseconds(100))) {
+      if (out.tick() == tick) return true;
+      continue;
+    }
+    if (service::stopRequested()) return false;
+    if (steady_clock::now() > deadline)
+      throw std::runtime_error("no com_state for tick " + std::to_string(tick) + " from walk-estimator within " +
+                               std::to_string(opt_.plan_timeout) + " s");
+  }
+}
+
+bool WbcService::step(milliseconds timeout) {
+  msg::PlantState s;
+  if (!state_reader_.waitForSample(s, timeout)) return false;
+  const auto t0 = steady_clock::now();
+  takeFootstepPlans();
+  const std::uint64_t k = s.tick();
+  const int nj = wbc_.model().numJoints();
+  if (!started_) {
+    if (static_cast<int>(s.q().size()) != nj)
+      throw std::runtime_error("plant/state has " + std::to_string(s.q().size()) + " joints, the robot model " +
+                               std::to_string(nj));
+    Eigen::VectorXd joints(nj);
+    for (int j = 0; j < nj; ++j) joints(j) = s.q()[static_cast<std::size_t>(j)];
+    wbc_.reset(wbc_.model().standingConfiguration(joints));
+    started_ = true;
+  }
+  if (k % static_cast<std::uint64_t>(period_ticks_) == 0 || !have_plan_) {
+    msg::ComPlan p;
+    if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
+      if (!waitPlan(k, p)) return false;
+      const std::string err = checkPlanForRobot(p);
+      if (err.empty()) {
+        plan_ = std::move(p);
+        plan_tick_ = k;
+        have_plan_ = true;
+      } else {
+        ++rejected_;
+        status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
+                                                         (have_plan_ ? "; the last valid plan goes on" : ""));
+      }
+    }
+  }
+  if (!have_plan_) {
+    // No valid plan yet: servos hold the posture.
+    cmd_.tick(k);
+    cmd_.time(s.time());
+    cmd_.hold(true);
+    command_writer_.write(cmd_);
+    ++published_;
+    return true;
+  }
+  in_.time = s.time();
+  in_.com = referenceFromPlan(plan_, static_cast<double>(k - plan_tick_) * service::kPlantDt);
+  if (opt_.settings.stabilizer) {
+    msg::ComState cs;
+    if (!waitComState(k, cs)) return false;
+    in_.measured_com = Eigen::Vector3d(cs.com_position().x(), cs.com_position().y(), cs.com_position().z());
+  }
+  in_.q = wbc_.referenceConfiguration();
+  for (int j = 0; j < nj && j < static_cast<int>(s.q().size()); ++j) in_.q(7 + j) = s.q()[static_cast<std::size_t>(j)];
+  const robot::WbcOutput& out = wbc_.step(in_);
+  cmd_.tick(k);
+  cmd_.time(s.time());
+  cmd_.hold(false);
+  cmd_.q_ref(out.q_ref);
+  cmd_.qd_ref(out.qd_ref);
+  cmd_.tau_ff(out.tau_ff);
+  command_writer_.write(cmd_);
+  ++published_;
+  if (published_ % 200 == 1) {
+    status_.publish(rejected_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, s.time(),
+                    duration<double, std::micro>(steady_clock::now() - t0).count());
+  }
+  return true;
+}
+
+}  // namespace walk::wbc

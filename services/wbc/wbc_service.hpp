@@ -1,0 +1,93 @@
+#pragma once
+// walk-wbc: the whole-body controller service. Tracks the MPC's CoM plan, the swing-foot
+// trajectories of the footstep plan and an upright trunk with walk::robot::WholeBodyController
+// (differential IK + inverse dynamics feed-forward) and sends servo references at 1 kHz.
+//
+// Topics
+//   reads   plant/state            PlantState    every tick (the tick to answer)
+//           mpc/com_plan           ComPlan       waits for tick k's plan on ticks k = 0 mod period
+//           estimator/com_state    ComState      tick k's state, only with the stabilizer on
+//           planner/footstep_plan  FootstepPlan  latest (a new plan id replaces the swing plan)
+//   writes  wbc/joint_command      JointCommand  every tick, tick = the plant state's tick
+//           system/status          ServiceStatus
+//
+// CoM reference between MPC ticks: the plan's horizon[0] (the state the MPC started from at its
+// tick) integrated with the plan's constant jerk over the ticks since (cart-table model, exact).
+// The base pose never comes from ground truth: the IK integrates its own reference configuration,
+// reset at tick 0 from the encoders with the soles on the ground around the origin. A plan with
+// NaN or out-of-range values is rejected (status degraded) and the last valid plan goes on.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/writer.hpp"
+#include "lipm/lipm_model.hpp"
+#include "robot/wbc.hpp"
+#include "scenario/scenario.hpp"
+
+namespace walk::wbc {
+
+struct WbcServiceOptions {
+  scenario::Scenario scenario;
+  std::string robot_config;          ///< robot YAML ("" = the default robot)
+  robot::WbcSettings settings;       ///< stabilizer off by default
+  double plan_timeout = 10.0;        ///< [s] longest wait for the plan of an MPC tick
+};
+
+/// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
+/// horizon[0] and ranges (|c| <= 100 m, |c'| <= 10 m/s, |c''| <= 100 m/s^2). Loop-safe.
+std::string checkPlanForRobot(const msg::ComPlan& p);
+
+/// The CoM reference `elapsed` seconds after the plan's horizon[0] with its jerk held (x, y; z
+/// from horizon[0] with zero velocity and acceleration). Loop-safe.
+robot::ComReference referenceFromPlan(const msg::ComPlan& p, double elapsed);
+
+/// Footstep plan message -> the controller's plan. Throws std::invalid_argument on a bad side,
+/// NaN or inverted times.
+robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p);
+
+class WbcService {
+ public:
+  /// Setup-only: loads the robot model and creates every reader and writer.
+  WbcService(dds::Participant& participant, WbcServiceOptions options);
+  /// Setup-only: waits for a plant/state writer, a joint command reader and a footstep plan.
+  bool waitForPeers(std::chrono::milliseconds timeout);
+  /// One tick: waits up to `timeout` for a plant state, answers it. Returns false on timeout.
+  /// Throws std::runtime_error if an MPC tick's plan never arrives within plan_timeout.
+  bool step(std::chrono::milliseconds timeout);
+  dds::StatusPublisher& status() { return status_; }
+  std::uint64_t published() const { return published_; }
+  std::uint64_t rejectedPlans() const { return rejected_; }
+
+ private:
+  void takeFootstepPlans();
+  bool waitPlan(std::uint64_t tick, msg::ComPlan& out);
+  bool waitComState(std::uint64_t tick, msg::ComState& out);
+
+  WbcServiceOptions opt_;
+  int period_ticks_;
+  robot::WholeBodyController wbc_;
+  dds::Reader<msg::PlantState> state_reader_;
+  dds::Reader<msg::ComPlan> plan_reader_;
+  dds::Reader<msg::ComState> com_reader_;
+  dds::Reader<msg::FootstepPlan> steps_reader_;
+  dds::Writer<msg::JointCommand> command_writer_;
+  dds::StatusPublisher status_;
+  bool have_steps_ = false;
+  std::uint32_t steps_id_ = 0;
+  robot::FootstepPlan pending_steps_;
+  bool have_plan_ = false;
+  bool started_ = false;
+  msg::ComPlan plan_;            // last valid plan
+  std::uint64_t plan_tick_ = 0;  // its tick
+  msg::JointCommand cmd_;
+  robot::WbcInput in_;
+  std::uint64_t published_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace walk::wbc

@@ -1,0 +1,76 @@
+// walk-plant: the Simbody robot of the distributed system (lockstep master). See plant_service.hpp.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "dds/participant.hpp"
+#include "dds/status_publisher.hpp"
+#include "plant/plant_service.hpp"
+#include "service/service.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-plant: the Simbody robot (contact, joint servos, sensors, ground truth) at 1 kHz, lockstep master"};
+  walk::service::CommonOptions common;
+  walk::service::addCommonOptions(app, common);
+  bool realtime = false;
+  std::string require = "walk-estimator,walk-mpc,walk-planner,walk-wbc";
+  std::string robot;
+  double command_timeout = 10.0, imu_noise = 0.0;
+  unsigned seed = 1;
+  app.add_flag("--realtime", realtime, "pace by the wall clock and count missed deadlines (default: lockstep)");
+  app.add_option("--require", require, "comma-separated services that must be ready before tick 0 ('' for none)");
+  app.add_option("--robot", robot, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--command-timeout", command_timeout, "lockstep: seconds to wait for one joint command before failing")
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--imu-noise", imu_noise,
+                 "IMU noise scale: 1 = 1 mrad orientation, 2 mrad/s gyro, 0.02 m/s^2 accelerometer (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--seed", seed, "noise seed");
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-plant", [&] {
+    walk::service::installStopHandlers();
+    walk::sim::PlantServiceOptions o;
+    o.scenario = walk::service::loadScenario(common);
+    o.robot_config = robot;
+    o.realtime = realtime || o.scenario.plant.mode == "realtime";
+    o.startup_timeout = common.startup_timeout;
+    o.command_timeout = command_timeout;
+    o.imu_noise = imu_noise;
+    o.seed = seed;
+    o.verbose = common.verbose;
+    std::string item;
+    for (char c : require + ",") {
+      if (c == ',') {
+        if (!item.empty()) o.require.push_back(item);
+        item.clear();
+      } else {
+        item += c;
+      }
+    }
+    walk::dds::Participant participant("walk-plant", common.domain);
+    walk::sim::PlantService plant(participant, o);
+    try {
+      const auto r = plant.run();
+      for (const auto& p : plant.plant().perturbations())
+        if (p.started)
+          std::printf("walk-plant: perturbation at t=%.3f s transferred (%.2f, %.2f, %.2f) N s\n", p.request.time,
+                      p.impulse.x(), p.impulse.y(), p.impulse.z());
+      std::printf(
+          "walk-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
+          "%llu perturbations applied; plant alone %.2f x real time (%.3f CPU s per simulated s)%s\n",
+          static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
+          static_cast<unsigned long long>(r.missed_deadlines),
+          static_cast<unsigned long long>(r.perturbations_applied), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
+          r.fell ? "; FALL" : "");
+      std::fflush(stdout);
+      plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
+      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+    } catch (const std::exception& e) {
+      plant.status().publishError(walk::dds::status::kFailed, e.what());
+      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+      throw;
+    }
+    return 0;
+  });
+}

@@ -1,0 +1,280 @@
+#include "plant/plant_service.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "dds/topics.hpp"
+#include "service/service.hpp"
+
+namespace walk::sim {
+
+using namespace std::chrono;
+using service::vec3;
+
+namespace {
+
+msg::Vec3 toMsg(const Eigen::Vector3d& v) { return vec3(v.x(), v.y(), v.z()); }
+
+msg::Wrench toMsg(const Wrench& w) {
+  msg::Wrench m;
+  m.force(toMsg(w.force));
+  m.torque(toMsg(w.torque));
+  return m;
+}
+
+}  // namespace
+
+PlantConfig plantConfigFor(const scenario::Scenario& sc, const std::string& robot_config, double imu_noise,
+                           std::uint32_t seed) {
+  PlantConfig c;
+  if (!robot_config.empty()) c.robot_config = robot_config;
+  if (sc.push.push.fraction > 0 && sc.push.model == "impactor")
+    c.impactor_mass = sc.push.push.fraction * sc.plant.robot_mass;
+  c.imu_orientation_noise = 1e-3 * imu_noise;
+  c.imu_gyro_noise = 2e-3 * imu_noise;
+  c.imu_accel_noise = 2e-2 * imu_noise;
+  c.seed = seed;
+  return c;
+}
+
+PlantService::PlantService(dds::Participant& participant, PlantServiceOptions options)
+    : opt_(std::move(options)),
+      plant_(plantConfigFor(opt_.scenario, opt_.robot_config, opt_.imu_noise, opt_.seed)),
+      kin_(robot::loadRobotConfig(plant_.config().robot_config)),
+      state_writer_(participant, dds::topics::kPlantState),
+      truth_writer_(participant, dds::topics::kGroundTruth),
+      status_(participant, "walk-plant"),
+      command_reader_(participant, dds::topics::kJointCommand, 4096),
+      pert_reader_(participant, dds::topics::kPerturbation, 64),
+      status_reader_(participant, dds::topics::kStatus, 256) {
+  plant_.resetToStart();
+  const robot::RobotConfig& rc = kin_.config();
+  ankle_frame_[0] = kin_.frameIndex(rc.left.ankle_frame);
+  ankle_frame_[1] = kin_.frameIndex(rc.right.ankle_frame);
+  const int nj = plant_.numJoints();
+  q_kin_ = Eigen::VectorXd::Zero(7 + nj);
+  q_kin_(3) = 1.0;
+  v_kin_ = Eigen::VectorXd::Zero(6 + nj);
+  state_msg_.joint_names(plant_.jointNames());
+  state_msg_.q().resize(static_cast<std::size_t>(nj));
+  state_msg_.qd().resize(static_cast<std::size_t>(nj));
+  cmd_.hold = true;
+  status_.publish(dds::status::kStarting);
+}
+
+void PlantService::waitForPeers() {
+  std::set<std::string> missing(opt_.require.begin(), opt_.require.end());
+  const auto deadline = steady_clock::now() + duration<double>(opt_.startup_timeout);
+  while (!missing.empty()) {
+    msg::ServiceStatus s;
+    while (status_reader_.take(s)) {
+      if (s.state() == dds::status::kReady || s.state() == dds::status::kRunning) missing.erase(s.who());
+      if (s.state() == dds::status::kFailed)
+        throw std::runtime_error("peer " + s.who() + " failed before the start: " + s.last_error());
+    }
+    if (missing.empty()) break;
+    if (service::stopRequested()) throw std::runtime_error("stopped while waiting for peers");
+    if (steady_clock::now() > deadline) {
+      std::string list;
+      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+      throw std::runtime_error("peers not ready after " + std::to_string(opt_.startup_timeout) + " s: " + list);
+    }
+    status_reader_.waitFor(milliseconds(50));
+  }
+}
+
+void PlantService::takePerturbations() {
+  msg::Perturbation p;
+  while (pert_reader_.take(p)) {
+    if (seen_perturbations_.count(p.id())) continue;
+    std::string err = service::checkPerturbation(p);
+    Perturbation r;
+    if (err.empty()) {
+      r.model = p.model() == "impactor" ? PerturbationModel::Impactor : PerturbationModel::Impulse;
+      r.mass = p.mass();
+      if (!(r.mass > 0)) err = "mass must be > 0 kg on the robot";
+    }
+    if (err.empty()) {
+      const double dy = p.direction().y();
+      if (std::fabs(dy) < 0.5) {
+        std::ostringstream os;
+        os << "direction (" << p.direction().x() << ", " << p.direction().y() << ", " << p.direction().z()
+           << "): the robot plant takes side pushes only (|y| >= 0.5)";
+        err = os.str();
+      }
+      r.direction = dy > 0 ? 1 : -1;
+      r.speed = p.impulse() / r.mass;
+      r.time = std::max(p.time(), plant_.time());
+      r.duration = std::max(p.duration(), plant_.config().dt);
+      const auto& pt = p.point();
+      if (pt.x() != 0 || pt.y() != 0 || pt.z() != 0) r.point = Eigen::Vector3d(pt.x(), pt.y(), pt.z());
+    }
+    if (err.empty()) {
+      try {
+        plant_.schedulePerturbation(r);
+      } catch (const std::invalid_argument& e) {
+        err = e.what();
+      }
+    }
+    seen_perturbations_.insert(p.id());
+    if (!err.empty()) {
+      status_.publishError(dds::status::kRunning, "perturbation " + std::to_string(p.id()) + " rejected: " + err);
+      std::cerr << "walk-plant: perturbation " << p.id() << " rejected: " << err << std::endl;
+    } else if (opt_.verbose) {
+      std::cerr << "walk-plant: perturbation " << p.id() << " (" << p.model() << ", " << r.mass << " kg, "
+                << r.speed << " m/s) scheduled at t=" << r.time << " s" << std::endl;
+    }
+  }
+}
+
+void PlantService::publishTick() {
+  const Sensors& s = plant_.sensors();
+  const GroundTruth& g = plant_.groundTruth();
+  const int nj = plant_.numJoints();
+  state_msg_.tick(s.tick);
+  state_msg_.time(s.time);
+  for (int j = 0; j < nj; ++j) {
+    state_msg_.q()[static_cast<std::size_t>(j)] = s.q(j);
+    state_msg_.qd()[static_cast<std::size_t>(j)] = s.qd(j);
+  }
+  msg::Quat qi;
+  qi.w(s.imu_orientation.w());
+  qi.x(s.imu_orientation.x());
+  qi.y(s.imu_orientation.y());
+  qi.z(s.imu_orientation.z());
+  state_msg_.imu_orientation(qi);
+  state_msg_.imu_angular_velocity(toMsg(s.imu_angular_velocity));
+  state_msg_.imu_linear_acceleration(toMsg(s.imu_linear_acceleration));
+  state_msg_.ankle_left(toMsg(s.ankle_left));
+  state_msg_.ankle_right(toMsg(s.ankle_right));
+  // Encoder kinematics with the base at the origin, unrotated: positions in the base frame.
+  q_kin_.tail(nj) = s.q;
+  kin_.setState(q_kin_, v_kin_);
+  state_msg_.ankle_left_position(toMsg(kin_.framePose(ankle_frame_[0]).translation()));
+  state_msg_.ankle_right_position(toMsg(kin_.framePose(ankle_frame_[1]).translation()));
+  state_writer_.write(state_msg_);
+
+  truth_msg_.tick(g.tick);
+  truth_msg_.time(g.time);
+  truth_msg_.base_position(vec3(g.q(0), g.q(1), g.q(2)));
+  msg::Quat qb;
+  qb.w(g.q(3));
+  qb.x(g.q(4));
+  qb.y(g.q(5));
+  qb.z(g.q(6));
+  truth_msg_.base_orientation(qb);
+  truth_msg_.base_angular_velocity(vec3(g.v(0), g.v(1), g.v(2)));
+  truth_msg_.base_linear_velocity(vec3(g.v(3), g.v(4), g.v(5)));
+  truth_msg_.com_position(toMsg(g.com_position));
+  truth_msg_.com_velocity(toMsg(g.com_velocity));
+  truth_msg_.cop(toMsg(g.cop));
+  truth_msg_.normal_force(g.normal_force);
+  truth_msg_.fall(g.fall);
+  truth_msg_.trunk_tilt(g.trunk_tilt);
+  truth_writer_.write(truth_msg_);
+}
+
+std::string PlantService::acceptCommand(const msg::JointCommand& c) {
+  const auto nj = static_cast<std::size_t>(plant_.numJoints());
+  if (c.hold()) {
+    cmd_.hold = true;
+    return "";
+  }
+  if (c.q_ref().size() != nj || c.qd_ref().size() != nj || c.tau_ff().size() != nj) {
+    std::ostringstream os;
+    os << "expected q_ref, qd_ref, tau_ff of " << nj << " joints, got " << c.q_ref().size() << ", "
+       << c.qd_ref().size() << ", " << c.tau_ff().size();
+    return os.str();
+  }
+  if (!c.joint_names().empty()) {
+    if (c.joint_names() != plant_.jointNames()) return "joint_names differ from the plant's joint order";
+  }
+  for (std::size_t j = 0; j < nj; ++j) {
+    if (!std::isfinite(c.q_ref()[j]) || !std::isfinite(c.qd_ref()[j]) || !std::isfinite(c.tau_ff()[j]))
+      return "non-finite reference for joint " + plant_.jointNames()[j];
+  }
+  cmd_.hold = false;
+  cmd_.q_ref = c.q_ref();
+  cmd_.qd_ref = c.qd_ref();
+  cmd_.tau_ff = c.tau_ff();
+  return "";
+}
+
+void PlantService::holdLastReference() {
+  if (cmd_.hold) return;
+  const double dt = plant_.config().dt;
+  for (std::size_t j = 0; j < cmd_.q_ref.size(); ++j) {
+    cmd_.q_ref[j] += cmd_.qd_ref[j] * dt;
+    cmd_.qd_ref[j] = 0.0;
+  }
+}
+
+PlantServiceReport PlantService::run() {
+  waitForPeers();
+  const auto K = static_cast<std::uint64_t>(std::llround(opt_.scenario.duration / service::kPlantDt));
+  status_.publish(dds::status::kRunning);
+  const auto wall0 = steady_clock::now();
+  auto next_status = wall0;
+  msg::JointCommand c;
+  std::uint64_t k = 0;
+  for (; k <= K && !service::stopRequested(); ++k) {
+    takePerturbations();
+    publishTick();
+    if (k == K) break;
+    bool got = false;
+    const auto tick_deadline = wall0 + microseconds(static_cast<std::int64_t>((k + 1) * 1000));
+    const auto lock_deadline = steady_clock::now() + duration<double>(opt_.command_timeout);
+    while (!got) {
+      if (opt_.realtime) {
+        const auto left = tick_deadline - steady_clock::now();
+        if (left <= nanoseconds(0) || !command_reader_.waitForSample(c, left)) break;
+      } else if (!command_reader_.waitForSample(c, milliseconds(100))) {
+        if (service::stopRequested()) break;
+        if (steady_clock::now() > lock_deadline)
+          throw std::runtime_error("no joint command for tick " + std::to_string(k) + " from walk-wbc within " +
+                                   std::to_string(opt_.command_timeout) + " s");
+        continue;
+      }
+      if (c.tick() == k) got = true;  // commands for older ticks (late in real time) are dropped
+    }
+    if (got) {
+      const std::string err = acceptCommand(c);
+      if (!err.empty()) {
+        ++report_.rejected_commands;
+        holdLastReference();
+        status_.publishError(dds::status::kDegraded,
+                             "joint command for tick " + std::to_string(k) + " rejected: " + err + "; holding");
+      }
+    } else {
+      if (opt_.realtime) ++report_.missed_deadlines;
+      holdLastReference();
+    }
+    plant_.step(cmd_);
+    if (opt_.realtime) std::this_thread::sleep_until(tick_deadline);
+    if (steady_clock::now() >= next_status) {
+      status_.publish(dds::status::kRunning, k, plant_.time());
+      next_status += milliseconds(200);
+      if (opt_.verbose) {
+        const GroundTruth& g = plant_.groundTruth();
+        std::cerr << "walk-plant: t=" << plant_.time() << " s com (" << g.com_position.x() << ", "
+                  << g.com_position.y() << ", " << g.com_position.z() << ") cop (" << g.cop.x() << ", " << g.cop.y()
+                  << ") tilt " << g.trunk_tilt << (g.fall ? " FALL" : "") << std::endl;
+      }
+    }
+  }
+  report_.ticks = k;
+  report_.wall_s = duration<double>(steady_clock::now() - wall0).count();
+  report_.real_time_factor = report_.wall_s > 0 ? static_cast<double>(k) * service::kPlantDt / report_.wall_s : 0;
+  report_.plant_real_time_factor = plant_.realTimeFactor();
+  report_.plant_cpu_per_sim_s = plant_.cpuTimePerSimSecond();
+  report_.fell = plant_.groundTruth().fall;
+  for (const auto& p : plant_.perturbations())
+    if (p.started) ++report_.perturbations_applied;
+  return report_;
+}
+
+}  // namespace walk::sim

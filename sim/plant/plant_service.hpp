@@ -1,0 +1,103 @@
+#pragma once
+// walk-plant: the Simbody robot (walk::sim::Plant) as the lockstep master of the distributed
+// system.
+//
+// Topics
+//   writes  plant/state           PlantState    every tick: joint encoders, trunk IMU, ankle
+//                                               wrenches (world axes, at the ankle sensors) and
+//                                               the ankle sensor positions in the base frame
+//                                               (from the encoders)
+//           plant/ground_truth    GroundTruth   every tick (evaluation and recording only)
+//           system/status         ServiceStatus starting, running, done or failed
+//   reads   wbc/joint_command     JointCommand  waits for tick k's command on every tick
+//           injector/perturbation Perturbation  applied at its time, once per id
+//           system/status         ServiceStatus readiness of the peers before tick 0
+//
+// Lockstep (default): state k is published, then the plant waits for the joint command that
+// answers k before it advances to k + 1. Real time: tick k is due at t0 + k ms of wall time; a
+// command that has not arrived by then is a missed deadline and the servos hold the last
+// reference (its position at the end of the previous tick, zero velocity, the last feed-forward).
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "dds/status_publisher.hpp"
+#include "dds/writer.hpp"
+#include "plant/plant.hpp"
+#include "scenario/scenario.hpp"
+
+namespace walk::sim {
+
+struct PlantServiceOptions {
+  scenario::Scenario scenario;
+  std::string robot_config;          ///< robot YAML ("" = the default robot)
+  bool realtime = false;
+  std::vector<std::string> require;  ///< services that must report ready before tick 0
+  double startup_timeout = 30.0;     ///< [s]
+  double command_timeout = 10.0;     ///< [s] lockstep: longest wait for one joint command
+  double imu_noise = 0.0;            ///< scale of the IMU noise (1: 1 mrad, 2 mrad/s, 0.02 m/s^2)
+  std::uint32_t seed = 1;
+  bool verbose = false;
+};
+
+struct PlantServiceReport {
+  std::uint64_t ticks = 0;
+  std::uint64_t missed_deadlines = 0;
+  std::uint64_t perturbations_applied = 0;
+  std::uint64_t rejected_commands = 0;
+  double wall_s = 0;
+  double real_time_factor = 0;       ///< simulated / wall time of the whole loop
+  double plant_real_time_factor = 0; ///< simulated / wall time spent in Plant::step alone
+  double plant_cpu_per_sim_s = 0;    ///< CPU seconds of Plant::step per simulated second
+  bool fell = false;
+};
+
+class PlantService {
+ public:
+  /// Setup-only: builds the Simbody plant (with an impactor body when the scenario's push uses
+  /// the impactor model, its mass fixed from the scenario) and every writer and reader.
+  PlantService(dds::Participant& participant, PlantServiceOptions options);
+  /// Runs the whole scenario. Throws std::runtime_error when a peer never becomes ready or a
+  /// command never arrives in lockstep (the message says which).
+  PlantServiceReport run();
+  dds::StatusPublisher& status() { return status_; }
+  const Plant& plant() const { return plant_; }
+
+ private:
+  void waitForPeers();
+  void publishTick();
+  void takePerturbations();
+  /// Fills cmd_ from a received command; "" or the reason it was rejected.
+  std::string acceptCommand(const msg::JointCommand& c);
+  void holdLastReference();
+
+  PlantServiceOptions opt_;
+  Plant plant_;
+  robot::RobotModel kin_;  // encoder kinematics for the ankle positions in the base frame
+  int ankle_frame_[2] = {0, 0};
+  dds::Writer<msg::PlantState> state_writer_;
+  dds::Writer<msg::GroundTruth> truth_writer_;
+  dds::StatusPublisher status_;
+  dds::Reader<msg::JointCommand> command_reader_;
+  dds::Reader<msg::Perturbation> pert_reader_;
+  dds::Reader<msg::ServiceStatus> status_reader_;
+
+  JointCommand cmd_;
+  std::set<std::uint32_t> seen_perturbations_;
+  PlantServiceReport report_;
+  msg::PlantState state_msg_;
+  msg::GroundTruth truth_msg_;
+  Eigen::VectorXd q_kin_, v_kin_;
+};
+
+/// PlantConfig for a scenario: the impactor body (mass = push fraction x scenario robot mass)
+/// when its push uses the impactor model, IMU noise scaled by `imu_noise`.
+PlantConfig plantConfigFor(const scenario::Scenario& sc, const std::string& robot_config, double imu_noise,
+                           std::uint32_t seed);
+
+}  // namespace walk::sim

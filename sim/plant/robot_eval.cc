@@ -1,0 +1,304 @@
+#include "plant/robot_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "dds/topics.hpp"
+#include "dds/types.hpp"
+#include "mcap/mcap.hpp"
+#include "plot/figure.hpp"
+#include "robot/robot_model.hpp"
+#include "service/service.hpp"
+
+namespace walk::sim {
+
+namespace {
+
+Eigen::Vector3d eig(const msg::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// Signed distance of p inside the convex hull of pts (negative outside).
+double hullMargin(std::vector<Eigen::Vector2d> pts, const Eigen::Vector2d& p) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  double m = 1e9;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d e = (h[(i + 1) % h.size()] - h[i]).normalized();
+    m = std::min(m, e.x() * (p - h[i]).y() - e.y() * (p - h[i]).x());
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string RobotEvaluation::toJson() const {
+  std::ostringstream os;
+  os << std::setprecision(6) << "{\"fell\":" << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg
+     << ",\"min_com_height\":" << min_com_height << ",\"min_support_margin\":" << min_support_margin
+     << ",\"ticks_outside_support\":" << ticks_outside_support << ",\"max_cop_vs_lipm\":" << max_cop_vs_lipm
+     << ",\"max_cop_vs_lipm_time\":" << max_cop_vs_lipm_time << ",\"rms_cop_vs_lipm\":" << rms_cop_vs_lipm
+     << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
+     << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
+     << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
+     << final_feet[0].x() << "," << final_feet[0].y() << "],\"final_right\":[" << final_feet[1].x() << ","
+     << final_feet[1].y() << "],\"planned_left\":[" << planned_feet[0].x() << "," << planned_feet[0].y()
+     << "],\"planned_right\":[" << planned_feet[1].x() << "," << planned_feet[1].y() << "]}";
+  return os.str();
+}
+
+RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window) {
+  const mcap::McapFile f = mcap::readMcap(path);
+  const robot::RobotConfig cfg =
+      robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
+  robot::RobotModel model(cfg);
+  const robot::RobotDescription& d = model.description();
+  const int sole[2] = {model.frameIndex(cfg.left.sole_frame), model.frameIndex(cfg.right.sole_frame)};
+  const robot::CollisionBox* box[2] = {&d.collisionBox(cfg.left.link), &d.collisionBox(cfg.right.link)};
+  double foot_mass[2];
+  for (int i = 0; i < 2; ++i) foot_mass[i] = d.bodies[static_cast<std::size_t>(box[i]->body)].mass;
+  const int foot_frame[2] = {model.frameIndex(cfg.left.link), model.frameIndex(cfg.right.link)};
+
+  std::map<std::uint64_t, RobotTick> ticks;
+  std::map<std::uint64_t, msg::GroundTruth> truth;
+  std::map<std::uint64_t, msg::PlantState> states;
+  std::vector<std::pair<double, double>> impacts;
+  msg::FootstepPlan steps;
+  bool have_steps = false;
+  lipm::SupportSchedule schedule;
+  std::map<std::uint64_t, msg::ComPlan> plans;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch) continue;
+    const std::string& topic = ch->topic;
+    if (topic == dds::topics::kGroundTruth) {
+      msg::GroundTruth g;
+      if (dds::decodeCdr(m.data, g)) truth[g.tick()] = g;
+    } else if (topic == dds::topics::kPlantState) {
+      msg::PlantState s;
+      if (dds::decodeCdr(m.data, s)) states[s.tick()] = s;
+    } else if (topic == dds::topics::kComState) {
+      msg::ComState s;
+      if (dds::decodeCdr(m.data, s)) {
+        RobotTick& r = ticks[s.tick()];
+        r.have_estimate = true;
+        r.est_com = eig(s.com_position());
+        r.est_vel = eig(s.com_velocity());
+        r.est_cop = eig(s.cop()).head<2>();
+      }
+    } else if (topic == dds::topics::kComPlan) {
+      msg::ComPlan p;
+      if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) plans[p.tick()] = p;
+    } else if (topic == dds::topics::kFootstepPlan) {
+      msg::FootstepPlan p;
+      if (dds::decodeCdr(m.data, p)) {
+        try {
+          schedule = service::toSchedule(p);
+          steps = p;
+          have_steps = true;
+        } catch (const std::invalid_argument&) {
+        }
+      }
+    } else if (topic == dds::topics::kPerturbation) {
+      msg::Perturbation p;
+      if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+    }
+  }
+  if (truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
+  RobotEvaluation e;
+  double sp = 0, sv = 0, sc = 0;
+  int np = 0, nc = 0;
+  const msg::ComPlan* plan = nullptr;
+  std::uint64_t plan_tick = 0;
+  Eigen::VectorXd q(model.nq()), v = Eigen::VectorXd::Zero(model.nv());
+  const double mg = model.totalMass() * 9.81;
+  for (const auto& [k, g] : truth) {
+    RobotTick& r = ticks[k];
+    r.tick = k;
+    r.t = g.time();
+    r.com = eig(g.com_position());
+    r.com_vel = eig(g.com_velocity());
+    r.cop = eig(g.cop()).head<2>();
+    r.fall = g.fall();
+    r.tilt = g.trunk_tilt();
+    for (const auto& [a, b] : impacts) r.in_impact = r.in_impact || (r.t >= a && r.t <= b);
+    e.fell = e.fell || r.fall;
+    e.max_tilt_deg = std::max(e.max_tilt_deg, r.tilt * 180 / M_PI);
+    e.min_com_height = std::min(e.min_com_height, r.com.z());
+    auto pit = plans.upper_bound(k);
+    if (pit != plans.begin()) {
+      --pit;
+      plan = &pit->second;
+      plan_tick = pit->first;
+    }
+    if (plan) {
+      const auto& h = plan->horizon()[0];
+      const double t = static_cast<double>(k - plan_tick) * service::kPlantDt;
+      const double hg = h.com_position().z() / 9.81;
+      const double jx = plan->jerk().x(), jy = plan->jerk().y();
+      const double cx = h.com_position().x() + h.com_velocity().x() * t + h.com_acceleration().x() * t * t / 2 +
+                        jx * t * t * t / 6;
+      const double cy = h.com_position().y() + h.com_velocity().y() * t + h.com_acceleration().y() * t * t / 2 +
+                        jy * t * t * t / 6;
+      const double ax = h.com_acceleration().x() + jx * t, ay = h.com_acceleration().y() + jy * t;
+      r.lipm_com = Eigen::Vector2d(cx, cy);
+      r.lipm_cop = Eigen::Vector2d(cx - hg * ax, cy - hg * ay);
+      r.have_plan = true;
+    }
+    if (have_steps) {
+      const lipm::Box& b = schedule.boundsAt(r.t);
+      r.bound_min = Eigen::Vector2d(b.x_min, b.y_min);
+      r.bound_max = Eigen::Vector2d(b.x_max, b.y_max);
+    }
+    const auto sit = states.find(k);
+    if (sit != states.end() && static_cast<int>(sit->second.q().size()) == model.numJoints()) {
+      const msg::PlantState& s = sit->second;
+      r.have_state = true;
+      q.head<3>() = eig(g.base_position());
+      q.segment<4>(3) << g.base_orientation().w(), g.base_orientation().x(), g.base_orientation().y(),
+          g.base_orientation().z();
+      for (int j = 0; j < model.numJoints(); ++j) q(7 + j) = s.q()[static_cast<std::size_t>(j)];
+      model.setState(q, v);
+      std::vector<Eigen::Vector2d> corners;
+      const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
+      for (int i = 0; i < 2; ++i) {
+        const Eigen::Isometry3d xs = model.framePose(sole[i]);
+        e.final_feet[i] = xs.translation();
+        if (w[i]->force().z() + foot_mass[i] * 9.81 < 0.01 * mg) continue;
+        ++r.feet_in_contact;
+        // Sole corners: the collision box's bottom face, in the world.
+        const Eigen::Isometry3d xb = model.framePose(foot_frame[i]) *
+                                     d.frames[static_cast<std::size_t>(foot_frame[i])].body_to_frame.inverse() *
+                                     box[i]->body_to_box;
+        const Eigen::Vector3d hs = 0.5 * box[i]->size;
+        for (double sx : {-1.0, 1.0})
+          for (double sy : {-1.0, 1.0}) corners.push_back((xb * Eigen::Vector3d(sx * hs.x(), sy * hs.y(), -hs.z())).head<2>());
+      }
+      r.support_margin = corners.empty() ? -1.0 : hullMargin(corners, r.cop);
+      if (!r.in_impact && !corners.empty()) {
+        e.min_support_margin = std::min(e.min_support_margin, r.support_margin);
+        if (r.support_margin < 0) ++e.ticks_outside_support;
+      }
+    }
+    if (!r.in_impact && r.have_estimate) {
+      const double ep = (r.est_com - r.com).norm(), ev = (r.est_vel - r.com_vel).norm();
+      sp += ep * ep;
+      sv += ev * ev;
+      ++np;
+      e.max_com_position = std::max(e.max_com_position, ep);
+      e.max_com_velocity = std::max(e.max_com_velocity, ev);
+    }
+    if (!r.in_impact && r.have_plan) {
+      const Eigen::Vector2d dc = r.cop - r.lipm_cop;
+      const double m = dc.cwiseAbs().maxCoeff();
+      sc += dc.squaredNorm();
+      ++nc;
+      if (m > e.max_cop_vs_lipm) {
+        e.max_cop_vs_lipm = m;
+        e.max_cop_vs_lipm_time = r.t;
+      }
+    }
+  }
+  e.rms_com_position = np ? std::sqrt(sp / np) : 0;
+  e.rms_com_velocity = np ? std::sqrt(sv / np) : 0;
+  e.rms_cop_vs_lipm = nc ? std::sqrt(sc / nc) : 0;
+  if (have_steps) {
+    e.planned_feet[0] = eig(steps.initial_left());
+    e.planned_feet[1] = eig(steps.initial_right());
+    for (const auto& s : steps.footsteps()) {
+      ++e.steps_planned;
+      e.planned_feet[s.side() == msg::SIDE_LEFT ? 0 : 1] = eig(s.position());
+    }
+    // The last footsteps of each foot land where planned: every step is done (earlier ones were
+    // needed to get there); otherwise count none of that foot's steps.
+    for (int i = 0; i < 2; ++i) {
+      const bool ok = (e.final_feet[i] - e.planned_feet[i]).head<2>().norm() < 0.03;
+      int n = 0;
+      for (const auto& s : steps.footsteps()) n += (s.side() == (i == 0 ? msg::SIDE_LEFT : msg::SIDE_RIGHT)) ? 1 : 0;
+      if (ok) e.steps_done += n;
+    }
+  }
+  for (auto& [k, r] : ticks)
+    if (truth.count(k)) e.ticks.push_back(r);
+  return e;
+}
+
+void plotFig2(const RobotEvaluation& e, const std::string& png, const std::string& title) {
+  plot::Figure fig(1400, 900, 2, 1);
+  for (int axis = 0; axis < 2; ++axis) {
+    const bool lat = axis == 0;
+    const int c = lat ? 1 : 0;
+    auto& ax = fig.axes(axis, 0);
+    ax.title = title + (lat ? ": lateral (y)" : ": sagittal (x)");
+    ax.xlabel = "time [s]";
+    ax.ylabel = lat ? "y [m]" : "x [m]";
+    plot::Series com, cop, lcop, lo, hi;
+    for (const auto& r : e.ticks) {
+      com.x.push_back(r.t);
+      com.y.push_back(r.com(c));
+      cop.x.push_back(r.t);
+      cop.y.push_back(r.cop(c));
+      lo.x.push_back(r.t);
+      lo.y.push_back(r.bound_min(c));
+      hi.x.push_back(r.t);
+      hi.y.push_back(r.bound_max(c));
+      if (r.have_plan) {
+        lcop.x.push_back(r.t);
+        lcop.y.push_back(r.lipm_cop(c));
+      }
+    }
+    com.label = "CoM (multibody)";
+    com.color = {0.05, 0.2, 0.7};
+    com.width_px = 3.5;
+    cop.label = "CoP (multibody, contact forces)";
+    cop.color = {0.8, 0.1, 0.1};
+    cop.width_px = 1.0;
+    lcop.label = "CoP (LIPM, MPC plan)";
+    lcop.color = {0.1, 0.6, 0.1};
+    lcop.width_px = 1.0;
+    lo.label = "support (feet)";
+    lo.color = hi.color = {0.1, 0.1, 0.1};
+    lo.dashed = hi.dashed = true;
+    ax.series.push_back(lo);
+    ax.series.push_back(hi);
+    ax.series.push_back(lcop);
+    ax.series.push_back(cop);
+    ax.series.push_back(com);
+  }
+  fig.save(png);
+}
+
+void writeCsv(const RobotEvaluation& e, const std::string& path) {
+  std::ofstream o(path);
+  if (!o) throw std::runtime_error("cannot write " + path);
+  o << std::setprecision(9)
+    << "t,com_x,com_y,com_z,vel_x,vel_y,cop_x,cop_y,lipm_cop_x,lipm_cop_y,lipm_com_x,lipm_com_y,est_x,est_y,est_z,"
+       "est_vx,est_vy,est_cop_x,est_cop_y,support_margin,feet_in_contact,in_impact,tilt\n";
+  for (const auto& r : e.ticks)
+    o << r.t << ',' << r.com.x() << ',' << r.com.y() << ',' << r.com.z() << ',' << r.com_vel.x() << ','
+      << r.com_vel.y() << ',' << r.cop.x() << ',' << r.cop.y() << ',' << r.lipm_cop.x() << ',' << r.lipm_cop.y() << ','
+      << r.lipm_com.x() << ',' << r.lipm_com.y() << ',' << r.est_com.x() << ',' << r.est_com.y() << ','
+      << r.est_com.z() << ',' << r.est_vel.x() << ',' << r.est_vel.y() << ',' << r.est_cop.x() << ','
+      << r.est_cop.y() << ',' << r.support_margin << ',' << r.feet_in_contact << ',' << r.in_impact << ','
+      << r.tilt << '\n';
+}
+
+}  // namespace walk::sim

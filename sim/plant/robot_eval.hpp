@@ -1,0 +1,71 @@
+#pragma once
+// Evaluation of a recorded run on the robot (MCAP of walk-launch): what the reduced-plant
+// evaluation cannot see.
+//   - the ground-truth CoP against the true support: the convex hull of the soles in contact,
+//     placed by the ground-truth base pose and the joint encoders of the same tick;
+//   - Fig. 2 of the paper: the full model's CoP (ground truth) against the LIPM CoP the MPC
+//     planned at every tick (the plan's horizon[0] integrated with its jerk, as walk-wbc does);
+//   - the estimator's CoM position and velocity against ground truth;
+//   - the final foot positions against the footstep plan.
+// Impact windows (a perturbation's time to time + duration + impact_window) are excluded from
+// the CoP and estimator figures.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace walk::sim {
+
+struct RobotTick {
+  std::uint64_t tick = 0;
+  double t = 0;
+  bool have_state = false, have_estimate = false, have_plan = false;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();  ///< ground truth
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();                                      ///< ground truth
+  Eigen::Vector2d lipm_cop = Eigen::Vector2d::Zero();   ///< planned by the MPC (cart-table)
+  Eigen::Vector2d lipm_com = Eigen::Vector2d::Zero();
+  Eigen::Vector3d est_com = Eigen::Vector3d::Zero(), est_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector2d est_cop = Eigen::Vector2d::Zero();
+  Eigen::Vector2d bound_min = Eigen::Vector2d::Zero(), bound_max = Eigen::Vector2d::Zero();  ///< plan's box
+  double support_margin = 0;   ///< [m] signed distance of the CoP inside the hull of the soles in contact
+  int feet_in_contact = 0;
+  bool in_impact = false;
+  bool fall = false;
+  double tilt = 0;
+};
+
+struct RobotEvaluation {
+  std::vector<RobotTick> ticks;
+  double min_support_margin = 1e9;      ///< outside impacts
+  std::uint64_t ticks_outside_support = 0;
+  double max_cop_vs_lipm = 0;           ///< [m] max |CoP_truth - CoP_lipm| (per axis max), outside impacts
+  double max_cop_vs_lipm_time = 0;
+  double rms_cop_vs_lipm = 0;
+  double rms_com_position = 0;          ///< [m] estimator vs ground truth, outside impacts
+  double rms_com_velocity = 0;          ///< [m/s]
+  double max_com_position = 0;
+  double max_com_velocity = 0;
+  bool fell = false;
+  double max_tilt_deg = 0;
+  double min_com_height = 1e9;
+  int steps_planned = 0, steps_done = 0;  ///< a step is done when that foot ends within 3 cm of its last target
+  Eigen::Vector3d final_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d planned_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::string toJson() const;
+};
+
+/// Reads the MCAP; throws std::runtime_error when the file cannot be read or has no ground truth.
+/// `robot_config` "" = the default robot.
+RobotEvaluation evaluateRobotRecording(const std::string& mcap_path, const std::string& robot_config = "",
+                                       double impact_window = 0.15);
+
+/// Fig. 2: CoM thick, CoPs thin (ground truth and the MPC's LIPM CoP), the plan's bounds dashed;
+/// lateral and sagittal.
+void plotFig2(const RobotEvaluation& e, const std::string& png, const std::string& title);
+
+/// One row per tick.
+void writeCsv(const RobotEvaluation& e, const std::string& path);
+
+}  // namespace walk::sim

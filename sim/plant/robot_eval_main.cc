@@ -1,0 +1,30 @@
+// walk-robot-eval: evaluates a robot run's recording (see robot_eval.hpp): prints a JSON summary,
+// writes the per-tick CSV and the Fig. 2 figure.
+//   walk-robot-eval RUN.mcap [--png fig2.png] [--csv ticks.csv] [--title T]
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "plant/robot_eval.hpp"
+#include "service/service.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};
+  std::string mcap, png, csv, title = "Fig. 2 on the robot", robot;
+  double impact_window = 0.15;
+  app.add_option("recording", mcap, "MCAP of a robot run")->required()->check(CLI::ExistingFile);
+  app.add_option("--png", png, "write the Fig. 2 figure here");
+  app.add_option("--csv", csv, "write one row per tick here");
+  app.add_option("--title", title, "figure title");
+  app.add_option("--robot", robot, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--impact-window", impact_window, "seconds after a perturbation's end excluded from the figures")
+      ->check(CLI::Range(0.0, 5.0));
+  CLI11_PARSE(app, argc, argv);
+  return walk::service::runMain("walk-robot-eval", [&] {
+    const auto e = walk::sim::evaluateRobotRecording(mcap, robot, impact_window);
+    if (!png.empty()) walk::sim::plotFig2(e, png, title);
+    if (!csv.empty()) walk::sim::writeCsv(e, csv);
+    std::printf("%s\n", e.toJson().c_str());
+    return 0;
+  });
+}
