@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <thread>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "dds/participant.hpp"
@@ -194,8 +195,29 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
     }
     std::printf("%s\n", ev.toJson().c_str());
-    std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", ev.survived ? "SURVIVED" : "DID NOT SURVIVE",
-                 ev.survived ? "" : ": ", ev.reason.c_str(), out.c_str());
-    return ev.survived ? 0 : 4;
+    bool survived = ev.survived;
+    std::string reason = ev.reason;
+    if (robot) {
+      // On the robot the true support is the soles in contact (walk-robot-eval), not the plan's
+      // boxes; it also draws Fig. 2 (multibody CoP against the MPC's LIPM CoP).
+      auto c = launcher::startChild(
+          {"walk-robot-eval",
+           {exe("walk-robot-eval"), mcap, "--png", (fs::path(out) / "fig2.png").string(), "--csv",
+            (fs::path(out) / "ticks.csv").string(), "--json", (fs::path(out) / "robot_summary.json").string(),
+            "--title", std::string("Fig. 2, ") + sc.name},
+           false},
+          (fs::path(out) / "logs" / "walk-robot-eval.log").string());
+      int st = 0;
+      waitpid(c.pid, &st, 0);
+      survived = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+      std::ifstream js(fs::path(out) / "robot_summary.json");
+      std::string line;
+      std::getline(js, line);
+      std::printf("%s\n", line.c_str());
+      reason = survived ? "" : "robot evaluation (logs/walk-robot-eval.log, robot_summary.json) says no";
+    }
+    std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", survived ? "SURVIVED" : "DID NOT SURVIVE",
+                 survived ? "" : ": ", reason.c_str(), out.c_str());
+    return survived ? 0 : 4;
   });
 }

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
                "add the CoM stabilizer (gain x (reference - measured CoM)) on top of tracking (default off)");
   app.add_option("--stabilizer-gain", o.settings.stabilizer_gain, "stabilizer gain (default 1)")
       ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--reference-blend", o.reference_blend,
+                 "on each plan the CoM reference restarts from (1 - b) x its own state + b x the plan's horizon[0] "
+                 "(default 0: the plans' jerks drive the controller's own cart-table state)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--plan-timeout", o.plan_timeout, "seconds to wait for one MPC plan before failing")
       ->check(CLI::Range(0.01, 3600.0));
   CLI11_PARSE(app, argc, argv);

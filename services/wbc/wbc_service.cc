@@ -93,10 +93,11 @@ WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
       wbc_(configFor(opt_.robot_config), opt_.settings),
       state_reader_(participant, dds::topics::kPlantState, 4096),
       plan_reader_(participant, dds::topics::kComPlan, 4096),
-      com_reader_(participant, dds::topics::kComState, 4096),
       steps_reader_(participant, dds::topics::kFootstepPlan, 16),
       command_writer_(participant, dds::topics::kJointCommand),
       status_(participant, "walk-wbc") {
+  if (opt_.settings.stabilizer)
+    com_reader_ = std::make_unique<dds::Reader<msg::ComState>>(participant, dds::topics::kComState, 4096);
   const auto& names = wbc_.model().jointNames();
   cmd_.joint_names(names);
   in_.q = wbc_.referenceConfiguration();
@@ -147,7 +148,7 @@ bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out) {
 bool WbcService::waitComState(std::uint64_t tick, msg::ComState& out) {
   const auto deadline = steady_clock::now() + duration<double>(opt_.plan_timeout);
   for (;;) {
-    if (com_reader_.waitForSample(out, milliseconds(100))) {
+    if (com_reader_->waitForSample(out, milliseconds(100))) {
       if (out.tick() == tick) return true;
       continue;
     }
@@ -180,8 +181,14 @@ bool WbcService::step(milliseconds timeout) {
       if (!waitPlan(k, p)) return false;
       const std::string err = checkPlanForRobot(p);
       if (err.empty()) {
+        const auto& h = p.horizon()[0];
+        const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
+        const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
+        const double a = have_plan_ ? opt_.reference_blend : 1.0;
+        ref_x_ += a * (hx - ref_x_);
+        ref_y_ += a * (hy - ref_y_);
+        ref_z_ = h.com_position().z();
         plan_ = std::move(p);
-        plan_tick_ = k;
         have_plan_ = true;
       } else {
         ++rejected_;
@@ -200,7 +207,11 @@ bool WbcService::step(milliseconds timeout) {
     return true;
   }
   in_.time = s.time();
-  in_.com = referenceFromPlan(plan_, static_cast<double>(k - plan_tick_) * service::kPlantDt);
+  in_.com.position = Eigen::Vector3d(ref_x_(0), ref_y_(0), ref_z_);
+  in_.com.velocity = Eigen::Vector3d(ref_x_(1), ref_y_(1), 0.0);
+  in_.com.acceleration = Eigen::Vector3d(ref_x_(2), ref_y_(2), 0.0);
+  ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
+  ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
   if (opt_.settings.stabilizer) {
     msg::ComState cs;
     if (!waitComState(k, cs)) return false;

@@ -11,14 +11,16 @@
 //   writes  wbc/joint_command      JointCommand  every tick, tick = the plant state's tick
 //           system/status          ServiceStatus
 //
-// CoM reference between MPC ticks: the plan's horizon[0] (the state the MPC started from at its
-// tick) integrated with the plan's constant jerk over the ticks since (cart-table model, exact).
+// CoM reference between MPC ticks: a cart-table state integrated with the plan's constant jerk
+// over the ticks since the plan (exact for the model); on each plan it restarts from a blend of
+// itself and the plan's horizon[0] (the state the MPC started from), see reference_blend.
 // The base pose never comes from ground truth: the IK integrates its own reference configuration,
 // reset at tick 0 from the encoders with the soles on the ground around the origin. A plan with
 // NaN or out-of-range values is rejected (status degraded) and the last valid plan goes on.
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "dds/participant.hpp"
@@ -36,6 +38,11 @@ struct WbcServiceOptions {
   std::string robot_config;          ///< robot YAML ("" = the default robot)
   robot::WbcSettings settings;       ///< stabilizer off by default
   double plan_timeout = 10.0;        ///< [s] longest wait for the plan of an MPC tick
+  /// How the CoM reference restarts on each MPC tick: r <- r + blend (horizon[0] - r), then r is
+  /// integrated with the plan's jerk until the next plan. 1: from the plan's own start state
+  /// (for the online schemes, the measured state); 0: the controller's own cart-table state
+  /// driven by the plans' jerks (the reduced plant's view, which the robot then tracks).
+  double reference_blend = 0.0;
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -73,7 +80,7 @@ class WbcService {
   robot::WholeBodyController wbc_;
   dds::Reader<msg::PlantState> state_reader_;
   dds::Reader<msg::ComPlan> plan_reader_;
-  dds::Reader<msg::ComState> com_reader_;
+  std::unique_ptr<dds::Reader<msg::ComState>> com_reader_;  // with the stabilizer only
   dds::Reader<msg::FootstepPlan> steps_reader_;
   dds::Writer<msg::JointCommand> command_writer_;
   dds::StatusPublisher status_;
@@ -83,7 +90,8 @@ class WbcService {
   bool have_plan_ = false;
   bool started_ = false;
   msg::ComPlan plan_;            // last valid plan
-  std::uint64_t plan_tick_ = 0;  // its tick
+  lipm::State ref_x_ = lipm::State::Zero(), ref_y_ = lipm::State::Zero();  // reference now
+  double ref_z_ = 0.8;
   msg::JointCommand cmd_;
   robot::WbcInput in_;
   std::uint64_t published_ = 0;

@@ -85,6 +85,9 @@ void PlantService::waitForPeers() {
     }
     status_reader_.waitFor(milliseconds(50));
   }
+  // A peer's reader matching our writer does not mean every writer of the pipeline has matched
+  // every reader (discovery completes on each side on its own); give it time before tick 0.
+  if (!opt_.require.empty()) std::this_thread::sleep_for(milliseconds(300));
 }
 
 void PlantService::takePerturbations() {

@@ -52,10 +52,13 @@ double hullMargin(std::vector<Eigen::Vector2d> pts, const Eigen::Vector2d& p) {
 
 std::string RobotEvaluation::toJson() const {
   std::ostringstream os;
-  os << std::setprecision(6) << "{\"fell\":" << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg
+  os << std::setprecision(6) << "{\"survived\":" << (survived ? "true" : "false") << ",\"reason\":\"" << reason
+     << "\",\"fell\":" << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg
      << ",\"min_com_height\":" << min_com_height << ",\"min_support_margin\":" << min_support_margin
      << ",\"ticks_outside_support\":" << ticks_outside_support << ",\"max_cop_vs_lipm\":" << max_cop_vs_lipm
      << ",\"max_cop_vs_lipm_time\":" << max_cop_vs_lipm_time << ",\"rms_cop_vs_lipm\":" << rms_cop_vs_lipm
+     << ",\"max_cop_vs_lipm_between_touchdowns\":" << max_cop_vs_lipm_between_touchdowns
+     << ",\"max_cop_vs_lipm_between_touchdowns_time\":" << max_cop_vs_lipm_between_touchdowns_time
      << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
      << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
      << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
@@ -65,7 +68,8 @@ std::string RobotEvaluation::toJson() const {
   return os.str();
 }
 
-RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window) {
+RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
+                                       double start_transient) {
   const mcap::McapFile f = mcap::readMcap(path);
   const robot::RobotConfig cfg =
       robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
@@ -182,7 +186,8 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       for (int i = 0; i < 2; ++i) {
         const Eigen::Isometry3d xs = model.framePose(sole[i]);
         e.final_feet[i] = xs.translation();
-        if (w[i]->force().z() + foot_mass[i] * 9.81 < 0.01 * mg) continue;
+        r.fz[i] = w[i]->force().z() + foot_mass[i] * 9.81;
+        if (r.fz[i] < 0.01 * mg) continue;
         ++r.feet_in_contact;
         // Sole corners: the collision box's bottom face, in the world.
         const Eigen::Isometry3d xb = model.framePose(foot_frame[i]) *
@@ -206,7 +211,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       e.max_com_position = std::max(e.max_com_position, ep);
       e.max_com_velocity = std::max(e.max_com_velocity, ev);
     }
-    if (!r.in_impact && r.have_plan) {
+    if (!r.in_impact && r.have_plan && r.t >= start_transient) {
       const Eigen::Vector2d dc = r.cop - r.lipm_cop;
       const double m = dc.cwiseAbs().maxCoeff();
       sc += dc.squaredNorm();
@@ -214,6 +219,14 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       if (m > e.max_cop_vs_lipm) {
         e.max_cop_vs_lipm = m;
         e.max_cop_vs_lipm_time = r.t;
+      }
+      bool touchdown = false;
+      if (have_steps)
+        for (const auto& st : steps.footsteps())
+          touchdown = touchdown || (r.t >= st.touchdown_time() - 0.02 && r.t <= st.touchdown_time() + 0.06);
+      if (!touchdown && m > e.max_cop_vs_lipm_between_touchdowns) {
+        e.max_cop_vs_lipm_between_touchdowns = m;
+        e.max_cop_vs_lipm_between_touchdowns_time = r.t;
       }
     }
   }
@@ -238,6 +251,18 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   }
   for (auto& [k, r] : ticks)
     if (truth.count(k)) e.ticks.push_back(r);
+  std::ostringstream why;
+  if (e.fell) why << "fall flag raised; ";
+  if (e.max_tilt_deg >= 20.0) why << "trunk tilt " << e.max_tilt_deg << " deg >= 20; ";
+  if (e.min_com_height <= 0.6) why << "CoM height " << e.min_com_height << " m <= 0.6; ";
+  if (e.ticks_outside_support > 0)
+    why << "CoP outside the true support on " << e.ticks_outside_support << " ticks (by up to " << -e.min_support_margin
+        << " m); ";
+  if (!have_steps) why << "no footstep plan recorded; ";
+  else if (e.steps_done < e.steps_planned) why << e.steps_done << " of " << e.steps_planned << " steps done; ";
+  e.reason = why.str();
+  if (!e.reason.empty()) e.reason.resize(e.reason.size() - 2);
+  e.survived = e.reason.empty();
   return e;
 }
 
@@ -291,14 +316,14 @@ void writeCsv(const RobotEvaluation& e, const std::string& path) {
   if (!o) throw std::runtime_error("cannot write " + path);
   o << std::setprecision(9)
     << "t,com_x,com_y,com_z,vel_x,vel_y,cop_x,cop_y,lipm_cop_x,lipm_cop_y,lipm_com_x,lipm_com_y,est_x,est_y,est_z,"
-       "est_vx,est_vy,est_cop_x,est_cop_y,support_margin,feet_in_contact,in_impact,tilt\n";
+       "est_vx,est_vy,est_cop_x,est_cop_y,support_margin,feet_in_contact,in_impact,tilt,fz_l,fz_r\n";
   for (const auto& r : e.ticks)
     o << r.t << ',' << r.com.x() << ',' << r.com.y() << ',' << r.com.z() << ',' << r.com_vel.x() << ','
       << r.com_vel.y() << ',' << r.cop.x() << ',' << r.cop.y() << ',' << r.lipm_cop.x() << ',' << r.lipm_cop.y() << ','
       << r.lipm_com.x() << ',' << r.lipm_com.y() << ',' << r.est_com.x() << ',' << r.est_com.y() << ','
       << r.est_com.z() << ',' << r.est_vel.x() << ',' << r.est_vel.y() << ',' << r.est_cop.x() << ','
       << r.est_cop.y() << ',' << r.support_margin << ',' << r.feet_in_contact << ',' << r.in_impact << ','
-      << r.tilt << '\n';
+      << r.tilt << ',' << r.fz[0] << ',' << r.fz[1] << '\n';
 }
 
 }  // namespace walk::sim

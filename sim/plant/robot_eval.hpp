@@ -8,7 +8,8 @@
 //   - the estimator's CoM position and velocity against ground truth;
 //   - the final foot positions against the footstep plan.
 // Impact windows (a perturbation's time to time + duration + impact_window) are excluded from
-// the CoP and estimator figures.
+// the CoP and estimator figures; so is the first `start_transient` of the run from the Fig. 2
+// difference (the contact settling when the servos take the first command).
 
 #include <cstdint>
 #include <string>
@@ -31,6 +32,7 @@ struct RobotTick {
   Eigen::Vector2d bound_min = Eigen::Vector2d::Zero(), bound_max = Eigen::Vector2d::Zero();  ///< plan's box
   double support_margin = 0;   ///< [m] signed distance of the CoP inside the hull of the soles in contact
   int feet_in_contact = 0;
+  double fz[2] = {0, 0};        ///< [N] ground reaction per foot from the ankle sensors
   bool in_impact = false;
   bool fall = false;
   double tilt = 0;
@@ -43,6 +45,9 @@ struct RobotEvaluation {
   double max_cop_vs_lipm = 0;           ///< [m] max |CoP_truth - CoP_lipm| (per axis max), outside impacts
   double max_cop_vs_lipm_time = 0;
   double rms_cop_vs_lipm = 0;
+  /// The same, also excluding the swing-foot touchdowns (touchdown - 20 ms to touchdown + 60 ms).
+  double max_cop_vs_lipm_between_touchdowns = 0;
+  double max_cop_vs_lipm_between_touchdowns_time = 0;
   double rms_com_position = 0;          ///< [m] estimator vs ground truth, outside impacts
   double rms_com_velocity = 0;          ///< [m/s]
   double max_com_position = 0;
@@ -53,13 +58,17 @@ struct RobotEvaluation {
   int steps_planned = 0, steps_done = 0;  ///< a step is done when that foot ends within 3 cm of its last target
   Eigen::Vector3d final_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d planned_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  /// DESIGN.md's survival on the robot: no fall flag, tilt < 20 deg, CoM z > 0.6 m, the CoP
+  /// inside the true support at every tick outside impacts, every planned step done.
+  bool survived = false;
+  std::string reason;  ///< why not
   std::string toJson() const;
 };
 
 /// Reads the MCAP; throws std::runtime_error when the file cannot be read or has no ground truth.
 /// `robot_config` "" = the default robot.
 RobotEvaluation evaluateRobotRecording(const std::string& mcap_path, const std::string& robot_config = "",
-                                       double impact_window = 0.15);
+                                       double impact_window = 0.15, double start_transient = 0.05);
 
 /// Fig. 2: CoM thick, CoPs thin (ground truth and the MPC's LIPM CoP), the plan's bounds dashed;
 /// lateral and sagittal.

@@ -1,21 +1,23 @@
 // walk-robot-eval: evaluates a robot run's recording (see robot_eval.hpp): prints a JSON summary,
-// writes the per-tick CSV and the Fig. 2 figure.
-//   walk-robot-eval RUN.mcap [--png fig2.png] [--csv ticks.csv] [--title T]
+// writes the per-tick CSV and the Fig. 2 figure. Exit code 0 survived, 4 did not, 1 unreadable.
+//   walk-robot-eval RUN.mcap [--png fig2.png] [--csv ticks.csv] [--json summary.json] [--title T]
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <fstream>
 
 #include "plant/robot_eval.hpp"
 #include "service/service.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};
-  std::string mcap, png, csv, title = "Fig. 2 on the robot", robot;
+  std::string mcap, png, csv, json, title = "Fig. 2 on the robot", robot;
   double impact_window = 0.15;
   app.add_option("recording", mcap, "MCAP of a robot run")->required()->check(CLI::ExistingFile);
   app.add_option("--png", png, "write the Fig. 2 figure here");
   app.add_option("--csv", csv, "write one row per tick here");
   app.add_option("--title", title, "figure title");
+  app.add_option("--json", json, "also write the JSON summary here");
   app.add_option("--robot", robot, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
   app.add_option("--impact-window", impact_window, "seconds after a perturbation's end excluded from the figures")
       ->check(CLI::Range(0.0, 5.0));
@@ -25,6 +27,13 @@ int main(int argc, char** argv) {
     if (!png.empty()) walk::sim::plotFig2(e, png, title);
     if (!csv.empty()) walk::sim::writeCsv(e, csv);
     std::printf("%s\n", e.toJson().c_str());
-    return 0;
+    if (!json.empty()) {
+      std::ofstream f(json);
+      f << e.toJson() << "\n";
+    }
+    std::fprintf(stderr, "walk-robot-eval: %s%s%s; largest |CoP - LIPM CoP| outside impacts %.4f m at t = %.3f s; "
+                 "estimator RMS %.4f m, %.4f m/s\n", e.survived ? "SURVIVED" : "DID NOT SURVIVE", e.survived ? "" : ": ",
+                 e.reason.c_str(), e.max_cop_vs_lipm, e.max_cop_vs_lipm_time, e.rms_com_position, e.rms_com_velocity);
+    return e.survived ? 0 : 4;
   });
 }

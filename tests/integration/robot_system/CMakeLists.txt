@@ -1,0 +1,15 @@
+# Multi-process tests of the system on the Simbody robot (the processes come from deploy/).
+if(NOT WALK_BUILD_TESTS)
+  return()
+endif()
+add_executable(robot_system_test robot_system_test.cc)
+walk_warnings(robot_system_test)
+target_link_libraries(robot_system_test PRIVATE walk_robot_eval walk_dds GTest::gtest GTest::gtest_main)
+target_compile_definitions(robot_system_test PRIVATE
+  WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALK_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  WALK_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")
+set_target_properties(robot_system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk-estimator walk-planner
+  walk-injector walk-recorder walk-robot-eval)
+gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration;robot" RUN_SERIAL TRUE
+  TIMEOUT 400)

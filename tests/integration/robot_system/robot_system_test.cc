@@ -1,0 +1,117 @@
+// The distributed system on the Simbody robot, end to end: every process from deploy/ over DDS
+// (walk-plant, walk-wbc, walk-estimator, walk-mpc, walk-planner, walk-recorder), checked through
+// the recording against ground truth (walk-robot-eval's evaluation).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "../common/harness.hpp"
+#include "dds/topics.hpp"
+#include "dds/types.hpp"
+#include "mcap/mcap.hpp"
+#include "plant/robot_eval.hpp"
+
+namespace fs = std::filesystem;
+using walk::testing::run;
+
+namespace {
+
+const std::string kSrc = WALK_SOURCE_DIR;
+
+std::string outDir(const std::string& name) {
+  const auto d = fs::path(WALK_TEST_OUT_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+// Runs a scenario through deploy/launch.sh (hard timeout; launch.sh stops what it started).
+walk::testing::RunResult launch(const std::string& scenario, const std::string& out) {
+  return run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/" + scenario, "--out", out}, 240,
+             out + "/launch.txt");
+}
+
+class RobotScheme : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
+  const std::string scheme = GetParam();
+  const std::string out = outDir("robot-canonical-" + scheme);
+  const auto r = launch("robot-canonical-" + scheme + ".yaml", out);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.output.find("killed by signal"), std::string::npos) << r.output;
+  for (const char* p : {"walk-recorder", "walk-planner", "walk-estimator", "walk-mpc", "walk-wbc", "walk-plant"})
+    EXPECT_NE(r.output.find(std::string(p) + " "), std::string::npos) << p;
+  ASSERT_TRUE(fs::exists(out + "/run.mcap")) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  std::printf("[%s] survived %d steps %d/%d, min CoP margin in the true support %.4f m, Fig. 2: max |CoP - LIPM CoP| "
+              "%.4f m at t = %.3f s (RMS %.4f m)\n",
+              scheme.c_str(), e.survived, e.steps_done, e.steps_planned, e.min_support_margin, e.max_cop_vs_lipm,
+              e.max_cop_vs_lipm_time, e.rms_cop_vs_lipm);
+  ASSERT_EQ(e.ticks.size(), 10001u);
+  EXPECT_FALSE(e.fell);
+  EXPECT_EQ(e.steps_planned, 6);
+  EXPECT_EQ(e.steps_done, 6) << "final left (" << e.final_feet[0].transpose() << ") right ("
+                             << e.final_feet[1].transpose() << ")";
+  EXPECT_EQ(e.ticks_outside_support, 0u) << "min margin " << e.min_support_margin;
+  EXPECT_LT(e.max_tilt_deg, 20.0);
+  EXPECT_GT(e.min_com_height, 0.6);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/fig2.png"));
+  EXPECT_TRUE(fs::exists(out + "/summary.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp"));
+
+// The estimator works from encoders, IMU and ankle sensors only; ground truth judges it.
+TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
+  const std::string out = outDir("robot-estimator");
+  const auto r = launch("robot-canonical-preview.yaml", out);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_TRUE(fs::exists(out + "/run.mcap")) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  std::size_t n = 0;
+  for (const auto& t : e.ticks) n += t.have_estimate ? 1 : 0;
+  std::printf("estimator vs ground truth: CoM position RMS %.2f mm (max %.2f mm), velocity RMS %.2f cm/s (max %.2f cm/s) "
+              "over %zu ticks\n",
+              1e3 * e.rms_com_position, 1e3 * e.max_com_position, 1e2 * e.rms_com_velocity, 1e2 * e.max_com_velocity, n);
+  EXPECT_GT(n, 9900u);
+  EXPECT_FALSE(e.fell);
+  EXPECT_LT(e.rms_com_position, 0.005);
+  EXPECT_LT(e.rms_com_velocity, 0.02);
+}
+
+// Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory.
+TEST(RobotSystem, LockstepRunsAreRepeatable) {
+  std::vector<std::map<std::uint64_t, walk::msg::GroundTruth>> runs(2);
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = outDir("robot-repeat-" + std::to_string(i));
+    const auto r = launch("robot-canonical-tracking.yaml", out);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    const auto f = walk::mcap::readMcap(out + "/run.mcap");
+    for (const auto& m : f.messages) {
+      const auto* ch = f.channel(m.channel_id);
+      if (!ch || ch->topic != walk::dds::topics::kGroundTruth) continue;
+      walk::msg::GroundTruth g;
+      ASSERT_TRUE(walk::dds::decodeCdr(m.data, g));
+      runs[static_cast<std::size_t>(i)][g.tick()] = g;
+    }
+  }
+  ASSERT_EQ(runs[0].size(), 10001u);
+  ASSERT_EQ(runs[1].size(), runs[0].size());
+  double worst = 0;
+  for (const auto& [k, a] : runs[0]) {
+    const auto it = runs[1].find(k);
+    ASSERT_NE(it, runs[1].end()) << "tick " << k;
+    const auto& b = it->second;
+    worst = std::max({worst, std::fabs(a.com_position().x() - b.com_position().x()),
+                      std::fabs(a.com_position().y() - b.com_position().y()),
+                      std::fabs(a.com_position().z() - b.com_position().z())});
+  }
+  std::printf("largest CoM difference between the two runs: %.3g m\n", worst);
+  EXPECT_LE(worst, 1e-9);
+}
+
+}  // namespace
