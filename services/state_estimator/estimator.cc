@@ -81,9 +81,12 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
   out.quality(err.empty() ? (contact ? 1.0 : 0.5) : 0.0);
   if (err.empty()) err = service::checkComState(out);
   if (!err.empty()) {
+    // Still answer the tick (quality 0): in lockstep every tick must flow on, and the MPC rejects
+    // an invalid state itself.
     ++rejected_;
-    status_.publishError(dds::status::kDegraded, "tick " + std::to_string(s.tick()) + ": " + err);
-    return true;
+    out.quality(0.0);
+    if (rejected_ == 1 || rejected_ % 1000 == 0)
+      status_.publishError(dds::status::kDegraded, "tick " + std::to_string(s.tick()) + ": " + err);
   }
   com_writer_.write(out);
   ++published_;

@@ -46,8 +46,9 @@ class Estimator {
   Estimator(dds::Participant& participant, const scenario::Scenario& sc, ComSource robot_source = nullptr);
   /// Setup-only: waits until the plant state has a writer and the CoM state a reader.
   bool waitForPeers(std::chrono::milliseconds timeout);
-  /// One tick: waits up to `timeout` for a plant state; publishes its ComState. Returns false on
-  /// timeout. Loop-safe.
+  /// One tick: waits up to `timeout` for a plant state; publishes its ComState (quality 0, status
+  /// degraded, when the source failed or the state is out of range). Returns false on timeout.
+  /// Loop-safe.
   bool step(std::chrono::milliseconds timeout);
   dds::StatusPublisher& status() { return status_; }
   std::uint64_t published() const { return published_; }
