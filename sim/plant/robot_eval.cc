@@ -69,7 +69,7 @@ std::string RobotEvaluation::toJson() const {
 }
 
 RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
-                                       double start_transient) {
+                                       double start_transient, double edge_tolerance) {
   const mcap::McapFile f = mcap::readMcap(path);
   const robot::RobotConfig cfg =
       robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
@@ -200,7 +200,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       r.support_margin = corners.empty() ? -1.0 : hullMargin(corners, r.cop);
       if (!r.in_impact && !corners.empty()) {
         e.min_support_margin = std::min(e.min_support_margin, r.support_margin);
-        if (r.support_margin < 0) ++e.ticks_outside_support;
+        if (r.support_margin < -edge_tolerance) ++e.ticks_outside_support;
       }
     }
     if (!r.in_impact && r.have_estimate) {

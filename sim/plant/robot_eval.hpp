@@ -9,7 +9,8 @@
 //   - the final foot positions against the footstep plan.
 // Impact windows (a perturbation's time to time + duration + impact_window) are excluded from
 // the CoP and estimator figures; so is the first `start_transient` of the run from the Fig. 2
-// difference (the contact settling when the servos take the first command).
+// difference (the contact settling when the servos take the first command). A CoP within
+// `edge_tolerance` outside the hull counts as on its edge (the foot rolling on a sole edge).
 
 #include <cstdint>
 #include <string>
@@ -68,7 +69,8 @@ struct RobotEvaluation {
 /// Reads the MCAP; throws std::runtime_error when the file cannot be read or has no ground truth.
 /// `robot_config` "" = the default robot.
 RobotEvaluation evaluateRobotRecording(const std::string& mcap_path, const std::string& robot_config = "",
-                                       double impact_window = 0.15, double start_transient = 0.05);
+                                       double impact_window = 0.05, double start_transient = 0.05,
+                                       double edge_tolerance = 5e-4);
 
 /// Fig. 2: CoM thick, CoPs thin (ground truth and the MPC's LIPM CoP), the plan's bounds dashed;
 /// lateral and sagittal.

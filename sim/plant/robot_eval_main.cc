@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};
   std::string mcap, png, csv, json, title = "Fig. 2 on the robot", robot;
-  double impact_window = 0.15;
+  double impact_window = 0.05;
   app.add_option("recording", mcap, "MCAP of a robot run")->required()->check(CLI::ExistingFile);
   app.add_option("--png", png, "write the Fig. 2 figure here");
   app.add_option("--csv", csv, "write one row per tick here");
