@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
                  "IMU noise scale: 1 = 1 mrad orientation, 2 mrad/s gyro, 0.02 m/s^2 accelerometer (default 0)")
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--seed", seed, "noise seed");
+  double accuracy = 1e-2;
+  app.add_option("--accuracy", accuracy, "integrator (CPodes) relative accuracy (default 1e-2)")
+      ->check(CLI::Range(1e-6, 0.1));
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-plant", [&] {
     walk::service::installStopHandlers();
@@ -38,6 +41,7 @@ int main(int argc, char** argv) {
     o.command_timeout = command_timeout;
     o.imu_noise = imu_noise;
     o.seed = seed;
+    o.accuracy = accuracy;
     o.verbose = common.verbose;
     std::string item;
     for (char c : require + ",") {

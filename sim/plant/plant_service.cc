@@ -29,8 +29,9 @@ msg::Wrench toMsg(const Wrench& w) {
 }  // namespace
 
 PlantConfig plantConfigFor(const scenario::Scenario& sc, const std::string& robot_config, double imu_noise,
-                           std::uint32_t seed) {
+                           std::uint32_t seed, double accuracy) {
   PlantConfig c;
+  c.accuracy = accuracy;
   if (!robot_config.empty()) c.robot_config = robot_config;
   if (sc.push.push.fraction > 0 && sc.push.model == "impactor")
     c.impactor_mass = sc.push.push.fraction * sc.plant.robot_mass;
@@ -43,7 +44,7 @@ PlantConfig plantConfigFor(const scenario::Scenario& sc, const std::string& robo
 
 PlantService::PlantService(dds::Participant& participant, PlantServiceOptions options)
     : opt_(std::move(options)),
-      plant_(plantConfigFor(opt_.scenario, opt_.robot_config, opt_.imu_noise, opt_.seed)),
+      plant_(plantConfigFor(opt_.scenario, opt_.robot_config, opt_.imu_noise, opt_.seed, opt_.accuracy)),
       kin_(robot::loadRobotConfig(plant_.config().robot_config)),
       state_writer_(participant, dds::topics::kPlantState),
       truth_writer_(participant, dds::topics::kGroundTruth),

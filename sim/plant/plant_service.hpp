@@ -42,6 +42,9 @@ struct PlantServiceOptions {
   double command_timeout = 10.0;     ///< [s] lockstep: longest wait for one joint command
   double imu_noise = 0.0;            ///< scale of the IMU noise (1: 1 mrad, 2 mrad/s, 0.02 m/s^2)
   std::uint32_t seed = 1;
+  /// CPodes relative accuracy. 1e-2 walks the canonical walk with the same outcome as 1e-3
+  /// (Fig. 2 difference within 1 mm, same estimator errors) at 3.5x the speed.
+  double accuracy = 1e-2;
   bool verbose = false;
 };
 
@@ -98,6 +101,6 @@ class PlantService {
 /// PlantConfig for a scenario: the impactor body (mass = push fraction x scenario robot mass)
 /// when its push uses the impactor model, IMU noise scaled by `imu_noise`.
 PlantConfig plantConfigFor(const scenario::Scenario& sc, const std::string& robot_config, double imu_noise,
-                           std::uint32_t seed);
+                           std::uint32_t seed, double accuracy);
 
 }  // namespace walk::sim
