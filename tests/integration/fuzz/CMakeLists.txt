@@ -4,6 +4,10 @@
 if(NOT WALK_BUILD_TESTS)
   return()
 endif()
+option(WALK_FUZZ "build the fuzz targets (clang sub-build) and run them in ctest" ON)
+if(NOT WALK_FUZZ)
+  return()
+endif()
 set(WALK_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs in ctest")
 
 find_program(WALK_FUZZ_CLANGXX NAMES clang++ clang++-14 clang++-15 clang++-16)
