@@ -13,7 +13,7 @@ PACKAGES=(
   libcairo2-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
-  iproute2 openssl procps psmisc
+  iproute2 openssl procps psmisc iptables
   nodejs npm
 )
 

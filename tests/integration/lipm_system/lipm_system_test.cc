@@ -219,6 +219,50 @@ TEST(LipmSystem, KilledServiceStopsEverythingAndIsNamed) {
   while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n << " " << pid;
 }
 
+TEST(LipmSystem, DeadPlannerLeavesItsPlanInForceDeadEstimatorStopsTheRun) {
+  // The planner's plan is TRANSIENT_LOCAL and already delivered: the walk completes without it.
+  {
+    // Lockstep (repeatable), long enough to kill the planner during the walk.
+    const std::string out = outDir("killed-planner");
+    const std::string path = out + "/scenario.yaml";
+    {
+      std::ofstream f(path);
+      f << "name: planner-dies\nduration: 40\nmpc: {scheme: qp}\nwalk: {steps: 6, end_time: 40}\n";
+    }
+    auto launch = start({kSrc + "/deploy/launch.sh", path, "--out", out}, out + "/launch.txt");
+    const int planner = waitForPid(out + "/pids.txt", "walk-planner", 30);
+    ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline &&
+           walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ASSERT_EQ(kill(planner, SIGKILL), 0);
+    const auto r = launch.wait(60);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("DEGRADED: walk-planner"), std::string::npos) << r.output;
+  }
+  // Without an estimator nothing can close the loop: the launcher stops everything and names it.
+  {
+    const std::string out = outDir("killed-estimator");
+    auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 6.0), "--out", out, "--realtime"},
+                        out + "/launch.txt");
+    const int est = waitForPid(out + "/pids.txt", "walk-estimator", 30);
+    ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    ASSERT_EQ(kill(est, SIGKILL), 0);
+    const auto r = launch.wait(60);
+    ASSERT_FALSE(r.timed_out) << r.output;
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("walk-estimator (pid " + std::to_string(est) + ") died"), std::string::npos) << r.output;
+    std::ifstream f(out + "/pids.txt");
+    std::string n;
+    int pid;
+    while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n;
+  }
+}
+
 TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
   // Kill the primary MPC with SIGKILL at several moments of the walk; the standby's plans take
   // over (exclusive ownership), the walk goes on identical to walk-lipm.
@@ -267,6 +311,80 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
                 delay_ms, gap / 1e6, worst);
     EXPECT_LT(gap, 2000000000);
   }
+}
+
+std::uint64_t numberAfter(const std::string& text, const std::string& before_word) {
+  // The integer just before `before_word` in `text`, e.g. "published 42 plans".
+  const auto pos = text.find(before_word);
+  if (pos == std::string::npos) return 0;
+  auto b = text.rfind(' ', pos - 2);
+  return std::stoull(text.substr(b + 1, pos - b - 2));
+}
+
+TEST(LipmSystem, RecorderLosesNothingOverSixtySeconds) {
+  const std::string out = outDir("sixty-seconds");
+  const std::string path = out + "/scenario.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: sixty\nduration: 60\nmpc: {scheme: qp}\n";
+  }
+  const auto r = run({kSrc + "/deploy/launch.sh", path, "--out", out}, 600, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
+  // What each writer says it sent, against what the recording holds.
+  const auto plant = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  const auto est = walk::testing::readFile(out + "/logs/walk-estimator.log");
+  const auto mpc = walk::testing::readFile(out + "/logs/walk-mpc.log");
+  const std::uint64_t states = numberAfter(plant, "states published");
+  const std::uint64_t coms = numberAfter(est, "com states");
+  const std::uint64_t plans = numberAfter(mpc, "plans and");
+  const std::uint64_t repeats = numberAfter(mpc, "repeats");
+  EXPECT_EQ(states, 60001u) << plant;
+  EXPECT_EQ(ev.messages.at("plant/state"), states);
+  EXPECT_EQ(ev.messages.at("plant/ground_truth"), states);
+  EXPECT_EQ(ev.messages.at("estimator/com_state"), coms);
+  EXPECT_EQ(ev.messages.at("mpc/com_plan"), plans + repeats);
+  EXPECT_EQ(ev.ticks.at("mpc/com_plan").distinct_ticks, 12001u);
+  std::printf("60 s: %llu states, %llu com states, %llu plans (+%llu repeats) sent and recorded\n",
+              static_cast<unsigned long long>(states), static_cast<unsigned long long>(coms),
+              static_cast<unsigned long long>(plans), static_cast<unsigned long long>(repeats));
+}
+
+TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {
+  const std::string out = outDir("recorder-kill");
+  auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 6.0), "--out", out, "--realtime"},
+                      out + "/launch.txt");
+  const int rec = waitForPid(out + "/pids.txt", "walk-recorder", 30);
+  ASSERT_GT(rec, 0);
+  ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto kill_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  ASSERT_EQ(kill(rec, SIGKILL), 0);
+  const auto r = launch.wait(90);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("RECORDER RESTART"), std::string::npos) << r.output;
+  // The killed recorder's file reads back up to at most 100 ms before the kill.
+  const auto first = walk::mcap::readMcap(out + "/run.mcap");
+  ASSERT_FALSE(first.messages.empty());
+  std::uint64_t last = 0;
+  for (const auto& m : first.messages) last = std::max<std::uint64_t>(last, m.log_time);
+  const double lag_ms = (static_cast<double>(kill_ns) - static_cast<double>(last)) / 1e6;
+  std::printf("recorder killed: its file ends %.1f ms before the kill\n", lag_ms);
+  EXPECT_LT(lag_ms, 100.0 + 20.0);  // 100 ms flush period, plus the scheduling of a loaded machine
+  // The new file goes on to the end of the run.
+  const auto second = walk::mcap::readMcap(out + "/run-1.mcap");
+  EXPECT_FALSE(second.truncated);
+  std::uint64_t max_tick = 0;
+  for (const auto& m : second.messages) {
+    const auto* ch = second.channel(m.channel_id);
+    walk::msg::PlantState s;
+    if (ch && ch->topic == "plant/state" && walk::dds::decodeCdr(m.data, s)) max_tick = std::max<std::uint64_t>(max_tick, s.tick());
+  }
+  EXPECT_EQ(max_tick, 6000u);
 }
 
 TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
