@@ -271,17 +271,19 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
     for (const auto& g : recorded<walk::msg::GroundTruth>(rec, "plant/ground_truth")) vy[g.tick()] = g.com_velocity().y();
     // The plant applies it at the first tick whose time (1 ms ticks) reaches the requested time.
     const auto k = static_cast<std::uint64_t>(std::ceil(perts[0].time() * 1000.0 - 1e-6));
-    ASSERT_TRUE(vy.count(k) && vy.count(k - 1)) << k;
+    ASSERT_TRUE(vy.count(k) && vy.count(k - 1) && vy.count(k - 2)) << k;
     const double dv = kPushImpulse / kRobotMass;
-    EXPECT_NEAR(vy.at(k) - vy.at(k - 1), dv, 0.1 * dv) << "at tick " << k;
+    // The change at that tick less the change one tick before (what the acceleration gives).
+    const double jump = (vy.at(k) - vy.at(k - 1)) - (vy.at(k - 1) - vy.at(k - 2));
+    EXPECT_NEAR(jump, dv, 0.05 * dv) << "at tick " << k;
     double other = 0;
     for (auto it = std::next(vy.begin()); it != vy.end(); ++it)
       if (it->first != k) other = std::max(other, std::fabs(it->second - std::prev(it)->second));
     if (survived) {
       EXPECT_LT(other, 0.2 * dv) << "a jump in the CoM velocity elsewhere";
     }
-    std::printf("perturbation: CoM velocity jump %.6f m/s at tick %llu (impulse / mass = %.6f)\n",
-                vy.at(k) - vy.at(k - 1), static_cast<unsigned long long>(k), dv);
+    std::printf("perturbation: CoM velocity jump %.6f m/s at tick %llu (impulse / mass = %.6f)\n", jump,
+                static_cast<unsigned long long>(k), dv);
   }
 
   // (c) The walk command: recorded as sent, answered by a new footstep plan with its steps.
