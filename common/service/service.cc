@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <unistd.h>
 
 namespace walk::service {
 
@@ -59,6 +60,16 @@ int ticksPerControl(double control_period) {
     throw std::invalid_argument("control period " + std::to_string(control_period) +
                                 " s must be a whole number of plant ticks (1 ms)");
   return static_cast<int>(n);
+}
+
+std::string executableDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  std::string p(buf);
+  const auto slash = p.rfind('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
 }
 
 msg::Vec3 vec3(double x, double y, double z) {

@@ -62,4 +62,7 @@ msg::WalkCommand toWalkCommand(const lipm::WalkParams& w, std::uint32_t id);
 
 msg::Vec3 vec3(double x, double y, double z);
 
+/// Folder of the running executable (to find the other walk-* programs beside it).
+std::string executableDir();
+
 }  // namespace walk::service

@@ -33,13 +33,6 @@ using namespace walk;
 
 namespace {
 
-std::string exeDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = 0;
-  return fs::path(buf).parent_path().string();
-}
 
 std::string timestamp() {
   const auto t = std::time(nullptr);
@@ -54,7 +47,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "walk-launch: runs a scenario's processes (recorder, planner, estimator, MPC, injector, plant) over\n"
       "DDS, waits for them to be ready, runs to the end, stops everything and evaluates the recording."};
-  std::string scenario_file, out, bin = exeDir();
+  std::string scenario_file, out, bin = service::executableDir();
   int domain = -1;
   bool realtime = false, no_record = false, standby = false;
   double timeout = 0;

@@ -34,13 +34,6 @@ using namespace walk;
 
 namespace {
 
-std::string exeDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = 0;
-  return fs::path(buf).parent_path().string();
-}
 
 struct Combo {
   std::string scheme, model;
@@ -87,7 +80,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "walk-sweep: largest survivable push per scheme x direction x perturbation model, by bisection, each\n"
       "run the whole system through walk-launch."};
-  std::string base, out = "out/sweep", bin = exeDir();
+  std::string base, out = "out/sweep", bin = service::executableDir();
   std::vector<std::string> schemes{"tracking", "preview", "qp"}, models{"impulse", "impactor"};
   std::vector<int> dirs{1, -1};
   double tol = 0.01, hi0 = 0.5, timeout = 600;
