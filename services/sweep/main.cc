@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   std::string base, out = "out/sweep", bin = service::executableDir();
   std::vector<std::string> schemes{"tracking", "preview", "qp"}, models{"impulse", "impactor"};
   std::vector<int> dirs{1, -1};
-  double tol = 0.01, hi0 = 0.5, timeout = 600;
+  double tol = 0.01, hi0 = 0.5, timeout = 180;
   int jobs = 2;
   bool keep = false;
   app.add_option("--base", base, "base scenario (plant, walk, MPC parameters)")->required()->check(CLI::ExistingFile);
@@ -146,7 +146,8 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> lock(mu);
           std::fprintf(stderr, "walk-sweep: [%6.1f s] %-26s %5.1f%%: %s\n", elapsed(), c.label().c_str(), 100 * f,
                        rc == 0 ? "survived" : rc == 4 ? "fell" : ("run failed (exit " + std::to_string(rc) + ")").c_str());
-          if (rc != 0 && rc != 4) throw std::runtime_error("run " + dir + " failed with exit " + std::to_string(rc));
+          // A run that failed (a process died or the run timed out, e.g. the integrator stuck after a
+          // violent fall) counts as not survived; its folder keeps the logs.
           return rc == 0;
         };
         double lo = 0.0, hi = hi0;
