@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs one scenario as separate processes over DDS (walk-launch) and evaluates the recording.
-#   deploy/launch.sh SCENARIO.yaml [--out DIR] [--realtime] [--domain D] [--timeout S]
+#   deploy/launch.sh SCENARIO.yaml [--out DIR] [--realtime] [--domain D] [--timeout S] [--secure [--security-dir DIR]]
 # Exit codes: 0 survived; 2 bad input; 3 a process failed or died; 4 did not survive; 130 interrupted.
 # Every process it starts is stopped by pid before it returns, also when interrupted.
 set -euo pipefail

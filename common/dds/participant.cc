@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdlib>
@@ -134,6 +135,7 @@ std::string findQosFile() {
 
 struct Participant::Impl : public fdds::DomainParticipantListener {
   std::string name;
+  std::string security_identity;
   int domain = 0;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
@@ -265,7 +267,75 @@ void applyNetworkOverrides(fdds::DomainParticipantQos& qos) {
   }
 }
 
+std::string fileUri(const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); }
+
+/// DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC) for `identity` of `dir`.
+void applySecurity(fdds::DomainParticipantQos& qos, const std::string& dir, const std::string& identity) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir);
+  const fs::path id = root / "identities" / identity;
+  const std::vector<std::pair<std::string, fs::path>> files = {
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", root / "ca" / "ca.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", id / "cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", id / "key.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", root / "ca" / "ca.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.governance", root / "governance.p7s"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", id / "permissions.p7s"},
+  };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const auto& [property, path] : files) {
+    if (!fs::is_regular_file(path)) {
+      throw std::runtime_error("walk_dds: WALK_SECURITY_DIR='" + dir + "': expected file " + path.string() +
+                               " for identity '" + identity + "' (run deploy/security/make-security.sh " + dir + ")");
+    }
+    props.emplace_back(property, fileUri(path));
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> securityIdentities(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(fs::path(dir) / "identities", ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_directory()) out.push_back(it->path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string securityIdentityFor(const std::string& dir, const std::string& participant_name) {
+  if (const char* env = std::getenv("WALK_SECURITY_IDENTITY"); env != nullptr && *env != '\0') {
+    const auto ids = securityIdentities(dir);
+    if (std::find(ids.begin(), ids.end(), env) == ids.end()) {
+      throw std::runtime_error(std::string("walk_dds: WALK_SECURITY_IDENTITY='") + env + "' is not an identity of " +
+                               dir + "/identities");
+    }
+    return env;
+  }
+  std::string best;
+  for (const auto& id : securityIdentities(dir)) {
+    const bool match = participant_name == id ||
+                       (participant_name.size() > id.size() && participant_name.compare(0, id.size(), id) == 0 &&
+                        participant_name[id.size()] == '-');
+    if (match && id.size() > best.size()) best = id;
+  }
+  if (best.empty()) {
+    std::string msg = "walk_dds: DDS Security is on (WALK_SECURITY_DIR='" + dir +
+                      "') but participant '" + participant_name +
+                      "' has no identity there; expected one of:";
+    const auto ids = securityIdentities(dir);
+    if (ids.empty()) msg += " (none: " + dir + "/identities is missing or empty; run deploy/security/make-security.sh)";
+    for (const auto& id : ids) msg += " " + id;
+    msg += " (or set WALK_SECURITY_IDENTITY)";
+    throw std::runtime_error(msg);
+  }
+  return best;
+}
 
 Participant::Participant(const std::string& name, int domain_id) : impl_(std::make_unique<Impl>()) {
   impl_->name = name;
@@ -286,13 +356,33 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
                              " must disable the built-in transports and declare its own");
   }
   applyNetworkOverrides(qos);
+  if (const char* dir = std::getenv("WALK_SECURITY_DIR"); dir != nullptr && *dir != '\0') {
+    impl_->security_identity = securityIdentityFor(dir, name);
+    applySecurity(qos, dir, impl_->security_identity);
+    // Secure participants talk UDP only: with shared memory beside UDP, Fast DDS 2.9.1 left some
+    // pairs of authenticated participants unmatched in about half of the runs of the walk.
+    auto& ts = qos.transport().user_transports;
+    ts.erase(std::remove_if(ts.begin(), ts.end(),
+                            [](const auto& t) {
+                              return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+                                     nullptr;
+                            }),
+             ts.end());
+    if (ts.empty()) {
+      throw std::runtime_error("walk_dds: DDS Security needs a UDPv4 transport in profile 'walk_participant'");
+    }
+  }
   qos.name(name);
   impl_->participant =
       factory->create_participant(static_cast<fdds::DomainId_t>(impl_->domain), qos, impl_.get(),
                                   fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw std::runtime_error("walk_dds: cannot create participant '" + name + "' on domain " +
-                             std::to_string(impl_->domain));
+                             std::to_string(impl_->domain) +
+                             (impl_->security_identity.empty()
+                                  ? std::string()
+                                  : " with DDS Security identity '" + impl_->security_identity +
+                                        "' (certificates, governance or permissions rejected: see the log above)"));
   }
 }
 
@@ -305,6 +395,7 @@ Participant::~Participant() {
 
 int Participant::domainId() const { return impl_->domain; }
 const std::string& Participant::name() const { return impl_->name; }
+const std::string& Participant::securityIdentity() const { return impl_->security_identity; }
 std::string Participant::guid() const { return toString(impl_->participant->guid()); }
 
 std::vector<std::string> Participant::transports() const {

@@ -31,6 +31,17 @@ int uniqueTestDomainId();
 /// tree path known at compile time. Throws std::runtime_error listing the places tried.
 std::string findQosFile();
 
+/// Identities of a DDS Security folder made by deploy/security/make-security.sh: the names of the
+/// folders in `dir`/identities, sorted (empty if there are none).
+std::vector<std::string> securityIdentities(const std::string& dir);
+
+/// The identity a participant named `participant_name` uses from security folder `dir`: env
+/// WALK_SECURITY_IDENTITY if set (must be one of securityIdentities(dir)), else the longest
+/// identity equal to the name or followed in it by '-' ("walk-recorder-status" -> walk-recorder,
+/// "walk-mpc-standby" -> walk-mpc-standby). Throws std::runtime_error naming the identities
+/// available if there is none.
+std::string securityIdentityFor(const std::string& dir, const std::string& participant_name);
+
 /// One endpoint seen by discovery (remote participants; the own ones may be listed too).
 struct DiscoveredEndpoint {
   std::string guid;
@@ -59,11 +70,16 @@ struct DiscoveredParticipant {
 /// SUPER_CLIENT of the Fast DDS discovery server with id 0 at that address (a plain CLIENT only
 /// learns about participants whose endpoints match its own, so a recorder would see nothing;
 /// the server must run on the same domain id, see deploy/qos/walk_discovery_server.xml).
+/// Env WALK_SECURITY_DIR=<dir> turns DDS Security on (authentication PKI-DH, access control
+/// Access-Permissions, encryption AES-GCM-GMAC) with the identity securityIdentityFor(dir, name);
+/// the governance there decides what is protected (deploy/security/README.md). Secure
+/// participants use UDPv4 only (no shared memory).
 /// The participant must outlive every Writer, Reader and RawReader created on it. Setup-only.
 class Participant {
  public:
   /// domain_id < 0 takes domainIdFromEnv(). Throws std::runtime_error if the participant cannot
-  /// be created or the QoS file is missing or invalid.
+  /// be created, the QoS file is missing or invalid, or security is on and the identity is
+  /// unknown or its files are missing or rejected.
   explicit Participant(const std::string& name, int domain_id = -1);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -71,6 +87,8 @@ class Participant {
 
   int domainId() const;
   const std::string& name() const;
+  /// The DDS Security identity in use, empty when security is off.
+  const std::string& securityIdentity() const;
   std::string guid() const;
 
   /// Transports in force, one line each, e.g. "UDPv4 whitelist=127.0.0.1", "SHM"; the line

@@ -9,13 +9,16 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cerrno>
 #include <climits>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <thread>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "dds/participant.hpp"
@@ -46,6 +49,75 @@ std::string timestamp() {
   return b;
 }
 
+/// deploy/security/make-security.sh searched upwards from the executable's folder.
+std::string findSecurityScript(const std::string& bin) {
+  fs::path dir = fs::absolute(bin);
+  for (int i = 0; i < 6; ++i) {
+    const fs::path cand = dir / "deploy" / "security" / "make-security.sh";
+    if (fs::is_regular_file(cand)) return cand.string();
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  throw std::runtime_error("--secure: deploy/security/make-security.sh not found above " + bin +
+                           " (give a ready folder with --security-dir)");
+}
+
+/// The security folder has the CA, the governance and an identity for every name in `names`.
+bool securityComplete(const fs::path& dir, const std::vector<std::string>& names) {
+  if (!fs::is_regular_file(dir / "ca" / "ca.pem") || !fs::is_regular_file(dir / "governance.p7s")) return false;
+  for (const auto& n : names) {
+    const fs::path id = dir / "identities" / n;
+    for (const char* f : {"cert.pem", "key.pem", "permissions.p7s"})
+      if (!fs::is_regular_file(id / f)) return false;
+  }
+  return true;
+}
+
+/// Makes the security folder with make-security.sh unless it is complete already.
+void prepareSecurity(const std::string& dir, const std::string& bin, const std::vector<std::string>& names,
+                     const std::string& log) {
+  if (securityComplete(dir, names)) {
+    std::fprintf(stderr, "walk-launch: DDS Security on, reusing %s\n", dir.c_str());
+    return;
+  }
+  const std::string script = findSecurityScript(bin);
+  std::fprintf(stderr, "walk-launch: DDS Security on, making %s with %s\n", dir.c_str(), script.c_str());
+  std::vector<launcher::Child> tool{launcher::startChild({"make-security", {"/bin/bash", script, dir}, false}, log)};
+  int st = 0;
+  while (waitpid(tool[0].pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    throw std::runtime_error("--secure: " + script + " failed (see " + log + ")");
+  }
+  if (!securityComplete(dir, names)) {
+    throw std::runtime_error("--secure: " + dir + " still lacks an identity for one of the services after " + script);
+  }
+}
+
+/// With DDS Security, starts are serialized: Fast DDS 2.9.1 left a pair of participants whose
+/// authentication handshakes overlapped unmatched for good in about one run of three (measured
+/// with tests/integration/security/mesh_probe.cc). Waits until the launcher has authenticated
+/// every participant of the child `name` (the recorder has two), then lets the child finish its
+/// handshakes with the others. Gives up after 15 s (the run then fails on the services' own
+/// startup timeouts, with their messages).
+void awaitAuthenticated(const dds::Participant& participant, const std::string& name, pid_t pid) {
+  const std::size_t want = name == "walk-recorder" ? 2 : 1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  std::uint64_t gen = participant.discoveryGeneration();
+  for (;;) {
+    std::size_t seen = 0;
+    for (const auto& p : participant.participants())
+      if (p.name == name || p.name.rfind(name + "-", 0) == 0) ++seen;
+    if (seen >= want) break;
+    if (std::chrono::steady_clock::now() > deadline || kill(pid, 0) != 0) {
+      std::fprintf(stderr, "walk-launch: %s (pid %d) not authenticated after 15 s\n", name.c_str(), pid);
+      return;
+    }
+    gen = participant.waitDiscoveryChange(gen, std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,19 +126,36 @@ int main(int argc, char** argv) {
       "DDS, waits for them to be ready, runs to the end, stops everything and evaluates the recording."};
   std::string scenario_file, out, bin = exeDir();
   int domain = -1;
-  bool realtime = false, no_record = false;
+  bool realtime = false, no_record = false, secure = false, describe = false;
+  std::string security_dir, evaluate_only;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
   app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
+  app.add_flag("--secure", secure,
+               "DDS Security on (authentication, encryption, access control) for every process; makes the "
+               "security folder with deploy/security/make-security.sh unless it is complete");
+  app.add_option("--security-dir", security_dir,
+                 "security folder for --secure (default: env WALK_SECURITY_DIR, else <bin>/../security)");
+  app.add_option("--evaluate-only", evaluate_only,
+                 "start nothing: evaluate this recording of the scenario into --out (summary.json, run.png)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--describe", describe,
+               "start nothing: print the scenario's processes as shell words (plant=... push=0|1 duration=S ticks=N)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
   CLI11_PARSE(app, argc, argv);
 
   return service::runMain("walk-launch", [&]() -> int {
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
+    if (describe) {
+      std::printf("plant=%s push=%d duration=%.6g ticks=%lld\n", sc.plant.type == "robot" ? "walk-plant" : "walk-lipm-plant",
+                  sc.push.push.fraction > 0 ? 1 : 0, sc.duration,
+                  static_cast<long long>(std::llround(sc.duration / service::kPlantDt)));
+      return 0;
+    }
     if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();
     fs::create_directories(fs::path(out) / "logs");
@@ -74,6 +163,27 @@ int main(int argc, char** argv) {
     const bool robot = sc.plant.type == "robot";
     const std::string mcap = (fs::path(out) / "run.mcap").string();
     const std::string dom = std::to_string(domain);
+    // Evaluates a recording into summary.json and run.png of `out`; 0 survived, 4 did not.
+    auto evaluate = [&](const std::string& mcap_file) -> int {
+      const auto ev = launcher::evaluateRecording(mcap_file, sc.mpc.inset, 0.05);
+      {
+        std::ofstream js(fs::path(out) / "summary.json");
+        js << ev.toJson() << "\n";
+      }
+      char title[160];
+      std::snprintf(title, sizeof title, "%s (%s, %s plant, push %.0f%%)", sc.name.c_str(),
+                    lipm::to_string(sc.mpc.scheme), sc.plant.type.c_str(), 100 * sc.push.push.fraction);
+      try {
+        launcher::plotEvaluation(ev, (fs::path(out) / "run.png").string(), title, sc.mpc.inset);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
+      }
+      std::printf("%s\n", ev.toJson().c_str());
+      std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", ev.survived ? "SURVIVED" : "DID NOT SURVIVE",
+                   ev.survived ? "" : ": ", ev.reason.c_str(), out.c_str());
+      return ev.survived ? 0 : 4;
+    };
+    if (!evaluate_only.empty()) return evaluate(evaluate_only);
     const std::string scen = fs::absolute(scenario_file).string();
     auto exe = [&](const std::string& n) {
       const auto p = fs::path(bin) / n;
@@ -104,6 +214,23 @@ int main(int argc, char** argv) {
     if (realtime) plant.argv.push_back("--realtime");
     specs.push_back(plant);
 
+    if (secure) {
+      if (security_dir.empty()) {
+        const char* env = std::getenv("WALK_SECURITY_DIR");
+        security_dir = env != nullptr && *env != '\0' ? env : (fs::path(bin) / ".." / "security").string();
+      }
+      security_dir = fs::weakly_canonical(fs::absolute(security_dir)).string();
+      std::vector<std::string> names{"walk-launch"};
+      for (const auto& s : specs) names.push_back(s.name);
+      prepareSecurity(security_dir, bin, names, (fs::path(out) / "logs" / "make-security.log").string());
+      // Children inherit the environment.
+      setenv("WALK_SECURITY_DIR", security_dir.c_str(), 1);
+    } else if (!security_dir.empty()) {
+      throw std::invalid_argument("--security-dir needs --secure");
+    } else if (const char* env = std::getenv("WALK_SECURITY_DIR"); env != nullptr && *env != '\0') {
+      std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n", env);
+    }
+
     service::installStopHandlers();
     // The launcher's own view of the run: statuses, for progress and failures.
     dds::Participant participant("walk-launch", domain);
@@ -117,6 +244,7 @@ int main(int argc, char** argv) {
         pids << s.name << ' ' << children.back().pid << std::endl;
         std::fprintf(stderr, "walk-launch: started %-16s pid %d\n", s.name.c_str(), children.back().pid);
         if (s.name == "walk-recorder") std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        if (secure) awaitAuthenticated(participant, s.name, children.back().pid);
       }
     } catch (...) {
       launcher::stopChildren(children, 3.0);
@@ -180,22 +308,6 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "walk-launch: run finished in %.2f s wall\n", wall);
     if (no_record) return 0;
-    const auto ev = launcher::evaluateRecording(mcap, sc.mpc.inset, 0.05);
-    {
-      std::ofstream js(fs::path(out) / "summary.json");
-      js << ev.toJson() << "\n";
-    }
-    char title[160];
-    std::snprintf(title, sizeof title, "%s (%s, %s plant, push %.0f%%)", sc.name.c_str(),
-                  lipm::to_string(sc.mpc.scheme), sc.plant.type.c_str(), 100 * sc.push.push.fraction);
-    try {
-      launcher::plotEvaluation(ev, (fs::path(out) / "run.png").string(), title, sc.mpc.inset);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
-    }
-    std::printf("%s\n", ev.toJson().c_str());
-    std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", ev.survived ? "SURVIVED" : "DID NOT SURVIVE",
-                 ev.survived ? "" : ": ", ev.reason.c_str(), out.c_str());
-    return ev.survived ? 0 : 4;
+    return evaluate(mcap);
   });
 }
