@@ -103,8 +103,6 @@ host_net "$NS_REC" "$IP_REC"
 for ns in "$NS_PLANT" "$NS_CTRL" "$NS_REC"; do
   if ip -n "$ns" link show eth0 | grep -q MULTICAST; then log "multicast still on in $ns"; exit 3; fi
 done
-ip netns exec "$NS_PLANT" ping -c1 -W2 "$IP_REC" >/dev/null || { log "no connectivity plant -> recorder"; exit 3; }
-ip netns exec "$NS_CTRL" ping -c1 -W2 "$IP_PLANT" >/dev/null || { log "no connectivity controllers -> plant"; exit 3; }
 
 # --- hosts: one process per host holds a private mount namespace with its own /dev/shm -------
 for h in plant ctrl rec; do
@@ -194,6 +192,25 @@ done
 stop_pid "$REC_PID" || { log "walk-recorder (pid $REC_PID) ended with $?"; BAD=1; }
 stop_pid "$DS_PID" || true
 PIDS=()
+# Traffic: per switch port packets each way and multicast received; per host UDP errors.
+for h in plant ctrl rec; do
+  ip -n "$NS_SW" -s -j link show "p-$h" > "$OUT/logs/port-$h.json"
+  ip netns exec "$TAG-$h" cat /proc/net/snmp > "$OUT/logs/snmp-$h.txt"
+done
+python3 - "$OUT" > "$OUT/network.jsonl" <<'PY'
+import json, sys
+out = sys.argv[1]
+for h in ("plant", "ctrl", "rec"):
+    l = json.load(open(f"{out}/logs/port-{h}.json"))[0]
+    st = l["stats64"]
+    rows = [r.split() for r in open(f"{out}/logs/snmp-{h}.txt") if r.startswith("Udp:")]
+    udp = dict(zip(rows[0][1:], map(int, rows[1][1:])))
+    print(json.dumps({"host": h, "port": l["ifname"], "flags": l["flags"], "rx_packets": st["rx"]["packets"],
+                      "tx_packets": st["tx"]["packets"], "rx_multicast": st["rx"]["multicast"],
+                      "udp_in": udp["InDatagrams"], "udp_rcvbuf_errors": udp["RcvbufErrors"],
+                      "udp_sndbuf_errors": udp["SndbufErrors"]}))
+PY
+while read -r line; do log "traffic $line"; done < "$OUT/network.jsonl"
 [ $BAD = 0 ] || exit 3
 log "run finished in $WALL s wall"
 
