@@ -45,10 +45,11 @@ done
 SCENARIO="$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")"
 mkdir -p "$OUT/logs"
 OUT="$(cd "$OUT" && pwd)"
-# plant=<exe> push=0|1 duration=<s> ticks=<n>, from the scenario as walk-launch reads it.
+# plant=<exe> push=0|1 duration=<s> ticks=<n> require=<list> expect=<list>, from the scenario as
+# walk-launch reads it (the plant's --require, the recorder's --expect).
 DESC="$("$BIN/walk-launch" "$SCENARIO" --describe)" || { echo "run-multihost.sh: bad scenario $SCENARIO" >&2; exit 2; }
-eval "$(echo "$DESC" | grep -E '^plant=[a-z-]+ push=[01] duration=[0-9.e+-]+ ticks=[0-9]+$')"
-PLANT_EXE=$plant PUSH=$push TICKS=$ticks
+eval "$(echo "$DESC" | grep -E '^plant=[a-z-]+ push=[01] duration=[0-9.e+-]+ ticks=[0-9]+ require=[a-z,-]+ expect=[a-z/_,-]+$')"
+PLANT_EXE=$plant PUSH=$push TICKS=$ticks REQUIRE=$require EXPECT=$expect
 
 TAG="wmh$$"
 NS_SW="$TAG-sw" NS_PLANT="$TAG-plant" NS_CTRL="$TAG-ctrl" NS_REC="$TAG-rec"
@@ -141,16 +142,14 @@ sleep 0.5
 kill -0 "$DS_PID" 2>/dev/null || { log "discovery server died: $(cat "$OUT/logs/discovery-server.log")"; exit 3; }
 
 D=(--domain "$DOMAIN")
-start rec "$IP_REC" walk-recorder "$BIN/walk-recorder" "${D[@]}" --out "$OUT/run.mcap"
+start rec "$IP_REC" walk-recorder "$BIN/walk-recorder" "${D[@]}" --out "$OUT/run.mcap" --expect "$EXPECT"
 REC_PID=$LAST_PID
 sleep 0.3
-REQUIRE=walk-estimator,walk-mpc,walk-planner,walk-recorder
 start ctrl "$IP_CTRL" walk-planner "$BIN/walk-planner" "${D[@]}" --scenario "$SCENARIO"
 start ctrl "$IP_CTRL" walk-estimator "$BIN/walk-estimator" "${D[@]}" --scenario "$SCENARIO"
-start ctrl "$IP_CTRL" walk-mpc "$BIN/walk-mpc" "${D[@]}" --scenario "$SCENARIO"
+start ctrl "$IP_CTRL" walk-mpc "$BIN/walk-mpc" "${D[@]}" --scenario "$SCENARIO" --strength 100
 if [ $PUSH = 1 ]; then
   start ctrl "$IP_CTRL" walk-injector "$BIN/walk-injector" "${D[@]}" --scenario "$SCENARIO"
-  REQUIRE+=,walk-injector
 fi
 start plant "$IP_PLANT" "$PLANT_EXE" "$BIN/$PLANT_EXE" "${D[@]}" --scenario "$SCENARIO" --require "$REQUIRE"
 PLANT_PID=$LAST_PID

@@ -4,6 +4,12 @@
      Network: loopback only (UDPv4 on 127.0.0.1 plus shared memory, built-in transports off);
      WALK_DDS_INTERFACE and WALK_DISCOVERY_SERVER override it in code for multi-host runs. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Participants of one process talk through shared memory too: Fast DDS 2.9's intraprocess
+       delivery crashed (StatefulWriter::intraprocess_gap) when an endpoint was deleted after
+       another participant of the same process. -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
@@ -29,27 +35,30 @@
       </rtps>
     </participant>
 
-    <!-- State streams (plant/state, estimator/com_state, mpc/com_plan, wbc/joint_command, ...):
-         every sample matters for lockstep, late joiners do not need the past. -->
+    <!-- State streams (plant/state, estimator/com_state, wbc/joint_command, ...): every sample
+         matters for lockstep and the recording. TRANSIENT_LOCAL because at start-up a reader
+         can see its match before the writer does; the writer's history then still reaches it.
+         Writer and reader keep 5000 samples (0.5 s of a lockstep run at 10x real time) so that a
+         reader that fell behind (the recorder on a loaded machine) loses nothing. -->
     <data_writer profile_name="walk_state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_writer>
     <data_reader profile_name="walk_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
 
@@ -74,6 +83,37 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- mpc/com_plan: a state stream with EXCLUSIVE ownership, so a hot-standby MPC (lower
+         strength) takes over when the primary stops. The reader's deadline (50 ms wall time) is
+         how long a silent owner keeps the stream; in lockstep the plans come well under 1 ms
+         apart, and the MPC repeats its last plan while the pipeline waits. -->
+    <data_writer profile_name="walk_owned_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="walk_owned_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cerrno>
 #include <climits>
@@ -126,8 +127,9 @@ int main(int argc, char** argv) {
       "DDS, waits for them to be ready, runs to the end, stops everything and evaluates the recording."};
   std::string scenario_file, out, bin = exeDir();
   int domain = -1;
-  bool realtime = false, no_record = false, secure = false, describe = false;
-  std::string security_dir, evaluate_only;
+  bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
+  std::string security_dir;
+  std::vector<std::string> evaluate_only;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
@@ -140,32 +142,29 @@ int main(int argc, char** argv) {
   app.add_option("--security-dir", security_dir,
                  "security folder for --secure (default: env WALK_SECURITY_DIR, else <bin>/../security)");
   app.add_option("--evaluate-only", evaluate_only,
-                 "start nothing: evaluate this recording of the scenario into --out (summary.json, run.png)")
+                 "start nothing: evaluate these recordings (one run, in order) of the scenario into --out "
+                 "(summary.json, run.png)")
       ->check(CLI::ExistingFile);
   app.add_flag("--describe", describe,
-               "start nothing: print the scenario's processes as shell words (plant=... push=0|1 duration=S ticks=N)");
+               "start nothing: print the scenario's run as shell words (plant=EXE push=0|1 duration=S ticks=N "
+               "require=LIST expect=LIST: the plant's --require and the recorder's --expect)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
+  app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
   CLI11_PARSE(app, argc, argv);
 
   return service::runMain("walk-launch", [&]() -> int {
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
-    if (describe) {
-      std::printf("plant=%s push=%d duration=%.6g ticks=%lld\n", sc.plant.type == "robot" ? "walk-plant" : "walk-lipm-plant",
-                  sc.push.push.fraction > 0 ? 1 : 0, sc.duration,
-                  static_cast<long long>(std::llround(sc.duration / service::kPlantDt)));
-      return 0;
-    }
     if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();
-    fs::create_directories(fs::path(out) / "logs");
+    if (!describe) fs::create_directories(fs::path(out) / "logs");
     if (timeout <= 0) timeout = 60.0 + 20.0 * sc.duration;
     const bool robot = sc.plant.type == "robot";
     const std::string mcap = (fs::path(out) / "run.mcap").string();
     const std::string dom = std::to_string(domain);
     // Evaluates a recording into summary.json and run.png of `out`; 0 survived, 4 did not.
-    auto evaluate = [&](const std::string& mcap_file) -> int {
-      const auto ev = launcher::evaluateRecording(mcap_file, sc.mpc.inset, 0.05);
+    auto evaluate = [&](const std::vector<std::string>& files) -> int {
+      const auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
       {
         std::ofstream js(fs::path(out) / "summary.json");
         js << ev.toJson() << "\n";
@@ -191,14 +190,26 @@ int main(int argc, char** argv) {
       return p.string();
     };
     std::vector<launcher::ProcessSpec> specs;
-    std::string require = "walk-estimator,walk-mpc,walk-planner";
+    std::string require = "walk-estimator,walk-mpc,walk-planner", expect;
     if (!no_record) {
-      specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap}, false});
+      // The recorder is ready once it has subscribed to every stream of the run, so the lockstep
+      // plant, which waits for it, loses no tick.
+      expect = "plant/state,plant/ground_truth,estimator/com_state,mpc/com_plan,planner/footstep_plan";
+      if (robot) expect += ",wbc/joint_command";
+      if (sc.push.push.fraction > 0) expect += ",injector/perturbation";
+      specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap, "--expect", expect}, false});
       require += ",walk-recorder";
     }
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
     specs.push_back({"walk-estimator", {exe("walk-estimator"), "--domain", dom, "--scenario", scen}, false});
-    specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen}, false});
+    specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--strength", "100"}, false});
+    if (standby) {
+      specs.push_back({"walk-mpc-standby",
+                       {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--name", "walk-mpc-standby",
+                        "--strength", "50"},
+                       false});
+      require += ",walk-mpc-standby";
+    }
     if (sc.push.push.fraction > 0) {
       specs.push_back({"walk-injector", {exe("walk-injector"), "--domain", dom, "--scenario", scen}, false});
       require += ",walk-injector";
@@ -213,6 +224,13 @@ int main(int argc, char** argv) {
                                 true};
     if (realtime) plant.argv.push_back("--realtime");
     specs.push_back(plant);
+    if (describe) {
+      std::printf("plant=%s push=%d duration=%.6g ticks=%lld require=%s expect=%s\n", plant.name.c_str(),
+                  sc.push.push.fraction > 0 ? 1 : 0, sc.duration,
+                  static_cast<long long>(std::llround(sc.duration / service::kPlantDt)), require.c_str(),
+                  expect.c_str());
+      return 0;
+    }
 
     if (secure) {
       if (security_dir.empty()) {
@@ -256,6 +274,10 @@ int main(int argc, char** argv) {
     std::string failure;
     double last_progress = -1;
     const std::size_t plant_index = children.size() - 1;
+    std::vector<std::string> failovers;
+    std::vector<launcher::Child> dead_recorders;
+    std::vector<std::string> recordings{mcap};
+    int recorder_restarts = 0;
     for (;;) {
       msg::ServiceStatus st;
       while (status.take(st)) {
@@ -269,6 +291,42 @@ int main(int argc, char** argv) {
       if (i >= 0) {
         const auto& c = children[static_cast<std::size_t>(i)];
         if (static_cast<std::size_t>(i) == plant_index && c.clean()) break;
+        // A dead MPC with its partner alive is a failover, not a failure.
+        const bool mpc = c.spec.name == "walk-mpc" || c.spec.name == "walk-mpc-standby";
+        bool partner_alive = false;
+        for (const auto& o : children)
+          if (&o != &c && !o.exited && (o.spec.name == "walk-mpc" || o.spec.name == "walk-mpc-standby"))
+            partner_alive = true;
+        if (c.spec.name == "walk-recorder" && rc == 0) {
+          // The recorder died: what it wrote reads back up to its last flush; start a new file
+          // and go on.
+          const std::string next = (fs::path(out) / ("run-" + std::to_string(++recorder_restarts) + ".mcap")).string();
+          launcher::ProcessSpec spec = c.spec;
+          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next};
+          std::fprintf(stderr, "walk-launch: RECORDER RESTART: walk-recorder (pid %d) died (%s); recording to %s\n",
+                       c.pid, c.describe().c_str(), next.c_str());
+          dead_recorders.push_back(c);
+          children[static_cast<std::size_t>(i)] =
+              launcher::startChild(spec, (fs::path(out) / "logs" / "walk-recorder.log").string());
+          pids << "walk-recorder " << children[static_cast<std::size_t>(i)].pid << std::endl;
+          recordings.push_back(next);
+          continue;
+        }
+        if ((c.spec.name == "walk-planner" || c.spec.name == "walk-injector") && rc == 0) {
+          // Their last samples are TRANSIENT_LOCAL and already delivered: the plan (and a pending
+          // push) stay in force; the walk goes on without replanning.
+          std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s); its last plan stays in force\n",
+                       c.spec.name.c_str(), c.pid, c.describe().c_str());
+          failovers.push_back(c.spec.name);
+          continue;
+        }
+        if (mpc && partner_alive) {
+          const double at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::fprintf(stderr, "walk-launch: FAILOVER: %s (pid %d) died (%s) at %.2f s wall; the other MPC goes on\n",
+                       c.spec.name.c_str(), c.pid, c.describe().c_str(), at);
+          failovers.push_back(c.spec.name);
+          continue;
+        }
         failure = c.spec.name + " (pid " + std::to_string(c.pid) + ") died: " + c.describe();
         rc = 3;
         break;
@@ -295,7 +353,9 @@ int main(int argc, char** argv) {
     launcher::cleanSharedMemory();
     for (const auto* group : {&services, &recorder})
       for (const auto& c : *group) {
-        const bool ok = c.clean() || (rc != 0 && c.exited && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGTERM);
+        const bool failed_over = std::find(failovers.begin(), failovers.end(), c.spec.name) != failovers.end();
+        const bool ok = c.clean() || failed_over ||
+                        (rc != 0 && c.exited && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGTERM);
         std::fprintf(stderr, "walk-launch: %-16s pid %-7d %s\n", c.spec.name.c_str(), c.pid, c.describe().c_str());
         if (!ok && rc == 0) {
           rc = 3;
@@ -308,6 +368,6 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "walk-launch: run finished in %.2f s wall\n", wall);
     if (no_record) return 0;
-    return evaluate(mcap);
+    return evaluate(recordings);
   });
 }
