@@ -4,7 +4,7 @@
 # multicast off on every link, discovery through a Fast DDS Discovery Server.
 #   plant host        10.250.0.1   walk-lipm-plant (or walk-plant)
 #   controllers host  10.250.0.2   fast-discovery-server, walk-planner, walk-estimator, walk-mpc,
-#                                  walk-injector (when the scenario pushes)
+#                                  walk-injector (when the scenario pushes), walk-wbc (robot plant)
 #   recorder host     10.250.0.3   walk-recorder
 # Each host also has its own /dev/shm (a private tmpfs), as separate machines would.
 #
@@ -150,6 +150,9 @@ start ctrl "$IP_CTRL" walk-estimator "$BIN/walk-estimator" "${D[@]}" --scenario 
 start ctrl "$IP_CTRL" walk-mpc "$BIN/walk-mpc" "${D[@]}" --scenario "$SCENARIO" --strength 100
 if [ $PUSH = 1 ]; then
   start ctrl "$IP_CTRL" walk-injector "$BIN/walk-injector" "${D[@]}" --scenario "$SCENARIO"
+fi
+if [[ ",$REQUIRE," == *,walk-wbc,* ]]; then
+  start ctrl "$IP_CTRL" walk-wbc "$BIN/walk-wbc" "${D[@]}" --scenario "$SCENARIO"
 fi
 start plant "$IP_PLANT" "$PLANT_EXE" "$BIN/$PLANT_EXE" "${D[@]}" --scenario "$SCENARIO" --require "$REQUIRE"
 PLANT_PID=$LAST_PID
