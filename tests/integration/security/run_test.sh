@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# DDS Security end to end (deploy/security/make-security.sh, walk-launch --secure).
+#   run_test.sh walk     SOURCE_DIR BIN_DIR WORK_DIR   the secure canonical walk survives, complete
+#   run_test.sh intruder SOURCE_DIR BIN_DIR WORK_DIR   during a secure real-time walk: no
+#       credentials, credentials from another CA, and a valid identity without the permission
+#       all fail to read plant/state or to push; an authorized walkctl can (the control)
+set -u
+MODE=$1 SRC=$2 BIN=$3 WORK=$4
+fail() { echo "FAIL: $*"; exit 1; }
+command -v openssl >/dev/null || { echo "SKIP: openssl not installed"; exit 77; }
+rm -rf "$WORK"; mkdir -p "$WORK"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  sleep 0.5
+  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
+  fastdds shm clean >/dev/null 2>&1 || true
+}
+trap cleanup EXIT
+SCEN="$SRC/deploy/scenarios/canonical-qp.yaml"
+"$SRC/deploy/security/make-security.sh" "$WORK/sec" > "$WORK/make-security.txt" 2>&1 \
+  || fail "make-security.sh: $(cat "$WORK/make-security.txt")"
+
+check_summary() {  # check_summary DIR: survived, every tick of every stream recorded
+  python3 - "$1/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["survived"], s["reason"]
+for t in ("plant/state", "plant/ground_truth", "estimator/com_state"):
+    c = s["ticks"][t]
+    assert (c["first"], c["last"], c["distinct"], c["missing"]) == (0, 10000, 10001, 0), (t, c)
+c = s["ticks"]["mpc/com_plan"]
+assert (c["distinct"], c["missing"]) == (2001, 0), c
+PY
+}
+
+if [ "$MODE" = walk ]; then
+  T0=$(date +%s.%N)
+  "$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --timeout 120 \
+    > "$WORK/walk.txt" 2>&1 &
+  L=$!; PIDS+=("$L"); wait "$L"; RC=$?
+  T1=$(date +%s.%N)
+  [ $RC = 0 ] || fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
+  grep -q "DDS Security on, reusing $WORK/sec" "$WORK/walk.txt" || fail "walk-launch did not use $WORK/sec"
+  check_summary "$WORK/walk" || fail "secure walk: summary"
+  # Without --security-dir and without the folder, --secure makes one itself.
+  echo "OK: secure walk survived, recording complete, $(echo "$T1 - $T0" | bc) s"
+  exit 0
+fi
+
+[ "$MODE" = intruder ] || fail "mode: expected walk or intruder, got '$MODE'"
+# The intruders' own credentials: a second CA with the same identity names.
+"$SRC/deploy/security/make-security.sh" "$WORK/rogue" > /dev/null 2>&1 || fail "rogue make-security.sh"
+DOMAIN=$(( 100 + ($$ % 120) ))
+"$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --realtime \
+  --domain "$DOMAIN" --timeout 150 > "$WORK/walk.txt" 2>&1 &
+L=$!; PIDS+=("$L")
+for _ in $(seq 600); do
+  grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" && break
+  kill -0 "$L" 2>/dev/null || fail "secure walk ended early: $(tail -n 20 "$WORK/walk.txt")"
+  sleep 0.1
+done
+grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" || fail "secure walk did not start within 60 s"
+CTL="$BIN/walkctl"
+# 1. No credentials at all.
+env -u WALK_SECURITY_DIR "$CTL" echo plant/state --domain "$DOMAIN" --count 1 --timeout 3 > "$WORK/anon-echo.txt" 2>&1 &
+A1=$!
+env -u WALK_SECURITY_DIR "$CTL" push --domain "$DOMAIN" --fraction 0.05 --wait 3 > "$WORK/anon-push.txt" 2>&1 &
+A2=$!
+# 2. Credentials from another CA (same names, forged authority).
+WALK_SECURITY_DIR="$WORK/rogue" "$CTL" echo plant/state --domain "$DOMAIN" --count 1 --timeout 3 > "$WORK/rogue-echo.txt" 2>&1 &
+A3=$!
+WALK_SECURITY_DIR="$WORK/rogue" "$CTL" push --domain "$DOMAIN" --fraction 0.05 --wait 3 > "$WORK/rogue-push.txt" 2>&1 &
+A4=$!
+# 3. A valid identity (the planner's) without the permission to write perturbations.
+WALK_SECURITY_DIR="$WORK/sec" WALK_SECURITY_IDENTITY=walk-planner "$CTL" push --domain "$DOMAIN" --fraction 0.05 \
+  --wait 3 > "$WORK/planner-push.txt" 2>&1 &
+A5=$!
+PIDS+=("$A1" "$A2" "$A3" "$A4" "$A5")
+wait "$A1"; R1=$?; wait "$A2"; R2=$?; wait "$A3"; R3=$?; wait "$A4"; R4=$?; wait "$A5"; R5=$?
+# 4. The control: walkctl with its own identity reads the state and pushes.
+WALK_SECURITY_DIR="$WORK/sec" "$CTL" echo plant/state --domain "$DOMAIN" --count 3 --timeout 10 > "$WORK/ok-echo.txt" 2>&1
+R6=$?
+WALK_SECURITY_DIR="$WORK/sec" "$CTL" push --domain "$DOMAIN" --fraction 0.05 --wait 10 > "$WORK/ok-push.txt" 2>&1
+R7=$?
+kill -0 "$L" 2>/dev/null || fail "the walk ended before the intruders were done (too slow a machine?): $(tail -n 5 "$WORK/walk.txt")"
+wait "$L"; RC=$?
+[ $RC = 0 ] || fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
+
+[ $R1 = 3 ] && grep -q "no writer on 'plant/state'" "$WORK/anon-echo.txt" \
+  || fail "no credentials: echo plant/state exit $R1 (expected 3, no writer): $(head -c 600 "$WORK/anon-echo.txt")"
+[ $R2 = 2 ] && grep -q "no reader of 'injector/perturbation' matched" "$WORK/anon-push.txt" \
+  || fail "no credentials: push exit $R2 (expected 2, no reader): $(head -c 600 "$WORK/anon-push.txt")"
+[ $R3 = 3 ] || fail "rogue CA: echo plant/state exit $R3 (expected 3): $(head -c 600 "$WORK/rogue-echo.txt")"
+[ $R4 = 2 ] || fail "rogue CA: push exit $R4 (expected 2): $(head -c 600 "$WORK/rogue-push.txt")"
+[ $R5 = 1 ] && grep -q "injector/perturbation topic not found in allow rule" "$WORK/planner-push.txt" \
+  && grep -q "cannot create writer" "$WORK/planner-push.txt" \
+  || fail "planner identity: push exit $R5 (expected 1, refused by access control): $(head -c 800 "$WORK/planner-push.txt")"
+[ $R6 = 0 ] && [ "$(grep -c '"tick"' "$WORK/ok-echo.txt")" -ge 3 ] \
+  || fail "authorized walkctl: echo exit $R6: $(head -c 600 "$WORK/ok-echo.txt")"
+[ $R7 = 0 ] || fail "authorized walkctl: push exit $R7: $(head -c 600 "$WORK/ok-push.txt")"
+
+# Only the authorized push reached the plant. The recorder subscribes to a topic when it discovers
+# a writer, so a walkctl that leaves quickly may be gone before it is recorded: at most that one.
+grep -q "1 perturbations applied" "$WORK/walk/logs/walk-lipm-plant.log" \
+  || fail "plant: expected exactly 1 perturbation applied: $(tail -n 3 "$WORK/walk/logs/walk-lipm-plant.log")"
+python3 - "$WORK/walk/summary.json" <<'PY' || fail "recording: $(head -c 400 "$WORK/walk/summary.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["messages"].get("injector/perturbation", 0) <= 1, s["messages"]
+assert s["survived"], s["reason"]
+PY
+echo "OK: no credentials and a foreign CA saw no plant/state and reached no reader; the planner's identity was refused the perturbation writer; walkctl read and pushed; exactly 1 perturbation applied"
