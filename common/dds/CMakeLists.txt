@@ -21,4 +21,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml DESTINATION share/wa
 
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_dds_test SOURCES test/dds_test.cc LIBS walk_dds walk_dds_json LABELS dds)
+  walk_gtest(walk_dds_security_test SOURCES test/security_test.cc LIBS walk_dds LABELS "dds;security")
+  target_compile_definitions(walk_dds_security_test PRIVATE WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
