@@ -8,7 +8,7 @@
 #   recorder host     10.250.0.3   walk-recorder
 # Each host also has its own /dev/shm (a private tmpfs), as separate machines would.
 #
-#   deploy/multihost/run-multihost.sh SCENARIO.yaml --out DIR [--bin BIN] [--timeout S] [--secure]
+#   deploy/multihost/run-multihost.sh SCENARIO.yaml --out DIR [--bin BIN] [--timeout S]
 #
 # Needs root (ip netns). Waits for the plant to finish, stops every process by pid, evaluates
 # the recording with walk-launch --evaluate-only (DIR/summary.json), deletes the namespaces
@@ -19,13 +19,13 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BIN="${WALK_BUILD_DIR:-$ROOT/build}/bin"
 usage() { sed -n '2,17p' "$0"; }
-SCENARIO="" OUT="" TIMEOUT=120 SECURE=0
+SCENARIO="" OUT="" TIMEOUT=120
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) OUT="$2"; shift ;;
     --bin) BIN="$2"; shift ;;
     --timeout) TIMEOUT="$2"; shift ;;
-    --secure) SECURE=1 ;;
+    --secure) echo "run-multihost.sh: --secure is not supported: the discovery server is not a secure participant, so secure clients never match through it (deploy/multihost/README.md)" >&2; exit 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run-multihost.sh: unknown option $1" >&2; exit 2 ;;
     *) [ -z "$SCENARIO" ] || { echo "run-multihost.sh: one scenario expected, got also $1" >&2; exit 2; }
@@ -115,18 +115,12 @@ done
 sleep 0.3
 for h in plant ctrl rec; do kill -0 "${ANCHOR[$h]}" 2>/dev/null || { log "host $h did not start"; exit 3; }; done
 
-SEC_ENV=()
-if [ $SECURE = 1 ]; then
-  SEC_DIR="$OUT/security"
-  "$ROOT/deploy/security/make-security.sh" "$SEC_DIR" >/dev/null
-  SEC_ENV=(WALK_SECURITY_DIR="$SEC_DIR")
-fi
 
 # start HOST IP NAME ARGV...: runs ARGV on HOST with its network and /dev/shm; pid in $LAST_PID.
 start() {
   local h=$1 addr=$2 name=$3; shift 3
   nsenter --target "${ANCHOR[$h]}" --mount --net -- \
-    env WALK_DDS_INTERFACE="$addr" WALK_DISCOVERY_SERVER="$IP_CTRL:$DS_PORT" "${SEC_ENV[@]}" "$@" \
+    env -u WALK_SECURITY_DIR WALK_DDS_INTERFACE="$addr" WALK_DISCOVERY_SERVER="$IP_CTRL:$DS_PORT" "$@" \
     > "$OUT/logs/$name.log" 2>&1 < /dev/null &
   LAST_PID=$!
   PIDS+=("$LAST_PID")
