@@ -162,7 +162,13 @@ int main(int argc, char** argv) {
     const bool robot = sc.plant.type == "robot";
     const std::string mcap = (fs::path(out) / "run.mcap").string();
     const std::string dom = std::to_string(domain);
-    // Evaluates a recording into summary.json and run.png of `out`; 0 survived, 4 did not.
+    const std::string scen = fs::absolute(scenario_file).string();
+    auto exe = [&](const std::string& n) {
+      const auto p = fs::path(bin) / n;
+      if (!fs::exists(p)) throw std::runtime_error("executable " + p.string() + " not found (build first, or --bin)");
+      return p.string();
+    };
+    // Evaluates the recordings of one run into summary.json and run.png of `out`; 0 survived, 4 did not.
     auto evaluate = [&](const std::vector<std::string>& files) -> int {
       const auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
       {
@@ -178,17 +184,32 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
       }
       std::printf("%s\n", ev.toJson().c_str());
-      std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", ev.survived ? "SURVIVED" : "DID NOT SURVIVE",
-                   ev.survived ? "" : ": ", ev.reason.c_str(), out.c_str());
-      return ev.survived ? 0 : 4;
+      bool survived = ev.survived;
+      std::string reason = ev.reason;
+      if (robot) {
+        // On the robot the true support is the soles in contact (walk-robot-eval), not the plan's
+        // boxes; it also draws Fig. 2 (multibody CoP against the MPC's LIPM CoP).
+        auto c = launcher::startChild(
+            {"walk-robot-eval",
+             {exe("walk-robot-eval"), files.front(), "--png", (fs::path(out) / "fig2.png").string(), "--csv",
+              (fs::path(out) / "ticks.csv").string(), "--json", (fs::path(out) / "robot_summary.json").string(),
+              "--title", std::string("Fig. 2, ") + sc.name},
+             false},
+            (fs::path(out) / "logs" / "walk-robot-eval.log").string());
+        int st = 0;
+        waitpid(c.pid, &st, 0);
+        survived = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+        std::ifstream js(fs::path(out) / "robot_summary.json");
+        std::string line;
+        std::getline(js, line);
+        std::printf("%s\n", line.c_str());
+        reason = survived ? "" : "robot evaluation (logs/walk-robot-eval.log, robot_summary.json) says no";
+      }
+      std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", survived ? "SURVIVED" : "DID NOT SURVIVE",
+                   survived ? "" : ": ", reason.c_str(), out.c_str());
+      return survived ? 0 : 4;
     };
     if (!evaluate_only.empty()) return evaluate(evaluate_only);
-    const std::string scen = fs::absolute(scenario_file).string();
-    auto exe = [&](const std::string& n) {
-      const auto p = fs::path(bin) / n;
-      if (!fs::exists(p)) throw std::runtime_error("executable " + p.string() + " not found (build first, or --bin)");
-      return p.string();
-    };
     std::vector<launcher::ProcessSpec> specs;
     std::string require = "walk-estimator,walk-mpc,walk-planner", expect;
     if (!no_record) {
