@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <climits>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +43,75 @@ std::string timestamp() {
   return b;
 }
 
+/// deploy/security/make-security.sh searched upwards from the executable's folder.
+std::string findSecurityScript(const std::string& bin) {
+  fs::path dir = fs::absolute(bin);
+  for (int i = 0; i < 6; ++i) {
+    const fs::path cand = dir / "deploy" / "security" / "make-security.sh";
+    if (fs::is_regular_file(cand)) return cand.string();
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  throw std::runtime_error("--secure: deploy/security/make-security.sh not found above " + bin +
+                           " (give a ready folder with --security-dir)");
+}
+
+/// The security folder has the CA, the governance and an identity for every name in `names`.
+bool securityComplete(const fs::path& dir, const std::vector<std::string>& names) {
+  if (!fs::is_regular_file(dir / "ca" / "ca.pem") || !fs::is_regular_file(dir / "governance.p7s")) return false;
+  for (const auto& n : names) {
+    const fs::path id = dir / "identities" / n;
+    for (const char* f : {"cert.pem", "key.pem", "permissions.p7s"})
+      if (!fs::is_regular_file(id / f)) return false;
+  }
+  return true;
+}
+
+/// Makes the security folder with make-security.sh unless it is complete already.
+void prepareSecurity(const std::string& dir, const std::string& bin, const std::vector<std::string>& names,
+                     const std::string& log) {
+  if (securityComplete(dir, names)) {
+    std::fprintf(stderr, "walk-launch: DDS Security on, reusing %s\n", dir.c_str());
+    return;
+  }
+  const std::string script = findSecurityScript(bin);
+  std::fprintf(stderr, "walk-launch: DDS Security on, making %s with %s\n", dir.c_str(), script.c_str());
+  std::vector<launcher::Child> tool{launcher::startChild({"make-security", {"/bin/bash", script, dir}, false}, log)};
+  int st = 0;
+  while (waitpid(tool[0].pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    throw std::runtime_error("--secure: " + script + " failed (see " + log + ")");
+  }
+  if (!securityComplete(dir, names)) {
+    throw std::runtime_error("--secure: " + dir + " still lacks an identity for one of the services after " + script);
+  }
+}
+
+/// With DDS Security, starts are serialized: Fast DDS 2.9.1 left a pair of participants whose
+/// authentication handshakes overlapped unmatched for good in about one run of three (measured
+/// with tests/integration/security/mesh_probe.cc). Waits until the launcher has authenticated
+/// every participant of the child `name` (the recorder has two), then lets the child finish its
+/// handshakes with the others. Gives up after 15 s (the run then fails on the services' own
+/// startup timeouts, with their messages).
+void awaitAuthenticated(const dds::Participant& participant, const std::string& name, pid_t pid) {
+  const std::size_t want = name == "walk-recorder" ? 2 : 1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  std::uint64_t gen = participant.discoveryGeneration();
+  for (;;) {
+    std::size_t seen = 0;
+    for (const auto& p : participant.participants())
+      if (p.name == name || p.name.rfind(name + "-", 0) == 0) ++seen;
+    if (seen >= want) break;
+    if (std::chrono::steady_clock::now() > deadline || kill(pid, 0) != 0) {
+      std::fprintf(stderr, "walk-launch: %s (pid %d) not authenticated after 15 s\n", name.c_str(), pid);
+      return;
+    }
+    gen = participant.waitDiscoveryChange(gen, std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,13 +120,27 @@ int main(int argc, char** argv) {
       "DDS, waits for them to be ready, runs to the end, stops everything and evaluates the recording."};
   std::string scenario_file, out, bin = service::executableDir();
   int domain = -1;
-  bool realtime = false, no_record = false, standby = false;
+  bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
+  std::string security_dir;
+  std::vector<std::string> evaluate_only;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
   app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
+  app.add_flag("--secure", secure,
+               "DDS Security on (authentication, encryption, access control) for every process; makes the "
+               "security folder with deploy/security/make-security.sh unless it is complete");
+  app.add_option("--security-dir", security_dir,
+                 "security folder for --secure (default: env WALK_SECURITY_DIR, else <bin>/../security)");
+  app.add_option("--evaluate-only", evaluate_only,
+                 "start nothing: evaluate these recordings (one run, in order) of the scenario into --out "
+                 "(summary.json, run.png)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--describe", describe,
+               "start nothing: print the scenario's run as shell words (plant=EXE push=0|1 duration=S ticks=N "
+               "require=LIST expect=LIST: the plant's --require and the recorder's --expect)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
   app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
@@ -65,7 +150,7 @@ int main(int argc, char** argv) {
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
     if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();
-    fs::create_directories(fs::path(out) / "logs");
+    if (!describe) fs::create_directories(fs::path(out) / "logs");
     if (timeout <= 0) timeout = 60.0 + 20.0 * sc.duration;
     const bool robot = sc.plant.type == "robot";
     const std::string mcap = (fs::path(out) / "run.mcap").string();
@@ -76,12 +161,54 @@ int main(int argc, char** argv) {
       if (!fs::exists(p)) throw std::runtime_error("executable " + p.string() + " not found (build first, or --bin)");
       return p.string();
     };
+    // Evaluates the recordings of one run into summary.json and run.png of `out`; 0 survived, 4 did not.
+    auto evaluate = [&](const std::vector<std::string>& files) -> int {
+      const auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
+      {
+        std::ofstream js(fs::path(out) / "summary.json");
+        js << ev.toJson() << "\n";
+      }
+      char title[160];
+      std::snprintf(title, sizeof title, "%s (%s, %s plant, push %.0f%%)", sc.name.c_str(),
+                    lipm::to_string(sc.mpc.scheme), sc.plant.type.c_str(), 100 * sc.push.push.fraction);
+      try {
+        launcher::plotEvaluation(ev, (fs::path(out) / "run.png").string(), title, sc.mpc.inset);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
+      }
+      std::printf("%s\n", ev.toJson().c_str());
+      bool survived = ev.survived;
+      std::string reason = ev.reason;
+      if (robot) {
+        // On the robot the true support is the soles in contact (walk-robot-eval), not the plan's
+        // boxes; it also draws Fig. 2 (multibody CoP against the MPC's LIPM CoP).
+        auto c = launcher::startChild(
+            {"walk-robot-eval",
+             {exe("walk-robot-eval"), files.front(), "--png", (fs::path(out) / "fig2.png").string(), "--csv",
+              (fs::path(out) / "ticks.csv").string(), "--json", (fs::path(out) / "robot_summary.json").string(),
+              "--title", std::string("Fig. 2, ") + sc.name},
+             false},
+            (fs::path(out) / "logs" / "walk-robot-eval.log").string());
+        int st = 0;
+        waitpid(c.pid, &st, 0);
+        survived = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+        std::ifstream js(fs::path(out) / "robot_summary.json");
+        std::string line;
+        std::getline(js, line);
+        std::printf("%s\n", line.c_str());
+        reason = survived ? "" : "robot evaluation (logs/walk-robot-eval.log, robot_summary.json) says no";
+      }
+      std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", survived ? "SURVIVED" : "DID NOT SURVIVE",
+                   survived ? "" : ": ", reason.c_str(), out.c_str());
+      return survived ? 0 : 4;
+    };
+    if (!evaluate_only.empty()) return evaluate(evaluate_only);
     std::vector<launcher::ProcessSpec> specs;
-    std::string require = "walk-estimator,walk-mpc,walk-planner";
+    std::string require = "walk-estimator,walk-mpc,walk-planner", expect;
     if (!no_record) {
       // The recorder is ready once it has subscribed to every stream of the run, so the lockstep
       // plant, which waits for it, loses no tick.
-      std::string expect = "plant/state,plant/ground_truth,estimator/com_state,mpc/com_plan,planner/footstep_plan";
+      expect = "plant/state,plant/ground_truth,estimator/com_state,mpc/com_plan,planner/footstep_plan";
       if (robot) expect += ",wbc/joint_command";
       if (sc.push.push.fraction > 0) expect += ",injector/perturbation";
       specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap, "--expect", expect}, false});
@@ -111,6 +238,30 @@ int main(int argc, char** argv) {
                                 true};
     if (realtime) plant.argv.push_back("--realtime");
     specs.push_back(plant);
+    if (describe) {
+      std::printf("plant=%s push=%d duration=%.6g ticks=%lld require=%s expect=%s\n", plant.name.c_str(),
+                  sc.push.push.fraction > 0 ? 1 : 0, sc.duration,
+                  static_cast<long long>(std::llround(sc.duration / service::kPlantDt)), require.c_str(),
+                  expect.c_str());
+      return 0;
+    }
+
+    if (secure) {
+      if (security_dir.empty()) {
+        const char* env = std::getenv("WALK_SECURITY_DIR");
+        security_dir = env != nullptr && *env != '\0' ? env : (fs::path(bin) / ".." / "security").string();
+      }
+      security_dir = fs::weakly_canonical(fs::absolute(security_dir)).string();
+      std::vector<std::string> names{"walk-launch"};
+      for (const auto& s : specs) names.push_back(s.name);
+      prepareSecurity(security_dir, bin, names, (fs::path(out) / "logs" / "make-security.log").string());
+      // Children inherit the environment.
+      setenv("WALK_SECURITY_DIR", security_dir.c_str(), 1);
+    } else if (!security_dir.empty()) {
+      throw std::invalid_argument("--security-dir needs --secure");
+    } else if (const char* env = std::getenv("WALK_SECURITY_DIR"); env != nullptr && *env != '\0') {
+      std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n", env);
+    }
 
     service::installStopHandlers();
     // The launcher's own view of the run: statuses, for progress and failures.
@@ -125,6 +276,7 @@ int main(int argc, char** argv) {
         pids << s.name << ' ' << children.back().pid << std::endl;
         std::fprintf(stderr, "walk-launch: started %-16s pid %d\n", s.name.c_str(), children.back().pid);
         if (s.name == "walk-recorder") std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        if (secure) awaitAuthenticated(participant, s.name, children.back().pid);
       }
     } catch (...) {
       launcher::stopChildren(children, 3.0);
@@ -230,43 +382,6 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "walk-launch: run finished in %.2f s wall\n", wall);
     if (no_record) return 0;
-    const auto ev = launcher::evaluateRecordings(recordings, sc.mpc.inset, 0.05);
-    {
-      std::ofstream js(fs::path(out) / "summary.json");
-      js << ev.toJson() << "\n";
-    }
-    char title[160];
-    std::snprintf(title, sizeof title, "%s (%s, %s plant, push %.0f%%)", sc.name.c_str(),
-                  lipm::to_string(sc.mpc.scheme), sc.plant.type.c_str(), 100 * sc.push.push.fraction);
-    try {
-      launcher::plotEvaluation(ev, (fs::path(out) / "run.png").string(), title, sc.mpc.inset);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "walk-launch: figure not written: %s\n", e.what());
-    }
-    std::printf("%s\n", ev.toJson().c_str());
-    bool survived = ev.survived;
-    std::string reason = ev.reason;
-    if (robot) {
-      // On the robot the true support is the soles in contact (walk-robot-eval), not the plan's
-      // boxes; it also draws Fig. 2 (multibody CoP against the MPC's LIPM CoP).
-      auto c = launcher::startChild(
-          {"walk-robot-eval",
-           {exe("walk-robot-eval"), mcap, "--png", (fs::path(out) / "fig2.png").string(), "--csv",
-            (fs::path(out) / "ticks.csv").string(), "--json", (fs::path(out) / "robot_summary.json").string(),
-            "--title", std::string("Fig. 2, ") + sc.name},
-           false},
-          (fs::path(out) / "logs" / "walk-robot-eval.log").string());
-      int st = 0;
-      waitpid(c.pid, &st, 0);
-      survived = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-      std::ifstream js(fs::path(out) / "robot_summary.json");
-      std::string line;
-      std::getline(js, line);
-      std::printf("%s\n", line.c_str());
-      reason = survived ? "" : "robot evaluation (logs/walk-robot-eval.log, robot_summary.json) says no";
-    }
-    std::fprintf(stderr, "walk-launch: %s%s%s; results in %s\n", survived ? "SURVIVED" : "DID NOT SURVIVE",
-                 survived ? "" : ": ", reason.c_str(), out.c_str());
-    return survived ? 0 : 4;
+    return evaluate(recordings);
   });
 }
