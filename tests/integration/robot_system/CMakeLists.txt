@@ -11,5 +11,5 @@ target_compile_definitions(robot_system_test PRIVATE
 set_target_properties(robot_system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk-estimator walk-planner
   walk-injector walk-recorder walk-robot-eval)
-gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration;robot" RUN_SERIAL TRUE
+gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE
   TIMEOUT 400)
