@@ -162,6 +162,10 @@ bool WbcService::waitComState(std::uint64_t tick, msg::ComState& out) {
 bool WbcService::step(milliseconds timeout) {
   msg::PlantState s;
   if (!state_reader_.waitForSample(s, timeout)) return false;
+  // Answer the newest state: in lockstep there is never more than one; in real time a late
+  // controller skips the ticks it can no longer answer in time instead of staying behind.
+  while (state_reader_.take(s)) {
+  }
   const auto t0 = steady_clock::now();
   takeFootstepPlans();
   const std::uint64_t k = s.tick();
@@ -174,6 +178,13 @@ bool WbcService::step(milliseconds timeout) {
     for (int j = 0; j < nj; ++j) joints(j) = s.q()[static_cast<std::size_t>(j)];
     wbc_.reset(wbc_.model().standingConfiguration(joints));
     started_ = true;
+  }
+  // The reference at tick k: integrated tick by tick with the jerk of the plan in force.
+  if (have_plan_) {
+    for (; ref_tick_ < k; ++ref_tick_) {
+      ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
+      ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
+    }
   }
   if (k % static_cast<std::uint64_t>(period_ticks_) == 0 || !have_plan_) {
     msg::ComPlan p;
@@ -188,6 +199,7 @@ bool WbcService::step(milliseconds timeout) {
         ref_x_ += a * (hx - ref_x_);
         ref_y_ += a * (hy - ref_y_);
         ref_z_ = h.com_position().z();
+        ref_tick_ = k;
         plan_ = std::move(p);
         have_plan_ = true;
       } else {
@@ -210,8 +222,6 @@ bool WbcService::step(milliseconds timeout) {
   in_.com.position = Eigen::Vector3d(ref_x_(0), ref_y_(0), ref_z_);
   in_.com.velocity = Eigen::Vector3d(ref_x_(1), ref_y_(1), 0.0);
   in_.com.acceleration = Eigen::Vector3d(ref_x_(2), ref_y_(2), 0.0);
-  ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
-  ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
   if (opt_.settings.stabilizer) {
     msg::ComState cs;
     if (!waitComState(k, cs)) return false;

@@ -92,6 +92,7 @@ class WbcService {
   msg::ComPlan plan_;            // last valid plan
   lipm::State ref_x_ = lipm::State::Zero(), ref_y_ = lipm::State::Zero();  // reference now
   double ref_z_ = 0.8;
+  std::uint64_t ref_tick_ = 0;   // tick at which ref_x_, ref_y_ hold
   msg::JointCommand cmd_;
   robot::WbcInput in_;
   std::uint64_t published_ = 0;

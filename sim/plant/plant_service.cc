@@ -231,10 +231,13 @@ PlantServiceReport PlantService::run() {
     if (k == K) break;
     bool got = false;
     const auto tick_deadline = wall0 + microseconds(static_cast<std::int64_t>((k + 1) * 1000));
+    // A tick that starts late (the plant or the machine fell behind the clock) still gives the
+    // controller its minimum answer time, so the loop does not run open while it catches up.
+    const auto command_deadline = std::max(tick_deadline, steady_clock::now() + microseconds(600));
     const auto lock_deadline = steady_clock::now() + duration<double>(opt_.command_timeout);
     while (!got) {
       if (opt_.realtime) {
-        const auto left = tick_deadline - steady_clock::now();
+        const auto left = command_deadline - steady_clock::now();
         if (left <= nanoseconds(0) || !command_reader_.waitForSample(c, left)) break;
       } else if (!command_reader_.waitForSample(c, milliseconds(100))) {
         if (service::stopRequested()) break;

@@ -15,8 +15,9 @@
 //
 // Lockstep (default): state k is published, then the plant waits for the joint command that
 // answers k before it advances to k + 1. Real time: tick k is due at t0 + k ms of wall time; a
-// command that has not arrived by then is a missed deadline and the servos hold the last
-// reference (its position at the end of the previous tick, zero velocity, the last feed-forward).
+// command that has not arrived by then (or within 0.6 ms of the state, when the tick itself
+// started late) is a missed deadline and the servos hold the last reference (its position at the
+// end of the previous tick, zero velocity, the last feed-forward).
 
 #include <cstdint>
 #include <map>
