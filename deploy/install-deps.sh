@@ -14,8 +14,11 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
   iproute2 openssl procps psmisc iptables
-  nodejs npm
 )
+# Node.js and npm (for the Foxglove decoding test) only when the machine has none: a Node.js from
+# another source (e.g. nodesource) conflicts with Debian's npm package.
+if ! command -v node >/dev/null 2>&1; then PACKAGES+=(nodejs); fi
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
