@@ -13,7 +13,7 @@ PACKAGES=(
   libcairo2-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
-  iproute2 openssl procps psmisc iptables
+  iproute2 openssl procps psmisc util-linux python3
 )
 # Node.js and npm (for the Foxglove decoding test) only when the machine has none: a Node.js from
 # another source (e.g. nodesource) conflicts with Debian's npm package.
