@@ -3,7 +3,8 @@
 find_package(CLI11 REQUIRED)
 add_library(walk_service service.cc)
 target_include_directories(walk_service PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(walk_service PUBLIC walk_lipm walk_scenario walk_dds CLI11::CLI11)
+find_package(Threads REQUIRED)
+target_link_libraries(walk_service PUBLIC walk_lipm walk_scenario walk_dds CLI11::CLI11 Threads::Threads)
 walk_warnings(walk_service)
 
 if(WALK_BUILD_TESTS)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <chrono>
+#include <cstdio>
+#include <thread>
 #include <unistd.h>
 
 namespace walk::service {
@@ -60,6 +63,15 @@ int ticksPerControl(double control_period) {
     throw std::invalid_argument("control period " + std::to_string(control_period) +
                                 " s must be a whole number of plant ticks (1 ms)");
   return static_cast<int>(n);
+}
+
+void armExitWatchdog(double seconds, int code) {
+  std::thread([seconds, code] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    std::fprintf(stderr, "exit watchdog: shutdown took longer than %.1f s, exiting\n", seconds);
+    std::fflush(stderr);
+    _exit(code);
+  }).detach();
 }
 
 std::string executableDir() {

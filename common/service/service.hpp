@@ -62,6 +62,11 @@ msg::WalkCommand toWalkCommand(const lipm::WalkParams& w, std::uint32_t id);
 
 msg::Vec3 vec3(double x, double y, double z);
 
+/// Ends the process with `code` if it is still alive `seconds` from now (a detached thread):
+/// called once a run's results are out, it bounds a hang while tearing down DDS entities whose
+/// peers died (seen with Fast DDS 2.9 after a reader was SIGKILLed).
+void armExitWatchdog(double seconds, int code);
+
 /// Folder of the running executable (to find the other walk-* programs beside it).
 std::string executableDir();
 

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(r.perturbations_applied), static_cast<unsigned long long>(r.ticks + 1));
       std::fflush(stdout);
       plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
+      walk::service::armExitWatchdog(5.0, 0);
       plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
     } catch (const std::exception& e) {
       plant.status().publishError(walk::dds::status::kFailed, e.what());
