@@ -1,6 +1,9 @@
 #include "services/launcher/launcher.hpp"
 
 #include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -97,9 +100,37 @@ void stopChildren(std::vector<Child>& children, double grace_s) {
 }
 
 void cleanSharedMemory() {
-  // Fast DDS's own tool removes only segments whose owner processes are gone.
+  // Fast DDS's own tool removes the transport segments whose owner processes are gone.
   if (std::system("command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1") != 0) {
     // Nothing to clean or the tool is missing: both are fine.
+  }
+  // Segments of killed processes that it leaves (port segments without their lock files, their
+  // semaphores, data-sharing segments): remove those no live process maps or holds open, and only when older
+  // than 10 s (one being created is not mapped yet).
+  namespace fs = std::filesystem;
+  std::set<std::string> mapped;
+  std::error_code ec;
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    std::error_code fd_ec;
+    for (const auto& fd : fs::directory_iterator(p.path() / "fd", fd_ec)) {
+      std::error_code l_ec;
+      const auto target = fs::read_symlink(fd.path(), l_ec).string();
+      if (!l_ec && target.rfind("/dev/shm/", 0) == 0) mapped.insert(fs::path(target).filename().string());
+    }
+    std::ifstream maps(p.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find("/dev/shm/");
+      if (at != std::string::npos) mapped.insert(fs::path(line.substr(at)).filename().string());
+    }
+  }
+  const auto now = fs::file_time_type::clock::now();
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    const bool ours = name.rfind("fast_datasharing_", 0) == 0 || name.rfind("fastrtps_", 0) == 0 ||
+                      name.rfind("sem.fastrtps_", 0) == 0;
+    if (!ours || mapped.count(name)) continue;
+    const auto age = now - fs::last_write_time(e.path(), ec);
+    if (!ec && age > std::chrono::seconds(10)) fs::remove(e.path(), ec);
   }
 }
 
