@@ -26,6 +26,15 @@ void installStopHandlers() {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+  // Once a stop is requested the process has 3 s to shut down: tearing down DDS entities whose
+  // peers were SIGKILLed can hang in Fast DDS 2.9, and a stop must not.
+  std::thread([] {
+    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    std::fprintf(stderr, "exit watchdog: shutdown after the stop request took longer than 3 s, exiting\n");
+    std::fflush(stderr);
+    _exit(0);
+  }).detach();
 }
 bool stopRequested() { return g_stop.load(std::memory_order_relaxed); }
 void requestStop() { g_stop.store(true); }
