@@ -153,13 +153,13 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
     return 2;
   }
   // The first reader to match may be a recorder: give discovery time to match the others too
-  // (until the matched count has been stable for 300 ms, at most 2 s).
+  // (until the matched count has been stable for 1 s, at most 5 s; secure discovery is slow).
   {
     int n = writer.matched();
     auto stable_since = std::chrono::steady_clock::now();
-    const auto limit = stable_since + std::chrono::seconds(2);
+    const auto limit = stable_since + std::chrono::seconds(5);
     while (std::chrono::steady_clock::now() < limit &&
-           std::chrono::steady_clock::now() - stable_since < std::chrono::milliseconds(300)) {
+           std::chrono::steady_clock::now() - stable_since < std::chrono::milliseconds(1000)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const int m = writer.matched();
       if (m != n) {
