@@ -94,6 +94,21 @@ bool WriterBase::waitForMatched(int n, std::chrono::milliseconds timeout) const 
   return pollUntil([&] { return matched() >= n; }, timeout);
 }
 
+int WriterBase::discoveredRemoteReaders() const {
+  const std::string own = impl_->participant->guid();
+  int n = 0;
+  for (const auto& e : impl_->participant->endpoints()) {
+    if (!e.is_writer && e.topic == topic_ && own.rfind(e.participant_guid, 0) != 0) ++n;
+  }
+  return n;
+}
+
+bool WriterBase::secure() const { return !impl_->participant->securityIdentity().empty(); }
+
+bool WriterBase::waitForDiscoveredReaders(std::chrono::milliseconds timeout) const {
+  return pollUntil([&] { return matched() >= discoveredRemoteReaders(); }, timeout);
+}
+
 bool WriterBase::waitForAcknowledgments(std::chrono::milliseconds timeout) const {
   return impl_->writer->wait_for_acknowledgments(toDuration(timeout)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }

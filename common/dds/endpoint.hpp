@@ -46,6 +46,9 @@ class WriterBase {
   int matched() const;
   bool waitForMatched(int n, std::chrono::milliseconds timeout) const;
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) const;
+  int discoveredRemoteReaders() const;
+  bool secure() const;
+  bool waitForDiscoveredReaders(std::chrono::milliseconds timeout) const;
   const std::string& topicName() const { return topic_; }
 
  private:

@@ -40,10 +40,22 @@ class Writer {
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) const {
     return base_.waitForAcknowledgments(timeout);
   }
+  /// Remote readers of this topic that discovery has announced (matched or not yet).
+  int discoveredRemoteReaders() const { return base_.discoveredRemoteReaders(); }
+  /// Waits until this writer has matched every remote reader of its topic that discovery has
+  /// announced. A reader's side may report the match before the writer's side does (with DDS
+  /// Security each side completes its own token exchange), so a reader that is "ready" is not yet
+  /// reached by every sample; call this before the first sample that must not be missed.
+  bool waitForDiscoveredReaders(std::chrono::milliseconds timeout) const {
+    return base_.waitForDiscoveredReaders(timeout);
+  }
   /// Same as waitForMatched (the spelling of the design notes).
   bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return waitForMatched(n, timeout); }
 
   const std::string& topicName() const { return base_.topicName(); }
+
+  /// The untyped writer (for helpers that take writers of any type).
+  const detail::WriterBase& base() const { return base_; }
 
  private:
   static EndpointQosOverride strengthOverride(int strength) {

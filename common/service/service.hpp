@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "lipm/support.hpp"
 #include "scenario/scenario.hpp"
+#include "dds/reader.hpp"
+#include "dds/writer.hpp"
 #include "walk_types.h"
 
 namespace CLI {
@@ -66,6 +69,25 @@ msg::Vec3 vec3(double x, double y, double z);
 /// called once a run's results are out, it bounds a hang while tearing down DDS entities whose
 /// peers died (seen with Fast DDS 2.9 after a reader was SIGKILLed).
 void armExitWatchdog(double seconds, int code);
+
+/// With DDS Security on, makes sure `writer` reaches every remote reader of its topic that
+/// discovery has announced: a reader's side may report the match before the writer's side does
+/// (each side finishes its own token exchange), and Fast DDS 2.9.1 occasionally never finishes
+/// one. Waits up to `timeout`, then throws std::runtime_error "secure matching incomplete: ..."
+/// naming the topic and the counts (walk-launch --secure restarts a run that fails so before the
+/// walk got going). Without security it does not wait (an unsecured late match is repaired by
+/// the reliable protocol) and returns whether every discovered reader is matched now. `who` is
+/// the service, for messages.
+bool requireMatchedReaders(const std::string& who, const dds::detail::WriterBase& writer,
+                           std::chrono::milliseconds timeout);
+
+/// Before tick 0 of a plant: waits until every service of `require` said ready (or running) on
+/// `status`, then requireMatchedReaders(5 s) for each writer of `writers`. Throws
+/// std::runtime_error if a peer reports failed, a stop is requested, or `require` is not ready
+/// within `timeout_s`, naming the missing services.
+void waitForPeers(const std::string& who, dds::Reader<msg::ServiceStatus>& status,
+                  const std::vector<std::string>& require, double timeout_s,
+                  const std::vector<const dds::detail::WriterBase*>& writers);
 
 /// Folder of the running executable (to find the other walk-* programs beside it).
 std::string executableDir();

@@ -267,6 +267,10 @@ int main(int argc, char** argv) {
     // The launcher's own view of the run: statuses, for progress and failures.
     dds::Participant participant("walk-launch", domain);
     dds::Reader<msg::ServiceStatus> status(participant, dds::topics::kStatus, 1024);
+    std::vector<std::string> recordings{mcap};
+    // One attempt: start everything, run to the end, stop everything. Returns the exit code and
+    // sets `early` when the run failed before the plant reached 3 s of walk time.
+    auto attempt = [&](bool& early) -> int {
 
     std::vector<launcher::Child> children;
     std::ofstream pids(fs::path(out) / "pids.txt");
@@ -290,16 +294,24 @@ int main(int argc, char** argv) {
     const std::size_t plant_index = children.size() - 1;
     std::vector<std::string> failovers;
     std::vector<launcher::Child> dead_recorders;
-    std::vector<std::string> recordings{mcap};
+    recordings = {mcap};
     int recorder_restarts = 0;
+    double plant_time = -1.0;
+    bool broken = false;  // a service reported a secure channel that never delivers
     for (;;) {
       msg::ServiceStatus st;
       while (status.take(st)) {
         if (st.state() == "failed" && failure.empty()) failure = st.who() + " failed: " + st.last_error();
+        if (st.state() == "failed" && st.last_error().rfind("secure matching incomplete", 0) == 0) broken = true;
+        if (st.who() == children[plant_index].spec.name && st.state() == "running") plant_time = std::max(plant_time, st.time());
         if (st.who() == children[plant_index].spec.name && st.state() == "running" && st.time() >= last_progress + 1.0) {
           last_progress = st.time();
           std::fprintf(stderr, "walk-launch: t = %5.1f / %.1f s\n", st.time(), sc.duration);
         }
+      }
+      if (broken) {
+        rc = 3;
+        break;
       }
       const int i = launcher::reapOne(children);
       if (i >= 0) {
@@ -376,11 +388,35 @@ int main(int argc, char** argv) {
           failure = c.spec.name + " (pid " + std::to_string(c.pid) + ") ended badly: " + c.describe();
         }
       }
+    early = plant_time < 3.0;
     if (rc != 0) {
       std::fprintf(stderr, "walk-launch: FAILED: %s (logs in %s/logs)\n", failure.c_str(), out.c_str());
       return rc;
     }
     std::fprintf(stderr, "walk-launch: run finished in %.2f s wall\n", wall);
+    return 0;
+    };
+    // With DDS Security, Fast DDS 2.9.1 now and then leaves a pair of endpoints unmatched for good
+    // (the services then fail at start-up with "secure matching incomplete" or their startup
+    // timeout): such a run is started again from scratch, up to 3 attempts, the failed attempt's
+    // logs kept in attempt-N/.
+    const int attempts = secure ? 3 : 1;
+    int rc = 0;
+    for (int n = 1; n <= attempts; ++n) {
+      bool early = false;
+      rc = attempt(early);
+      if (rc != 3 || !early || n == attempts || service::stopRequested()) break;
+      const fs::path keep = fs::path(out) / ("attempt-" + std::to_string(n));
+      std::error_code ec;
+      fs::remove_all(keep, ec);
+      fs::create_directories(keep, ec);
+      fs::rename(fs::path(out) / "logs", keep / "logs", ec);
+      fs::create_directories(fs::path(out) / "logs", ec);
+      for (const auto& r : recordings) fs::remove(r, ec);
+      std::fprintf(stderr, "walk-launch: RESTART: secure start-up did not complete (attempt %d of %d, logs kept in %s); "
+                   "starting again\n", n, attempts, keep.c_str());
+    }
+    if (rc != 0) return rc;
     if (no_record) return 0;
     return evaluate(recordings);
   });

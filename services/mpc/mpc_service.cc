@@ -101,6 +101,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   out_.solve_time_us(result_.solve_us);
   out_.iterations(result_.iterations);
   out_.active_constraints(result_.active_constraints);
+  if (published_ == 0) service::requireMatchedReaders("walk-mpc", plan_writer_.base(), std::chrono::milliseconds(3000));
   plan_writer_.write(out_);
   have_out_ = true;
   ++published_;

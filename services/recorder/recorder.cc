@@ -133,11 +133,41 @@ void Recorder::drain() {
   }
 }
 
+void Recorder::checkSilentStreams() {
+  // Once the pipeline flows (some stream has 300 samples), every expected stream must have
+  // delivered something: the plant's state, the plans, the commands arrive every tick and the
+  // footstep plan and a push are TRANSIENT_LOCAL. A subscribed stream that stays empty is a
+  // channel that discovery reports matched but that delivers nothing (seen with DDS Security
+  // and Fast DDS 2.9.1): the recording would be incomplete. With security this is a failure
+  // ("secure matching incomplete", walk-launch --secure then starts the run again), without
+  // security a degraded status.
+  if (silent_checked_ || !announced_ready_ || config_.expect.empty()) return;
+  std::uint64_t most = 0;
+  std::string busiest;
+  for (const auto& [topic, s] : streams_)
+    if (topic != dds::topics::kStatus && s.count > most) most = s.count, busiest = topic;
+  if (most < 300) return;
+  silent_checked_ = true;
+  std::string silent;
+  for (const auto& t : config_.expect) {
+    const auto it = streams_.find(t);
+    if (it == streams_.end() || it->second.count == 0) silent += (silent.empty() ? "" : ", ") + t;
+  }
+  if (silent.empty()) return;
+  const std::string msg = "nothing received on " + silent + " while " + busiest + " has " + std::to_string(most) +
+                          " samples (the writer never reached this reader)";
+  const bool secure = !participant_.securityIdentity().empty();
+  std::cerr << "walk-recorder: " << (secure ? "error: secure matching incomplete: " : "warning: ") << msg << std::endl;
+  status_.publishError(secure ? dds::status::kFailed : dds::status::kDegraded,
+                       secure ? "secure matching incomplete: " + msg : msg);
+}
+
 void Recorder::progress() {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_progress_ < config_.progress_period) return;
   last_progress_ = now;
-  status_.publish(dds::status::kRunning, writer_.messageCount(),
+  // "running" only once ready: a plant that waits for the recorder takes running as ready.
+  status_.publish(announced_ready_ ? dds::status::kRunning : dds::status::kStarting, writer_.messageCount(),
                   std::chrono::duration<double>(now - started_).count());
   if (!config_.verbose) return;
   std::ostringstream os;
@@ -157,6 +187,7 @@ bool Recorder::step(std::chrono::milliseconds wait) {
   }
   drain();
   announceWhenReady();
+  checkSilentStreams();
   writer_.maybeFlush();
   progress();
   if (config_.duration_s > 0.0) {

@@ -71,6 +71,7 @@ class Recorder {
 
   void discover();
   void drain();
+  void checkSilentStreams();
   bool wanted(const std::string& topic) const;
   std::uint16_t schemaFor(const std::string& type_name);
   void progress();
@@ -83,6 +84,7 @@ class Recorder {
   mcap::McapWriter writer_;
   std::map<std::string, Stream> streams_;  // by topic
   bool announced_ready_ = false;
+  bool silent_checked_ = false;  ///< checkSilentStreams() has judged the run once
   void announceWhenReady();
   std::map<std::string, std::uint16_t> schemas_;
   std::uint64_t seen_generation_ = ~0ull;

@@ -88,6 +88,7 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
     if (rejected_ == 1 || rejected_ % 1000 == 0)
       status_.publishError(dds::status::kDegraded, "tick " + std::to_string(s.tick()) + ": " + err);
   }
+  if (published_ == 0) service::requireMatchedReaders("walk-estimator", com_writer_.base(), std::chrono::milliseconds(3000));
   com_writer_.write(out);
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.

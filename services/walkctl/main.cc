@@ -152,22 +152,15 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
               << " s (is the service running on domain " << p.domainId() << "?)\n";
     return 2;
   }
-  // The first reader to match may be a recorder: give discovery time to match the others too
-  // (until the matched count has been stable for 1 s, at most 5 s; secure discovery is slow).
-  {
-    int n = writer.matched();
-    auto stable_since = std::chrono::steady_clock::now();
-    const auto limit = stable_since + std::chrono::seconds(5);
-    while (std::chrono::steady_clock::now() < limit &&
-           std::chrono::steady_clock::now() - stable_since < std::chrono::milliseconds(1000)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      const int m = writer.matched();
-      if (m != n) {
-        n = m;
-        stable_since = std::chrono::steady_clock::now();
-      }
-    }
-  }
+  // The first reader to match may be a recorder: wait until the writer has matched every reader
+  // that discovery announced (the plant's among them; with DDS Security each side finishes its
+  // own token exchange, so a reader can be known well before it is matched), then 200 ms more for
+  // readers announced late.
+  if (!writer.waitForDiscoveredReaders(ms(wait)))
+    std::cerr << "walkctl " << what << ": warning: '" << topic << "' matched " << writer.matched() << " of "
+              << writer.discoveredRemoteReaders() << " discovered readers within " << wait << " s; writing anyway\n";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  writer.waitForDiscoveredReaders(ms(wait));
   if (!writer.write(sample)) {
     std::cerr << "walkctl " << what << ": write on '" << topic << "' failed\n";
     return 1;

@@ -214,6 +214,7 @@ bool WbcService::step(milliseconds timeout) {
     cmd_.tick(k);
     cmd_.time(s.time());
     cmd_.hold(true);
+    if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
     command_writer_.write(cmd_);
     ++published_;
     return true;
@@ -236,6 +237,7 @@ bool WbcService::step(milliseconds timeout) {
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
   cmd_.tau_ff(out.tau_ff);
+  if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
   command_writer_.write(cmd_);
   ++published_;
   if (published_ % 200 == 1) {

@@ -34,24 +34,8 @@ LipmPlant::LipmPlant(dds::Participant& participant, LipmPlantOptions options)
 }
 
 void LipmPlant::waitForPeers() {
-  std::set<std::string> missing(opt_.require.begin(), opt_.require.end());
-  const auto deadline = steady_clock::now() + duration<double>(opt_.startup_timeout);
-  while (!missing.empty()) {
-    msg::ServiceStatus s;
-    while (status_reader_.take(s)) {
-      if (s.state() == dds::status::kReady || s.state() == dds::status::kRunning) missing.erase(s.who());
-      if (s.state() == dds::status::kFailed)
-        throw std::runtime_error("peer " + s.who() + " failed before the start: " + s.last_error());
-    }
-    if (missing.empty()) break;
-    if (service::stopRequested()) throw std::runtime_error("stopped while waiting for peers");
-    if (steady_clock::now() > deadline) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      throw std::runtime_error("peers not ready after " + std::to_string(opt_.startup_timeout) + " s: " + list);
-    }
-    status_reader_.waitFor(milliseconds(50));
-  }
+  service::waitForPeers("walk-lipm-plant", status_reader_, opt_.require, opt_.startup_timeout,
+                        {&state_writer_.base(), &truth_writer_.base()});
 }
 
 void LipmPlant::takePerturbations() {

@@ -68,26 +68,10 @@ PlantService::PlantService(dds::Participant& participant, PlantServiceOptions op
 }
 
 void PlantService::waitForPeers() {
-  std::set<std::string> missing(opt_.require.begin(), opt_.require.end());
-  const auto deadline = steady_clock::now() + duration<double>(opt_.startup_timeout);
-  while (!missing.empty()) {
-    msg::ServiceStatus s;
-    while (status_reader_.take(s)) {
-      if (s.state() == dds::status::kReady || s.state() == dds::status::kRunning) missing.erase(s.who());
-      if (s.state() == dds::status::kFailed)
-        throw std::runtime_error("peer " + s.who() + " failed before the start: " + s.last_error());
-    }
-    if (missing.empty()) break;
-    if (service::stopRequested()) throw std::runtime_error("stopped while waiting for peers");
-    if (steady_clock::now() > deadline) {
-      std::string list;
-      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-      throw std::runtime_error("peers not ready after " + std::to_string(opt_.startup_timeout) + " s: " + list);
-    }
-    status_reader_.waitFor(milliseconds(50));
-  }
-  // A peer's reader matching our writer does not mean every writer of the pipeline has matched
-  // every reader (discovery completes on each side on its own); give it time before tick 0.
+  service::waitForPeers("walk-plant", status_reader_, opt_.require, opt_.startup_timeout,
+                        {&state_writer_.base(), &truth_writer_.base()});
+  // Our writers reaching every reader does not mean every other writer of the pipeline (the
+  // controller's command writer to us) has matched its readers; give it time before tick 0.
   if (!opt_.require.empty()) std::this_thread::sleep_for(milliseconds(300));
 }
 

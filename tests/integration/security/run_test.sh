@@ -40,7 +40,10 @@ if [ "$MODE" = walk ]; then
     > "$WORK/walk.txt" 2>&1 &
   L=$!; PIDS+=("$L"); wait "$L"; RC=$?
   T1=$(date +%s.%N)
-  [ $RC = 0 ] || fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
+  if [ $RC != 0 ]; then
+    for f in "$WORK"/walk/logs/*.log; do echo "--- $f"; tail -n 8 "$f"; done
+    fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
+  fi
   grep -q "DDS Security on, reusing $WORK/sec" "$WORK/walk.txt" || fail "walk-launch did not use $WORK/sec"
   check_summary "$WORK/walk" || fail "secure walk: summary"
   # Without --security-dir and without the folder, --secure makes one itself.
