@@ -162,6 +162,7 @@ int main(int argc, char** argv) {
       return p.string();
     };
     // Evaluates the recordings of one run into summary.json and run.png of `out`; 0 survived, 4 did not.
+    bool mpc_lost = false;  // the MPC died without a standby: the walk was cut short on purpose
     auto evaluate = [&](const std::vector<std::string>& files) -> int {
       const auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
       {
@@ -182,13 +183,13 @@ int main(int argc, char** argv) {
       if (robot) {
         // On the robot the true support is the soles in contact (walk-robot-eval), not the plan's
         // boxes; it also draws Fig. 2 (multibody CoP against the MPC's LIPM CoP).
-        auto c = launcher::startChild(
-            {"walk-robot-eval",
+        launcher::ProcessSpec eval_spec{"walk-robot-eval",
              {exe("walk-robot-eval"), files.front(), "--png", (fs::path(out) / "fig2.png").string(), "--csv",
               (fs::path(out) / "ticks.csv").string(), "--json", (fs::path(out) / "robot_summary.json").string(),
               "--title", std::string("Fig. 2, ") + sc.name},
-             false},
-            (fs::path(out) / "logs" / "walk-robot-eval.log").string());
+             false};
+        if (mpc_lost) eval_spec.argv.push_back("--cut-short");
+        auto c = launcher::startChild(eval_spec, (fs::path(out) / "logs" / "walk-robot-eval.log").string());
         int st = 0;
         waitpid(c.pid, &st, 0);
         survived = WIFEXITED(st) && WEXITSTATUS(st) == 0;
@@ -230,6 +231,7 @@ int main(int argc, char** argv) {
     }
     if (robot) {
       specs.push_back({"walk-wbc", {exe("walk-wbc"), "--domain", dom, "--scenario", scen}, false});
+      if (realtime) specs.back().argv.insert(specs.back().argv.end(), {"--plan-deadline", "0.05"});
       require += ",walk-wbc";
     }
     launcher::ProcessSpec plant{robot ? "walk-plant" : "walk-lipm-plant",
@@ -344,6 +346,16 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s); its last plan stays in force\n",
                        c.spec.name.c_str(), c.pid, c.describe().c_str());
           failovers.push_back(c.spec.name);
+          continue;
+        }
+        if (mpc && !partner_alive && robot && rc == 0) {
+          // No standby: the whole-body controller plays the rest of the last horizon and brings
+          // the robot to rest in double support; the run goes on to its end and the recording says
+          // whether the robot stayed up.
+          std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s) and there is no standby; the whole-body "
+                       "controller brings the robot to rest\n", c.spec.name.c_str(), c.pid, c.describe().c_str());
+          failovers.push_back(c.spec.name);
+          mpc_lost = true;
           continue;
         }
         if (mpc && partner_alive) {

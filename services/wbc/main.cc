@@ -19,8 +19,18 @@ int main(int argc, char** argv) {
                  "on each plan the CoM reference restarts from (1 - b) x its own state + b x the plan's horizon[0] "
                  "(default 0: the plans' jerks drive the controller's own cart-table state)")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--plan-timeout", o.plan_timeout, "seconds to wait for one MPC plan before failing")
-      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--plan-timeout", o.plan_timeout,
+                 "seconds to wait for the first MPC plan (and, with the stabilizer, for a CoM state) before failing")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
+  app.add_option("--plan-deadline", o.plan_deadline,
+                 "seconds (wall) an MPC tick's plan may take once walking; past it the controller plays the rest of "
+                 "the last horizon and brings the robot to rest in double support (status degraded)")
+      ->check(CLI::Range(0.001, 60.0))
+      ->capture_default_str();
+  app.add_option("--rest-omega", o.rest_omega, "natural frequency [rad/s] of the CoM motion to rest in the fallback")
+      ->check(CLI::Range(0.5, 10.0))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();

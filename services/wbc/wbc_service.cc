@@ -1,6 +1,8 @@
 #include "services/wbc/wbc_service.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -109,6 +111,11 @@ void WbcService::takeFootstepPlans() {
   msg::FootstepPlan p;
   while (steps_reader_.take(p)) {
     if (have_steps_ && p.plan_id() == steps_id_) continue;
+    if (fallback_) {
+      status_.publishError(dds::status::kDegraded, "footstep plan " + std::to_string(p.plan_id()) +
+                                                       " ignored: no com_plan, the robot is coming to rest");
+      continue;
+    }
     try {
       pending_steps_ = toRobotPlan(p);
       wbc_.setPlan(pending_steps_);
@@ -131,17 +138,74 @@ bool WbcService::waitForPeers(milliseconds timeout) {
   return true;
 }
 
-bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out) {
-  const auto deadline = steady_clock::now() + duration<double>(opt_.plan_timeout);
+bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out, double deadline_s) {
+  const auto deadline = steady_clock::now() + duration<double>(deadline_s);
   for (;;) {
-    if (plan_reader_.waitForSample(out, milliseconds(100))) {
+    const auto left = deadline - steady_clock::now();
+    if (left <= nanoseconds(0)) return false;
+    if (plan_reader_.waitForSample(out, std::min(duration_cast<milliseconds>(left) + milliseconds(1), milliseconds(20)))) {
       if (out.tick() == tick) return true;
-      continue;  // older ticks
+      continue;  // older ticks (or the MPC's repeats of its last plan)
     }
     if (service::stopRequested()) return false;
-    if (steady_clock::now() > deadline)
-      throw std::runtime_error("no com_plan for tick " + std::to_string(tick) + " from walk-mpc within " +
-                               std::to_string(opt_.plan_timeout) + " s");
+  }
+}
+
+void WbcService::enterFallback(std::uint64_t tick, double t) {
+  fallback_ = true;
+  ++fallbacks_;
+  // Keep the steps already in the air, cancel the others: the feet that were to lift stay down,
+  // so the support only grows and the planned CoP stays inside it until the first cancelled
+  // step would have lifted off.
+  robot::FootstepPlan kept;
+  double first_cancelled = 1e300;
+  for (const auto& st : pending_steps_.steps) {
+    if (st.liftoff_time <= t) {
+      kept.steps.push_back(st);
+    } else {
+      first_cancelled = std::min(first_cancelled, st.liftoff_time);
+    }
+  }
+  pending_steps_ = kept;
+  wbc_.setPlan(kept);
+  const auto& h = plan_.horizon();
+  const double horizon_end = h.empty() ? t : h.back().t();
+  play_end_ = std::min(horizon_end, first_cancelled);
+  double settle = t;
+  for (const auto& st : kept.steps) settle = std::max(settle, st.touchdown_time);
+  const auto l = wbc_.target(robot::Side::Left, settle + 1.0).position;
+  const auto r = wbc_.target(robot::Side::Right, settle + 1.0).position;
+  rest_goal_ = Eigen::Vector2d((l.x() + r.x()) / 2, (l.y() + r.y()) / 2);
+  std::ostringstream os;
+  os.precision(3);
+  os << "no com_plan for tick " << tick << " within " << opt_.plan_deadline << " s: playing the last horizon until t = "
+     << play_end_ << " s, then resting in double support over (" << rest_goal_.x() << ", " << rest_goal_.y() << ")";
+  status_.publishError(dds::status::kDegraded, os.str());
+  std::fprintf(stderr, "walk-wbc: FALLBACK at t = %.3f s: %s\n", t, os.str().c_str());
+}
+
+void WbcService::advanceFallback(double t) {
+  // One plant tick of the reference: the jerk of the horizon interval containing t (constant
+  // jerk between the horizon's samples, recovered from their accelerations), then the rest.
+  const double dt = service::kPlantDt;
+  const auto& h = plan_.horizon();
+  if (t < play_end_ && h.size() >= 2) {
+    std::size_t i = 0;
+    while (i + 2 < h.size() && h[i + 1].t() <= t) ++i;
+    const double span = h[i + 1].t() - h[i].t();
+    const double jx = span > 1e-9 ? (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span : 0.0;
+    const double jy = span > 1e-9 ? (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span : 0.0;
+    ref_x_ = lipm::integrate(ref_x_, jx, dt);
+    ref_y_ = lipm::integrate(ref_y_, jy, dt);
+    return;
+  }
+  const double w = opt_.rest_omega;
+  for (int a = 0; a < 2; ++a) {
+    lipm::State& r = a == 0 ? ref_x_ : ref_y_;
+    const double acc = -w * w * (r(0) - rest_goal_(a)) - 2.0 * w * r(1);
+    r(1) += acc * dt;
+    r(0) += r(1) * dt;
+    r(2) = acc;
   }
 }
 
@@ -179,33 +243,62 @@ bool WbcService::step(milliseconds timeout) {
     wbc_.reset(wbc_.model().standingConfiguration(joints));
     started_ = true;
   }
-  // The reference at tick k: integrated tick by tick with the jerk of the plan in force.
+  // The reference at tick k: integrated tick by tick with the jerk of the plan in force (in the
+  // fallback, with the last horizon, then the rest motion).
   if (have_plan_) {
     for (; ref_tick_ < k; ++ref_tick_) {
-      ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
-      ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
+      if (fallback_) {
+        advanceFallback(static_cast<double>(ref_tick_) * service::kPlantDt);
+      } else {
+        ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
+        ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
+      }
     }
   }
   if (k % static_cast<std::uint64_t>(period_ticks_) == 0 || !have_plan_) {
     msg::ComPlan p;
     if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
-      if (!waitPlan(k, p)) return false;
-      const std::string err = checkPlanForRobot(p);
-      if (err.empty()) {
-        const auto& h = p.horizon()[0];
-        const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
-        const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
-        const double a = have_plan_ ? opt_.reference_blend : 1.0;
-        ref_x_ += a * (hx - ref_x_);
-        ref_y_ += a * (hy - ref_y_);
-        ref_z_ = h.com_position().z();
-        ref_tick_ = k;
-        plan_ = std::move(p);
-        have_plan_ = true;
+      // In the fallback, only a plan already there for this tick (a restarted MPC) ends it.
+      const double wait = fallback_ ? 0.0 : (have_plan_ ? opt_.plan_deadline : opt_.plan_timeout);
+      bool got = waitPlan(k, p, wait);
+      if (!got && fallback_) {
+        while (plan_reader_.take(p)) {
+          if (p.tick() == k) {
+            got = true;
+            break;
+          }
+        }
+      }
+      if (!got) {
+        if (service::stopRequested()) return false;
+        if (!have_plan_)
+          throw std::runtime_error("no com_plan for tick " + std::to_string(k) + " from walk-mpc within " +
+                                   std::to_string(opt_.plan_timeout) + " s");
+        if (!fallback_) enterFallback(k, s.time());
       } else {
-        ++rejected_;
-        status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
-                                                         (have_plan_ ? "; the last valid plan goes on" : ""));
+        const std::string err = checkPlanForRobot(p);
+        if (err.empty()) {
+          if (fallback_) {
+            fallback_ = false;
+            status_.publishError(dds::status::kDegraded,
+                                 "com_plan back at tick " + std::to_string(k) + ": fallback ended (cancelled steps stay cancelled)");
+            std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, fallback ended\n", s.time());
+          }
+          const auto& h = p.horizon()[0];
+          const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
+          const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
+          const double a = have_plan_ ? opt_.reference_blend : 1.0;
+          ref_x_ += a * (hx - ref_x_);
+          ref_y_ += a * (hy - ref_y_);
+          ref_z_ = h.com_position().z();
+          ref_tick_ = k;
+          plan_ = std::move(p);
+          have_plan_ = true;
+        } else {
+          ++rejected_;
+          status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
+                                                           (have_plan_ ? "; the last valid plan goes on" : ""));
+        }
       }
     }
   }
@@ -241,7 +334,7 @@ bool WbcService::step(milliseconds timeout) {
   command_writer_.write(cmd_);
   ++published_;
   if (published_ % 200 == 1) {
-    status_.publish(rejected_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, s.time(),
+    status_.publish(rejected_ > 0 || fallbacks_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, s.time(),
                     duration<double, std::micro>(steady_clock::now() - t0).count());
   }
   return true;

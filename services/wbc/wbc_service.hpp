@@ -37,7 +37,14 @@ struct WbcServiceOptions {
   scenario::Scenario scenario;
   std::string robot_config;          ///< robot YAML ("" = the default robot)
   robot::WbcSettings settings;       ///< stabilizer off by default
-  double plan_timeout = 10.0;        ///< [s] longest wait for the plan of an MPC tick
+  double plan_timeout = 10.0;        ///< [s] stabilizer: longest wait for the CoM state of a tick
+  /// [s] wall time an MPC tick's plan may take; past it the controller falls back (below). The
+  /// default suits lockstep on a loaded machine; walk-launch --realtime passes 0.05 (the QoS
+  /// deadline of mpc/com_plan).
+  double plan_deadline = 1.0;
+  /// [rad/s] natural frequency of the critically damped CoM motion that brings the robot to rest
+  /// over the middle of its feet in the fallback.
+  double rest_omega = 2.0;
   /// How the CoM reference restarts on each MPC tick: r <- r + blend (horizon[0] - r), then r is
   /// integrated with the plan's jerk until the next plan. 1: from the plan's own start state
   /// (for the online schemes, the measured state); 0: the controller's own cart-table state
@@ -64,7 +71,14 @@ class WbcService {
   /// Setup-only: waits for a plant/state writer, a joint command reader and a footstep plan.
   bool waitForPeers(std::chrono::milliseconds timeout);
   /// One tick: waits up to `timeout` for a plant state, answers it. Returns false on timeout.
-  /// Throws std::runtime_error if an MPC tick's plan never arrives within plan_timeout.
+  /// No plan: when an MPC tick's plan has not arrived within plan_deadline (the MPC died or
+  /// stalls), the controller falls back: it keeps every step already in the air, cancels the
+  /// steps not yet lifted, plays the last plan's predicted horizon up to its end or the lift-off
+  /// of the first cancelled step (the planned CoP stays inside the real support there: the feet
+  /// that were to lift stay down), then brings the CoM to rest over the middle of the feet in
+  /// double support; status degraded, with the reason. A plan for the current tick ends the
+  /// fallback (a restarted MPC). Throws std::runtime_error only with the stabilizer, when a CoM
+  /// state never arrives within plan_timeout.
   bool step(std::chrono::milliseconds timeout);
   dds::StatusPublisher& status() { return status_; }
   std::uint64_t published() const { return published_; }
@@ -72,7 +86,9 @@ class WbcService {
 
  private:
   void takeFootstepPlans();
-  bool waitPlan(std::uint64_t tick, msg::ComPlan& out);
+  bool waitPlan(std::uint64_t tick, msg::ComPlan& out, double deadline_s);
+  void enterFallback(std::uint64_t tick, double t);
+  void advanceFallback(double t);
   bool waitComState(std::uint64_t tick, msg::ComState& out);
 
   WbcServiceOptions opt_;
@@ -97,6 +113,15 @@ class WbcService {
   robot::WbcInput in_;
   std::uint64_t published_ = 0;
   std::uint64_t rejected_ = 0;
+  // Fallback (no plan): see step().
+  bool fallback_ = false;
+  double play_end_ = 0.0;        // [s] the horizon is played until then, then the rest motion
+  Eigen::Vector2d rest_goal_ = Eigen::Vector2d::Zero();
+  std::uint64_t fallbacks_ = 0;
+
+ public:
+  bool inFallback() const { return fallback_; }
+  std::uint64_t fallbacks() const { return fallbacks_; }
 };
 
 }  // namespace walk::wbc

@@ -61,7 +61,7 @@ std::string RobotEvaluation::toJson() const {
      << ",\"max_cop_vs_lipm_between_touchdowns_time\":" << max_cop_vs_lipm_between_touchdowns_time
      << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
      << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
-     << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
+     << ",\"final_com_speed\":" << final_com_speed << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
      << final_feet[0].x() << "," << final_feet[0].y() << "],\"final_right\":[" << final_feet[1].x() << ","
      << final_feet[1].y() << "],\"planned_left\":[" << planned_feet[0].x() << "," << planned_feet[0].y()
      << "],\"planned_right\":[" << planned_feet[1].x() << "," << planned_feet[1].y() << "]}";
@@ -69,7 +69,7 @@ std::string RobotEvaluation::toJson() const {
 }
 
 RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
-                                       double start_transient, double edge_tolerance) {
+                                       double start_transient, double edge_tolerance, bool cut_short) {
   const mcap::McapFile f = mcap::readMcap(path);
   const robot::RobotConfig cfg =
       robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
@@ -153,7 +153,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       plan = &pit->second;
       plan_tick = pit->first;
     }
-    if (plan) {
+    if (plan && k - plan_tick <= 100) {
       const auto& h = plan->horizon()[0];
       const double t = static_cast<double>(k - plan_tick) * service::kPlantDt;
       const double hg = h.com_position().z() / 9.81;
@@ -251,6 +251,9 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   }
   for (auto& [k, r] : ticks)
     if (truth.count(k)) e.ticks.push_back(r);
+  e.final_com_speed = truth.rbegin()->second.com_velocity().x() * truth.rbegin()->second.com_velocity().x() +
+                      truth.rbegin()->second.com_velocity().y() * truth.rbegin()->second.com_velocity().y();
+  e.final_com_speed = std::sqrt(e.final_com_speed);
   std::ostringstream why;
   if (e.fell) why << "fall flag raised; ";
   if (e.max_tilt_deg >= 20.0) why << "trunk tilt " << e.max_tilt_deg << " deg >= 20; ";
@@ -259,7 +262,8 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     why << "CoP outside the true support on " << e.ticks_outside_support << " ticks (by up to " << -e.min_support_margin
         << " m); ";
   if (!have_steps) why << "no footstep plan recorded; ";
-  else if (e.steps_done < e.steps_planned) why << e.steps_done << " of " << e.steps_planned << " steps done; ";
+  else if (cut_short && e.final_com_speed >= 0.05) why << "not at rest at the end (CoM speed " << e.final_com_speed << " m/s); ";
+  else if (!cut_short && e.steps_done < e.steps_planned) why << e.steps_done << " of " << e.steps_planned << " steps done; ";
   e.reason = why.str();
   if (!e.reason.empty()) e.reason.resize(e.reason.size() - 2);
   e.survived = e.reason.empty();

@@ -59,18 +59,22 @@ struct RobotEvaluation {
   int steps_planned = 0, steps_done = 0;  ///< a step is done when that foot ends within 3 cm of its last target
   Eigen::Vector3d final_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d planned_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double final_com_speed = 0;  ///< [m/s] horizontal CoM speed at the last tick
   /// DESIGN.md's survival on the robot: no fall flag, tilt < 20 deg, CoM z > 0.6 m, the CoP
-  /// inside the true support at every tick outside impacts, every planned step done.
+  /// inside the true support at every tick outside impacts, every planned step done (a walk cut
+  /// short instead: at rest at the end, final_com_speed < 0.05 m/s).
   bool survived = false;
   std::string reason;  ///< why not
   std::string toJson() const;
 };
 
 /// Reads the MCAP; throws std::runtime_error when the file cannot be read or has no ground truth.
-/// `robot_config` "" = the default robot.
+/// `robot_config` "" = the default robot. The LIPM CoP of a tick comes from the last plan at most
+/// 0.1 s old (none after the MPC stopped). `cut_short`: the walk was stopped on purpose (the MPC
+/// died and the controller brought the robot to rest): the planned steps are not required.
 RobotEvaluation evaluateRobotRecording(const std::string& mcap_path, const std::string& robot_config = "",
                                        double impact_window = 0.05, double start_transient = 0.05,
-                                       double edge_tolerance = 5e-4);
+                                       double edge_tolerance = 5e-4, bool cut_short = false);
 
 /// Fig. 2: CoM thick, CoPs thin (ground truth and the MPC's LIPM CoP), the plan's bounds dashed;
 /// lateral and sagittal.

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};
   std::string mcap, png, csv, json, title = "Fig. 2 on the robot", robot;
   double impact_window = 0.05;
+  bool cut_short = false;
   app.add_option("recording", mcap, "MCAP of a robot run")->required()->check(CLI::ExistingFile);
   app.add_option("--png", png, "write the Fig. 2 figure here");
   app.add_option("--csv", csv, "write one row per tick here");
@@ -21,9 +22,12 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
   app.add_option("--impact-window", impact_window, "seconds after a perturbation's end excluded from the figures")
       ->check(CLI::Range(0.0, 5.0));
+  app.add_flag("--cut-short", cut_short,
+               "the walk was stopped on purpose (the MPC died, the controller brought the robot to rest): the planned "
+               "steps are not required, being at rest at the end (CoM speed < 0.05 m/s) is");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-robot-eval", [&] {
-    const auto e = walk::sim::evaluateRobotRecording(mcap, robot, impact_window);
+    const auto e = walk::sim::evaluateRobotRecording(mcap, robot, impact_window, 0.05, 5e-4, cut_short);
     if (!png.empty()) walk::sim::plotFig2(e, png, title);
     if (!csv.empty()) walk::sim::writeCsv(e, csv);
     std::printf("%s\n", e.toJson().c_str());

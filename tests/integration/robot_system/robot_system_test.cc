@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <csignal>
+#include <fstream>
 #include <map>
+#include <thread>
 
 #include "../common/harness.hpp"
 #include "dds/topics.hpp"
@@ -116,6 +119,71 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
   }
   std::printf("largest CoM difference between the two runs: %.3g m\n", worst);
   EXPECT_LE(worst, 1e-9);
+}
+
+// No standby: the MPC dies mid-walk (SIGKILL at t >= 3 s). The whole-body controller notices
+// within its plan deadline, keeps the step in the air, cancels the others, plays what remains of
+// the last horizon and brings the robot to rest in double support; walk-wbc says degraded.
+TEST(RobotSystem, MpcLossWithoutStandbyBringsTheRobotToRest) {
+  const std::string out = outDir("robot-mpc-lost");
+  auto launch = walk::testing::start(
+      {kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-preview.yaml", "--out", out},
+      out + "/launch.txt");
+  int mpc = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline &&
+         walk::testing::readFile(out + "/launch.txt").find("t =   3") == std::string::npos)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  {
+    std::ifstream f(out + "/pids.txt");
+    std::string n;
+    int pid;
+    while (f >> n >> pid)
+      if (n == "walk-mpc") mpc = pid;
+  }
+  ASSERT_GT(mpc, 0) << walk::testing::readFile(out + "/launch.txt");
+  ASSERT_EQ(kill(mpc, SIGKILL), 0);
+  const auto r = launch.wait(240);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_NE(r.output.find("DEGRADED: walk-mpc"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string wbc_log = walk::testing::readFile(out + "/logs/walk-wbc.log");
+  const auto at = wbc_log.find("FALLBACK at t = ");
+  ASSERT_NE(at, std::string::npos) << wbc_log;
+  const double t_fallback = std::stod(wbc_log.substr(at + 16));
+  // The recording: the last plan, and walk-wbc's degraded status with the reason.
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  double last_plan = -1;
+  bool degraded = false;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch) continue;
+    if (ch->topic == walk::dds::topics::kComPlan) {
+      walk::msg::ComPlan p;
+      ASSERT_TRUE(walk::dds::decodeCdr(m.data, p));
+      last_plan = std::max(last_plan, p.time());
+    } else if (ch->topic == walk::dds::topics::kStatus) {
+      walk::msg::ServiceStatus st;
+      ASSERT_TRUE(walk::dds::decodeCdr(m.data, st));
+      degraded = degraded || (st.who() == "walk-wbc" && st.state() == "degraded" &&
+                              st.last_error().find("no com_plan for tick") != std::string::npos);
+    }
+  }
+  EXPECT_TRUE(degraded) << "walk-wbc never said degraded with the reason";
+  ASSERT_GT(last_plan, 2.9);
+  // The next MPC tick after the last plan is where the controller notices: one control period.
+  EXPECT_LE(t_fallback - last_plan, 0.0051) << "last plan at " << last_plan << " s, fallback at " << t_fallback << " s";
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap", "", 0.05, 0.05, 5e-4, true);
+  std::printf("MPC killed: last plan at t = %.3f s, fallback at t = %.3f s; %d of %d steps, fell %d, min CoP margin "
+              "%.4f m, CoM speed at the end %.4f m/s, feet (%.3f, %.3f) (%.3f, %.3f)\n",
+              last_plan, t_fallback, e.steps_done, e.steps_planned, e.fell, e.min_support_margin, e.final_com_speed,
+              e.final_feet[0].x(), e.final_feet[0].y(), e.final_feet[1].x(), e.final_feet[1].y());
+  EXPECT_FALSE(e.fell);
+  EXPECT_EQ(e.ticks_outside_support, 0u) << "min margin " << e.min_support_margin;
+  EXPECT_LT(e.final_com_speed, 0.05);
+  ASSERT_FALSE(e.ticks.empty());
+  EXPECT_EQ(e.ticks.back().feet_in_contact, 2) << "not in double support at the end";
+  EXPECT_TRUE(e.survived) << e.reason;
 }
 
 }  // namespace
