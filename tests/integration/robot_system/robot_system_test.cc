@@ -11,6 +11,8 @@
 #include <map>
 #include <thread>
 
+#include <unistd.h>
+
 #include "../common/harness.hpp"
 #include "dds/topics.hpp"
 #include "dds/types.hpp"
@@ -184,6 +186,51 @@ TEST(RobotSystem, MpcLossWithoutStandbyBringsTheRobotToRest) {
   ASSERT_FALSE(e.ticks.empty());
   EXPECT_EQ(e.ticks.back().feet_in_contact, 2) << "not in double support at the end";
   EXPECT_TRUE(e.survived) << e.reason;
+}
+
+// Real time without any controller: every joint command is lost, the servos hold their last
+// reference (the start posture) and every tick is counted as a missed deadline; the robot stands.
+TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
+  const std::string out = outDir("robot-rt-hold");
+  {
+    std::ofstream f(out + "/scenario.yaml");
+    f << "name: rt-hold\nduration: 2\nplant: {type: robot}\nmpc: {scheme: tracking}\n";
+  }
+  const std::string domain = std::to_string(150 + (getpid() % 50));
+  auto rec = walk::testing::start({std::string(WALK_BIN_DIR) + "/walk-recorder", "--domain", domain, "--out",
+                                   out + "/run.mcap", "--expect", "plant/state,plant/ground_truth"},
+                                  out + "/recorder.txt");
+  const auto plant = walk::testing::run({std::string(WALK_BIN_DIR) + "/walk-plant", "--scenario", out + "/scenario.yaml",
+                                         "--realtime", "--require", "walk-recorder", "--domain", domain},
+                                        60, out + "/plant.txt");
+  kill(rec.pid, SIGTERM);
+  const auto rr = rec.wait(20);
+  ASSERT_FALSE(plant.timed_out) << plant.output;
+  EXPECT_EQ(plant.exit_code, 0) << plant.output;
+  EXPECT_NE(plant.output.find("2000 missed deadlines"), std::string::npos) << plant.output;
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  int n = 0;
+  double zmin = 1e9, zmax = -1e9, xy = 0;
+  bool fell = false;
+  walk::msg::GroundTruth first;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kGroundTruth) continue;
+    walk::msg::GroundTruth g;
+    ASSERT_TRUE(walk::dds::decodeCdr(m.data, g));
+    if (n++ == 0) first = g;
+    fell = fell || g.fall();
+    zmin = std::min(zmin, g.com_position().z());
+    zmax = std::max(zmax, g.com_position().z());
+    xy = std::max(xy, std::hypot(g.com_position().x() - first.com_position().x(),
+                                 g.com_position().y() - first.com_position().y()));
+  }
+  std::printf("2 s with no controller in real time: %d ground-truth samples, CoM z in [%.4f, %.4f] m, CoM drift %.2g m\n",
+              n, zmin, zmax, xy);
+  EXPECT_EQ(n, 2001) << rr.output;
+  EXPECT_FALSE(fell);
+  EXPECT_LT(zmax - zmin, 0.01);
+  EXPECT_LT(xy, 0.005);
 }
 
 }  // namespace
