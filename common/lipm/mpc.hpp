@@ -47,6 +47,16 @@ struct MpcParams {
   /// control period (0 disables). Must divide control_period.
   double plant_period = 0.001;
   bool predict_horizon = true;    ///< fill the predicted horizon every step
+  /// Which CoM acceleration the walk-mpc service feeds back (position and velocity are always the
+  /// measured ones): false = the measured one (estimator, from the ankle wrenches), true = the
+  /// model's, predicted by the previous plan. Scenario files choose (mpc.acceleration: auto =
+  /// model for qp on the robot, measured otherwise): on the robot the measured acceleration
+  /// carries the multibody CoP, which differs from the plan's by the tracking error (3-5 cm here);
+  /// the QP's first-interval bounds then start outside the inset and the problem is infeasible
+  /// (relaxed, then the robot falls), while preview's gain on the measured acceleration is what
+  /// holds the robot (with the model's it falls). On the reduced plant the measured one is exact
+  /// and the model's would drift from it whenever a late plan makes the plant hold its jerk.
+  bool model_acceleration = false;
   qp::Settings qp;
 
   /// The paper's values for a scheme (tracking/preview: T = 5 ms, N = 300; qp: T = 0.1 s, N = 16).

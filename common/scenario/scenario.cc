@@ -96,8 +96,9 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   checkKeys(root, origin, "", {"name", "duration", "mpc", "lipm", "walk", "push", "plant"});
   read(root, "name", s.name, origin, "");
   read(root, "duration", s.duration, origin, "");
+  std::string acceleration = "auto";
   if (const auto m = root["mpc"]) {
-    checkKeys(m, origin, "mpc", {"scheme", "T", "N", "rq", "dt", "inset", "midpoints"});
+    checkKeys(m, origin, "mpc", {"scheme", "T", "N", "rq", "dt", "inset", "midpoints", "acceleration"});
     std::string scheme = lipm::to_string(s.mpc.scheme);
     read(m, "scheme", scheme, origin, "mpc");
     try {
@@ -111,6 +112,9 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     read(m, "dt", s.mpc.control_period, origin, "mpc");
     read(m, "inset", s.mpc.inset, origin, "mpc");
     read(m, "midpoints", s.mpc.midpoint_constraints, origin, "mpc");
+    read(m, "acceleration", acceleration, origin, "mpc");
+    if (acceleration != "model" && acceleration != "measured" && acceleration != "auto")
+      fail(origin, "mpc.acceleration", "'" + acceleration + "': expected auto, measured or model");
   }
   if (const auto l = root["lipm"]) {
     checkKeys(l, origin, "lipm", {"gravity", "com_height"});
@@ -158,6 +162,9 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(origin + ": " + e.what());
   }
+  // auto: the model's acceleration for qp on the robot, the measured one otherwise (MpcParams).
+  s.mpc.model_acceleration = acceleration == "model" ||
+                             (acceleration == "auto" && s.mpc.scheme == lipm::Scheme::Qp && s.plant.type == "robot");
   return s;
 }
 
@@ -168,7 +175,8 @@ std::string toYaml(const Scenario& s) {
   o << "duration: " << s.duration << "\n";
   o << "mpc: {scheme: " << lipm::to_string(s.mpc.scheme) << ", T: " << s.mpc.T << ", N: " << s.mpc.N
     << ", rq: " << s.mpc.r_over_q << ", dt: " << s.mpc.control_period << ", inset: " << s.mpc.inset
-    << ", midpoints: " << (s.mpc.midpoint_constraints ? "true" : "false") << "}\n";
+    << ", midpoints: " << (s.mpc.midpoint_constraints ? "true" : "false")
+    << ", acceleration: " << (s.mpc.model_acceleration ? "model" : "measured") << "}\n";
   o << "lipm: {gravity: " << s.mpc.lipm.gravity << ", com_height: " << s.mpc.lipm.com_height << "}\n";
   const auto& w = s.walk;
   o << "walk: {steps: " << w.steps << ", step_length: " << w.step_length << ", step_width: " << w.step_width

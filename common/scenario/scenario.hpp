@@ -3,7 +3,8 @@
 //
 //   name: canonical-qp-push
 //   duration: 10.0                # [s]
-//   mpc:   {scheme: qp, T: 0.1, N: 16, rq: 1.0e-6, dt: 0.005, inset: 0.04}
+//   mpc:   {scheme: qp, T: 0.1, N: 16, rq: 1.0e-6, dt: 0.005, inset: 0.04,
+//           acceleration: model}   # CoM acceleration fed back: model (qp default) or measured
 //   lipm:  {gravity: 9.81, com_height: 0.8}
 //   walk:  {steps: 6, step_length: 0.2, step_width: 0.2, single_support: 0.7,
 //           double_support: 0.1, start_time: 2.5, end_time: 10.0,

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
       sc.mpc.lipm = keep.lipm;
       sc.mpc.inset = keep.inset;
       sc.mpc.control_period = keep.control_period;
+      // As the scenario's mpc.acceleration: auto does for the new scheme.
+      sc.mpc.model_acceleration = sc.mpc.scheme == walk::lipm::Scheme::Qp && sc.plant.type == "robot";
     }
     if (T) sc.mpc.T = *T;
     if (N) sc.mpc.N = *N;

@@ -1,5 +1,8 @@
 #include "services/mpc/mpc_service.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <chrono>
 #include <cmath>
 
@@ -77,8 +80,13 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   } else {
     last_state_ = s;
     have_state_ = true;
-    const lipm::State xs(s.com_position().x(), s.com_velocity().x(), s.com_acceleration().x());
-    const lipm::State ys(s.com_position().y(), s.com_velocity().y(), s.com_acceleration().y());
+    lipm::State xs(s.com_position().x(), s.com_velocity().x(), s.com_acceleration().x());
+    lipm::State ys(s.com_position().y(), s.com_velocity().y(), s.com_acceleration().y());
+    if (sc_.mpc.model_acceleration && have_out_) {
+      // The model's acceleration (and so its CoP), predicted by the previous plan (MpcParams).
+      xs(2) = result_.next_x(2);
+      ys(2) = result_.next_y(2);
+    }
     st = mpc_.step(static_cast<std::int64_t>(s.tick()) / period_ticks_, xs, ys, result_);
     out_.jerk(vec3(result_.jerk_x, result_.jerk_y, 0.0));
     out_.next_com_position(vec3(result_.next_x(0), result_.next_y(0), sc_.mpc.lipm.com_height));

@@ -79,6 +79,24 @@ TEST(Scenario, YamlRoundTrip) {
   EXPECT_EQ(b.plant.type, "robot");
 }
 
+TEST(Scenario, AccelerationFeedbackAutoIsModelForQpOnTheRobotOnly) {
+  EXPECT_TRUE(parseScenario("mpc: {scheme: qp}\nplant: {type: robot}\n").mpc.model_acceleration);
+  EXPECT_FALSE(parseScenario("mpc: {scheme: qp}\nplant: {type: lipm}\n").mpc.model_acceleration);
+  EXPECT_FALSE(parseScenario("mpc: {scheme: preview}\nplant: {type: robot}\n").mpc.model_acceleration);
+  EXPECT_FALSE(parseScenario("mpc: {scheme: qp, acceleration: measured}\nplant: {type: robot}\n").mpc.model_acceleration);
+  EXPECT_TRUE(parseScenario("mpc: {scheme: preview, acceleration: model}\n").mpc.model_acceleration);
+  // toYaml writes the resolved choice, which reads back the same.
+  const auto a = parseScenario("mpc: {scheme: qp}\nplant: {type: robot}\n");
+  EXPECT_TRUE(parseScenario(toYaml(a)).mpc.model_acceleration);
+  try {
+    parseScenario("mpc: {acceleration: guessed}\n", "x.yaml");
+    FAIL() << "accepted acceleration: guessed";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.acceleration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("guessed"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, ShippedScenariosAllLoad) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(WALK_SCENARIO_DIR)) {
