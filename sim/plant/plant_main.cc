@@ -21,6 +21,11 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime, "pace by the wall clock and count missed deadlines (default: lockstep)");
   app.add_option("--require", require, "comma-separated services that must be ready before tick 0 ('' for none)");
   app.add_option("--robot", robot, "robot YAML (default: sim/models/hrp2like.yaml)")->check(CLI::ExistingFile);
+  double stop_after_fall = 0.5;
+  app.add_option("--stop-after-fall", stop_after_fall,
+                 "seconds after the fall flag rises when the run ends (0: run to the scenario's end)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
   app.add_option("--command-timeout", command_timeout, "lockstep: seconds to wait for one joint command before failing")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--imu-noise", imu_noise,
@@ -39,6 +44,7 @@ int main(int argc, char** argv) {
     o.realtime = realtime || o.scenario.plant.mode == "realtime";
     o.startup_timeout = common.startup_timeout;
     o.command_timeout = command_timeout;
+    o.stop_after_fall = stop_after_fall;
     o.imu_noise = imu_noise;
     o.seed = seed;
     o.accuracy = accuracy;

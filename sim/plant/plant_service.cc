@@ -209,6 +209,7 @@ PlantServiceReport PlantService::run() {
   auto next_status = wall0;
   msg::JointCommand c;
   std::uint64_t k = 0;
+  std::int64_t fall_tick = -1;
   for (; k <= K && !service::stopRequested(); ++k) {
     takePerturbations();
     publishTick();
@@ -245,6 +246,19 @@ PlantServiceReport PlantService::run() {
       holdLastReference();
     }
     plant_.step(cmd_);
+    if (plant_.groundTruth().fall && fall_tick < 0) {
+      fall_tick = static_cast<std::int64_t>(k);
+      std::cerr << "walk-plant: FALL at t = " << plant_.time() << " s"
+                << (opt_.stop_after_fall > 0 ? "; the run ends " + std::to_string(opt_.stop_after_fall) + " s later" : "")
+                << std::endl;
+      status_.publishError(dds::status::kDegraded, "fall at t = " + std::to_string(plant_.time()) + " s");
+    }
+    if (fall_tick >= 0 && opt_.stop_after_fall > 0 &&
+        static_cast<double>(static_cast<std::int64_t>(k) - fall_tick) * service::kPlantDt >= opt_.stop_after_fall) {
+      ++k;
+      publishTick();  // the last state, so every tick stepped is published
+      break;
+    }
     if (opt_.realtime) std::this_thread::sleep_until(tick_deadline);
     if (steady_clock::now() >= next_status) {
       status_.publish(dds::status::kRunning, k, plant_.time());

@@ -41,6 +41,9 @@ struct PlantServiceOptions {
   std::vector<std::string> require;  ///< services that must report ready before tick 0
   double startup_timeout = 30.0;     ///< [s]
   double command_timeout = 10.0;     ///< [s] lockstep: longest wait for one joint command
+  /// [s] the run ends this long after the fall flag rises (the rest of a fall says nothing and a
+  /// body tumbling on the ground can stall the integrator); <= 0: run to the scenario's end.
+  double stop_after_fall = 0.5;
   double imu_noise = 0.0;            ///< scale of the IMU noise (1: 1 mrad, 2 mrad/s, 0.02 m/s^2)
   std::uint32_t seed = 1;
   /// CPodes relative accuracy. 1e-2 walks the canonical walk with the same outcome as 1e-3
