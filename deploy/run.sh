@@ -49,5 +49,7 @@ if [ -f "$OUT/system/run.mcap" ]; then
   "$BIN/walk-report" "$OUT/system/run.mcap" --json "$OUT/system/report.json" > "$OUT/system/report.txt" 2>&1 || true
   echo "  pipeline report            $OUT/system/report.txt"
 fi
+echo "== The paper's pushes on the robot, side by side with the LIPM (deploy/figures.sh)"
+"$ROOT/deploy/figures.sh" --out "$OUT/figures" --bin "$BIN" || echo "  figures.sh failed (see above)"
 echo "run: results in $OUT"
 exit $rc

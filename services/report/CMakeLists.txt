@@ -17,3 +17,11 @@ install(TARGETS walk-report RUNTIME DESTINATION bin)
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_report_test SOURCES test/report_test.cc LIBS walk_report_lib LABELS report)
 endif()
+
+# walk-figures: Figs. 5, 6, 8, 9 side by side (LIPM, robot impulse, robot impactor).
+if(TARGET walk_plot)
+  add_executable(walk-figures figures_main.cc)
+  walk_warnings(walk-figures)
+  target_link_libraries(walk-figures PRIVATE walk_plot walk_service walk_scenario walk_lipm CLI11::CLI11)
+  install(TARGETS walk-figures RUNTIME DESTINATION bin)
+endif()

@@ -1,4 +1,5 @@
 // walkctl: topics | echo | status | walk | stop | push (see --help of each).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -152,15 +153,29 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
               << " s (is the service running on domain " << p.domainId() << "?)\n";
     return 2;
   }
-  // The first reader to match may be a recorder: wait until the writer has matched every reader
-  // that discovery announced (the plant's among them; with DDS Security each side finishes its
-  // own token exchange, so a reader can be known well before it is matched), then 200 ms more for
-  // readers announced late.
-  if (!writer.waitForDiscoveredReaders(ms(wait)))
-    std::cerr << "walkctl " << what << ": warning: '" << topic << "' matched " << writer.matched() << " of "
-              << writer.discoveredRemoteReaders() << " discovered readers within " << wait << " s; writing anyway\n";
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  writer.waitForDiscoveredReaders(ms(wait));
+  // The first reader to match may be a recorder. Wait until discovery has settled (the set of
+  // participants seen has not changed for 0.5 s, 2 s with DDS Security, where each participant is
+  // seen only once authenticated, one after the other), then until the writer has matched every
+  // reader discovery announced (with security each side finishes its own token exchange, so a
+  // reader can be known well before it is matched). At most --wait seconds in all.
+  {
+    const auto until = std::chrono::steady_clock::now() + ms(wait);
+    const auto settle = std::chrono::milliseconds(p.securityIdentity().empty() ? 500 : 2000);
+    std::size_t n = p.participants().size();
+    auto stable_since = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() < until && std::chrono::steady_clock::now() - stable_since < settle) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const std::size_t m = p.participants().size();
+      if (m != n) {
+        n = m;
+        stable_since = std::chrono::steady_clock::now();
+      }
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    if (!writer.waitForDiscoveredReaders(std::max(left, std::chrono::milliseconds(100))))
+      std::cerr << "walkctl " << what << ": warning: '" << topic << "' matched " << writer.matched() << " of "
+                << writer.discoveredRemoteReaders() << " discovered readers within " << wait << " s; writing anyway\n";
+  }
   if (!writer.write(sample)) {
     std::cerr << "walkctl " << what << ": write on '" << topic << "' failed\n";
     return 1;

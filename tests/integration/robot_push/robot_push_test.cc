@@ -18,10 +18,9 @@ namespace {
 const std::string kSrc = WALK_SOURCE_DIR;
 
 // Largest survivable push per scheme measured by
-//   walk-sweep --base deploy/scenarios/robot-canonical-preview.yaml --models impulse --max 0.3
-// (README, "Pushes on the robot"), push toward +y at 2.5 s.
-// tracking 6.5%, preview 5.5%; qp falls without a push (the robot completes the six steps and
-// falls in the final double support, README).
+//   walk-sweep --base deploy/scenarios/robot-canonical-preview.yaml --max 0.3
+// (README, "Pushes on the robot"), impulse model, push toward +y at 2.5 s: tracking 6.5%,
+// preview 5.5%, qp 0% (it walks without a push, with 5 mm of CoP margin, and falls at 1%).
 const std::map<std::string, double> kMeasuredLimit = {{"tracking", 0.065}, {"preview", 0.055}, {"qp", 0.0}};
 
 int launch(const std::string& scheme, double fraction, const std::string& name) {

@@ -68,11 +68,9 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview"));
-// The qp scheme walks the six steps on the robot but falls in the final double support (the CoM
-// drifts sideways: (15) has no cost on the state, and the robot's CoP follows the plan's CoP only
-// to 3-4 cm). Disabled until that is solved; run it with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Qp, RobotScheme, ::testing::Values("qp"));
+// qp feeds back the model's CoM acceleration on the robot (scenario mpc.acceleration: auto); with
+// the measured one its QP starts infeasible and the robot falls (common/lipm/mpc.hpp).
+INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp"));
 
 // The estimator works from encoders, IMU and ankle sensors only; ground truth judges it.
 TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {

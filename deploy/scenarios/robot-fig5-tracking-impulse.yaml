@@ -1,0 +1,10 @@
+# Fig. 5 of the paper on the Simbody robot: scheme tracking, a side push of 4% of the robot's mass
+# at t = 2.5 s toward +y, perturbation model impulse (DESIGN.md).
+# deploy/figures.sh runs it; deploy/launch.sh runs it alone.
+name: robot-fig5-tracking-impulse
+duration: 10.0
+mpc: {scheme: tracking}
+walk: {steps: 6, step_length: 0.2, step_width: 0.2, single_support: 0.7, double_support: 0.1,
+       start_time: 2.5, end_time: 10.0}
+push: {fraction: 0.04, time: 2.5, direction: 1, model: impulse}
+plant: {type: robot, mode: lockstep, robot_mass: 58.0}
