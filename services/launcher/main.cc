@@ -129,6 +129,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
+  double mpc_die_at = -1.0;
+  app.add_option("--mpc-die-at", mpc_die_at,
+                 "fault injection for tests: the primary walk-mpc kills itself (SIGKILL) at this plant time [s]");
   app.add_flag("--secure", secure,
                "DDS Security on (authentication, encryption, access control) for every process; makes the "
                "security folder with deploy/security/make-security.sh unless it is complete");
@@ -218,6 +221,7 @@ int main(int argc, char** argv) {
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
     specs.push_back({"walk-estimator", {exe("walk-estimator"), "--domain", dom, "--scenario", scen}, false});
     specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--strength", "100"}, false});
+    if (mpc_die_at >= 0) specs.back().argv.insert(specs.back().argv.end(), {"--die-at", std::to_string(mpc_die_at)});
     if (standby) {
       specs.push_back({"walk-mpc-standby",
                        {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--name", "walk-mpc-standby",

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   int strength = 100;
   std::optional<int> N;
   std::optional<double> T;
+  double die_at = -1.0;
+  app.add_option("--die-at", die_at,
+                 "fault injection for tests: SIGKILL itself at this plant time [s] (default: never)");
   app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp"}));
   app.add_option("--T", T, "override the horizon interval [s]");
   app.add_option("--N", N, "override the horizon length");
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
     sc.validate();
     walk::dds::Participant participant(name, common.domain);
     walk::mpc::MpcService svc(participant, sc, name, strength);
+    svc.setDieAt(die_at);
     if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
       svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");
       throw std::runtime_error("no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout");

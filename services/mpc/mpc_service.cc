@@ -1,6 +1,7 @@
 #include "services/mpc/mpc_service.hpp"
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 
 #include <chrono>
@@ -69,6 +70,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
     return false;
   }
   if (s.tick() % static_cast<std::uint64_t>(period_ticks_) != 0) return true;
+  if (die_at_ >= 0.0 && s.time() >= die_at_ - 1e-9) std::raise(SIGKILL);  // fault injection (tests)
   takePlans();
   const std::string err = service::checkComState(s);
   lipm::MpcStatus st;

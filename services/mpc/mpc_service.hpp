@@ -59,6 +59,13 @@ class MpcService {
   std::uint64_t repeated_ = 0;
   std::uint64_t rejected_ = 0;
   bool have_out_ = false;
+ public:
+  /// Fault injection for tests: the process kills itself (SIGKILL) on the first CoM state of an
+  /// MPC tick at or after plant time `t` [s]; < 0 never.
+  void setDieAt(double t) { die_at_ = t; }
+
+ private:
+  double die_at_ = -1.0;
 };
 
 }  // namespace walk::mpc

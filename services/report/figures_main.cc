@@ -75,7 +75,8 @@ struct Column {
 
 // One cell: CoM thick, CoP thin, limits dashed (inset or true), the push time marked.
 void drawCell(walk::plot::Axes& ax, const Table& t, const std::string& path, bool lipm, bool true_limits,
-              const walk::lipm::SupportSchedule& schedule, double inset, double push_time, const std::string& title) {
+              const walk::lipm::SupportSchedule& schedule, double inset, double push_time, double duration,
+              const std::string& title) {
   using namespace walk::plot;
   ax.title = title;
   ax.xlabel = "t [s]";
@@ -102,6 +103,7 @@ void drawCell(walk::plot::Axes& ax, const Table& t, const std::string& path, boo
   ax.series = {lo, hi, cop, com};
   ax.vlines = {push_time};
   ax.ylim = std::make_pair(-0.25, 0.25);
+  ax.xlim = std::make_pair(0.0, duration);  // a run that fell ends 0.5 s after the fall
 }
 
 }  // namespace
@@ -150,7 +152,8 @@ int main(int argc, char** argv) {
           ++missing;
           continue;
         }
-        drawCell(ax, readCsv(path), path, lipm, rows[r].true_limits, schedule, rows[r].inset, sc.push.push.time, title);
+        drawCell(ax, readCsv(path), path, lipm, rows[r].true_limits, schedule, rows[r].inset, sc.push.push.time,
+                 sc.duration, title);
       }
     }
     fig.save(out);

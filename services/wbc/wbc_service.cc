@@ -170,6 +170,24 @@ void WbcService::enterFallback(std::uint64_t tick, double t) {
   wbc_.setPlan(kept);
   const auto& h = plan_.horizon();
   const double horizon_end = h.empty() ? t : h.back().t();
+  // The reference's offset from the horizon at the current tick (ref_ holds tick ref_tick_).
+  fallback_t0_ = static_cast<double>(ref_tick_) * service::kPlantDt;
+  fallback_offset_.setZero();
+  if (h.size() >= 2) {
+    std::size_t i = 0;
+    while (i + 2 < h.size() && h[i + 1].t() <= fallback_t0_) ++i;
+    const double span = h[i + 1].t() - h[i].t(), s = fallback_t0_ - h[i].t();
+    for (int a = 0; a < 2; ++a) {
+      const auto pick = [a](const msg::Vec3& v) { return a == 0 ? v.x() : v.y(); };
+      const double a0 = pick(h[i].com_acceleration());
+      const double j = span > 1e-9 ? (pick(h[i + 1].com_acceleration()) - a0) / span : 0.0;
+      const double c = pick(h[i].com_position()) + pick(h[i].com_velocity()) * s + a0 * s * s / 2 + j * s * s * s / 6;
+      const double v = pick(h[i].com_velocity()) + a0 * s + j * s * s / 2;
+      const lipm::State& r = a == 0 ? ref_x_ : ref_y_;
+      fallback_offset_(a, 0) = r(0) - c;
+      fallback_offset_(a, 1) = r(1) - v;
+    }
+  }
   play_end_ = std::min(horizon_end, first_cancelled);
   double settle = t;
   for (const auto& st : kept.steps) settle = std::max(settle, st.touchdown_time);
@@ -195,8 +213,26 @@ void WbcService::advanceFallback(double t) {
     const double span = h[i + 1].t() - h[i].t();
     const double jx = span > 1e-9 ? (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span : 0.0;
     const double jy = span > 1e-9 ? (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span : 0.0;
-    ref_x_ = lipm::integrate(ref_x_, jx, dt);
-    ref_y_ = lipm::integrate(ref_y_, jy, dt);
+    // The horizon's own state at t + dt (from sample i, constant jerk), plus the controller's
+    // offset from it at the fallback, decaying critically damped over 0.3 s: played open loop,
+    // an offset in velocity or acceleration would otherwise grow for the rest of the horizon.
+    const double s = std::min(t + dt, h.back().t()) - h[i].t();
+    const double tau = t + dt - fallback_t0_, k = 1.0 / 0.3, e = std::exp(-k * tau);
+    for (int a = 0; a < 2; ++a) {
+      const auto& p = h[i].com_position();
+      const auto& v = h[i].com_velocity();
+      const auto& acc = h[i].com_acceleration();
+      const double c0 = a == 0 ? p.x() : p.y(), v0 = a == 0 ? v.x() : v.y(), a0 = a == 0 ? acc.x() : acc.y();
+      const double j = a == 0 ? jx : jy;
+      const double d = fallback_offset_(a, 0), dv = fallback_offset_(a, 1);
+      const double off = (d + (dv + k * d) * tau) * e;
+      const double off_v = (dv - k * (dv + k * d) * tau) * e;
+      const double off_a = (-2.0 * k * dv - k * k * d + k * k * (dv + k * d) * tau) * e;
+      lipm::State& r = a == 0 ? ref_x_ : ref_y_;
+      r(0) = c0 + v0 * s + a0 * s * s / 2 + j * s * s * s / 6 + off;
+      r(1) = v0 + a0 * s + j * s * s / 2 + off_v;
+      r(2) = a0 + j * s + off_a;
+    }
     return;
   }
   const double w = opt_.rest_omega;

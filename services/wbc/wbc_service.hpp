@@ -118,6 +118,8 @@ class WbcService {
   double play_end_ = 0.0;        // [s] the horizon is played until then, then the rest motion
   Eigen::Vector2d rest_goal_ = Eigen::Vector2d::Zero();
   std::uint64_t fallbacks_ = 0;
+  double fallback_t0_ = 0.0;     // [s] reference time at the fallback
+  Eigen::Matrix<double, 2, 2> fallback_offset_ = Eigen::Matrix<double, 2, 2>::Zero();  // (axis, pos/vel)
 
  public:
   bool inFallback() const { return fallback_; }

@@ -121,29 +121,19 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
   EXPECT_LE(worst, 1e-9);
 }
 
-// No standby: the MPC dies mid-walk (SIGKILL at t >= 3 s). The whole-body controller notices
-// within its plan deadline, keeps the step in the air, cancels the others, plays what remains of
-// the last horizon and brings the robot to rest in double support; walk-wbc says degraded.
-TEST(RobotSystem, MpcLossWithoutStandbyBringsTheRobotToRest) {
-  const std::string out = outDir("robot-mpc-lost");
-  auto launch = walk::testing::start(
-      {kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-preview.yaml", "--out", out},
-      out + "/launch.txt");
-  int mpc = -1;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline &&
-         walk::testing::readFile(out + "/launch.txt").find("t =   3") == std::string::npos)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  {
-    std::ifstream f(out + "/pids.txt");
-    std::string n;
-    int pid;
-    while (f >> n >> pid)
-      if (n == "walk-mpc") mpc = pid;
-  }
-  ASSERT_GT(mpc, 0) << walk::testing::readFile(out + "/launch.txt");
-  ASSERT_EQ(kill(mpc, SIGKILL), 0);
-  const auto r = launch.wait(240);
+// No standby: the MPC dies mid-walk (walk-launch --mpc-die-at: it SIGKILLs itself at that plant
+// time, so the moment is the same every run), in single support (3.6 s, the second step in the
+// air) and in the last single support (6.55 s). The whole-body controller notices at the next MPC
+// tick, keeps the step in the air, cancels the others, plays what remains of the last horizon and
+// brings the robot to rest in double support; walk-wbc says degraded.
+class MpcLoss : public ::testing::TestWithParam<double> {};
+
+TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
+  const double die_at = GetParam();
+  const std::string out = outDir("robot-mpc-lost-" + std::to_string(static_cast<int>(die_at * 1000)));
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-preview.yaml", "--out", out,
+                      "--mpc-die-at", std::to_string(die_at)},
+                     240, out + "/launch.txt");
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_NE(r.output.find("DEGRADED: walk-mpc"), std::string::npos) << r.output;
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -170,14 +160,14 @@ TEST(RobotSystem, MpcLossWithoutStandbyBringsTheRobotToRest) {
     }
   }
   EXPECT_TRUE(degraded) << "walk-wbc never said degraded with the reason";
-  ASSERT_GT(last_plan, 2.9);
-  // The next MPC tick after the last plan is where the controller notices: one control period.
-  EXPECT_LE(t_fallback - last_plan, 0.0051) << "last plan at " << last_plan << " s, fallback at " << t_fallback << " s";
+  EXPECT_NEAR(last_plan, die_at - 0.005, 1e-6) << "the MPC did not die at " << die_at << " s";
+  // The MPC tick after the last plan is where the controller notices: one control period.
+  EXPECT_NEAR(t_fallback - last_plan, 0.005, 1e-6) << "last plan at " << last_plan << " s, fallback at " << t_fallback;
   const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap", "", 0.05, 0.05, 5e-4, true);
-  std::printf("MPC killed: last plan at t = %.3f s, fallback at t = %.3f s; %d of %d steps, fell %d, min CoP margin "
+  std::printf("MPC dead at t = %.3f s: last plan %.3f s, fallback %.3f s; %d of %d steps, fell %d, min CoP margin "
               "%.4f m, CoM speed at the end %.4f m/s, feet (%.3f, %.3f) (%.3f, %.3f)\n",
-              last_plan, t_fallback, e.steps_done, e.steps_planned, e.fell, e.min_support_margin, e.final_com_speed,
-              e.final_feet[0].x(), e.final_feet[0].y(), e.final_feet[1].x(), e.final_feet[1].y());
+              die_at, last_plan, t_fallback, e.steps_done, e.steps_planned, e.fell, e.min_support_margin,
+              e.final_com_speed, e.final_feet[0].x(), e.final_feet[0].y(), e.final_feet[1].x(), e.final_feet[1].y());
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.ticks_outside_support, 0u) << "min margin " << e.min_support_margin;
   EXPECT_LT(e.final_com_speed, 0.05);
@@ -185,6 +175,8 @@ TEST(RobotSystem, MpcLossWithoutStandbyBringsTheRobotToRest) {
   EXPECT_EQ(e.ticks.back().feet_in_contact, 2) << "not in double support at the end";
   EXPECT_TRUE(e.survived) << e.reason;
 }
+
+INSTANTIATE_TEST_SUITE_P(RobotSystem, MpcLoss, ::testing::Values(3.6, 6.55));
 
 // Real time without any controller: every joint command is lost, the servos hold their last
 // reference (the start posture) and every tick is counted as a missed deadline; the robot stands.
