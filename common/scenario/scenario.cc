@@ -163,9 +163,13 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     throw ScenarioError(origin + ": " + e.what());
   }
   // auto: the model's acceleration for qp on the robot, the measured one otherwise (MpcParams).
-  s.mpc.model_acceleration = acceleration == "model" ||
-                             (acceleration == "auto" && s.mpc.scheme == lipm::Scheme::Qp && s.plant.type == "robot");
+  s.mpc.model_acceleration =
+      acceleration == "model" || (acceleration == "auto" && autoModelAcceleration(s.mpc.scheme, s.plant.type));
   return s;
+}
+
+bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type) {
+  return scheme == lipm::Scheme::Qp && plant_type == "robot";
 }
 
 std::string toYaml(const Scenario& s) {

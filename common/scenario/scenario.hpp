@@ -54,6 +54,10 @@ struct ScenarioError : std::invalid_argument {
 };
 
 Scenario loadScenarioFile(const std::string& path);
+/// What mpc.acceleration: auto means: the model's CoM acceleration for qp on the robot, the
+/// measured one otherwise (lipm::MpcParams::model_acceleration). Call it again after changing the
+/// scheme or the plant of a loaded scenario.
+bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type);
 /// The scenario as YAML that parseScenario reads back to the same values.
 std::string toYaml(const Scenario& s);
 /// `origin` names the text in messages.

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       sc.mpc.inset = keep.inset;
       sc.mpc.control_period = keep.control_period;
       // As the scenario's mpc.acceleration: auto does for the new scheme.
-      sc.mpc.model_acceleration = sc.mpc.scheme == walk::lipm::Scheme::Qp && sc.plant.type == "robot";
+      sc.mpc.model_acceleration = walk::scenario::autoModelAcceleration(sc.mpc.scheme, sc.plant.type);
     }
     if (T) sc.mpc.T = *T;
     if (N) sc.mpc.N = *N;

@@ -130,6 +130,8 @@ int main(int argc, char** argv) {
           sc.mpc.lipm = keep_mpc.lipm;
           sc.mpc.control_period = keep_mpc.control_period;
           sc.mpc.inset = keep_mpc.inset;
+          // The base scenario's mpc.acceleration was resolved for its own scheme: auto again.
+          sc.mpc.model_acceleration = scenario::autoModelAcceleration(sc.mpc.scheme, sc.plant.type);
           if (sc.mpc.scheme == sc0.mpc.scheme) sc.mpc = keep_mpc;
           sc.push.push.fraction = f;
           sc.push.push.direction = c.direction;

@@ -20,8 +20,8 @@ const std::string kSrc = WALK_SOURCE_DIR;
 // Largest survivable push per scheme measured by
 //   walk-sweep --base deploy/scenarios/robot-canonical-preview.yaml --max 0.3
 // (README, "Pushes on the robot"), impulse model, push toward +y at 2.5 s: tracking 6.5%,
-// preview 5.5%, qp 0% (it walks without a push, with 5 mm of CoP margin, and falls at 1%).
-const std::map<std::string, double> kMeasuredLimit = {{"tracking", 0.065}, {"preview", 0.055}, {"qp", 0.0}};
+// preview 5.5%, qp 4.0% (qp is not monotonic there: 3% and 3.5% fall, 1, 2 and 4% survive).
+const std::map<std::string, double> kMeasuredLimit = {{"tracking", 0.065}, {"preview", 0.055}, {"qp", 0.04}};
 
 int launch(const std::string& scheme, double fraction, const std::string& name) {
   const auto dir = fs::path(WALK_TEST_OUT_DIR) / ("robot-push-" + name);
@@ -59,10 +59,11 @@ TEST_P(RobotPush, SurvivesTwoPointsBelowItsLimitFallsTwoAbove) {
 INSTANTIATE_TEST_SUITE_P(Schemes, RobotPush, ::testing::Values("tracking", "preview", "qp"));
 
 TEST(RobotPush, OrderingOfTheSchemes) {
-  // The sweep's ordering on the robot: tracking and preview above qp. At a push that preview
-  // survives (the test above, 3.5%), qp falls. Tracking and preview are within the sweep's
-  // tolerance of each other (1 point), so their order is not asserted.
-  EXPECT_EQ(launch("qp", kMeasuredLimit.at("preview") - 0.02, "qp-at-preview-below"), 4);
+  // The sweep's ordering on the robot: tracking >= preview > qp. At preview's limit (5.5%)
+  // preview survives and qp falls. Tracking and preview are within the sweep's tolerance of each
+  // other in the other direction (-y: 5.5% and 4.0%), so only preview > qp is asserted.
+  EXPECT_EQ(launch("preview", kMeasuredLimit.at("preview"), "preview-at-its-limit"), 0);
+  EXPECT_EQ(launch("qp", kMeasuredLimit.at("preview"), "qp-at-preview-limit"), 4);
 }
 
 }  // namespace
