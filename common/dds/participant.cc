@@ -373,6 +373,18 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
                              " must disable the built-in transports and declare its own");
   }
   applyNetworkOverrides(qos);
+  if (const char* no_shm = std::getenv("WALK_DDS_NO_SHM"); no_shm != nullptr && std::string(no_shm) == "1") {
+    // UDP only (walk-recorder --udp-only): a participant restarted after a SIGKILL may take the
+    // dead one's shared-memory port, which the writers still hold mapped from before.
+    auto& ts = qos.transport().user_transports;
+    ts.erase(std::remove_if(ts.begin(), ts.end(),
+                            [](const auto& t) {
+                              return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+                                     nullptr;
+                            }),
+             ts.end());
+    if (ts.empty()) throw std::runtime_error("walk_dds: WALK_DDS_NO_SHM=1 needs a UDPv4 transport in profile 'walk_participant'");
+  }
   if (const char* dir = std::getenv("WALK_SECURITY_DIR"); dir != nullptr && *dir != '\0') {
     impl_->security_identity = securityIdentityFor(dir, name);
     applySecurity(qos, dir, impl_->security_identity);

@@ -334,7 +334,7 @@ int main(int argc, char** argv) {
           // and go on.
           const std::string next = (fs::path(out) / ("run-" + std::to_string(++recorder_restarts) + ".mcap")).string();
           launcher::ProcessSpec spec = c.spec;
-          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next};
+          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next, "--udp-only"};
           std::fprintf(stderr, "walk-launch: RECORDER RESTART: walk-recorder (pid %d) died (%s); recording to %s\n",
                        c.pid, c.describe().c_str(), next.c_str());
           dead_recorders.push_back(c);

@@ -1,6 +1,7 @@
 // walk-recorder --domain D --out FILE.mcap [--duration s] [--topics a,b] [--verbose]
 #include <csignal>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -26,7 +27,12 @@ int main(int argc, char** argv) {
   app.add_option("--expect", cfg.expect,
                  "announce ready on system/status only once these topics are subscribed (comma separated)")
       ->delimiter(',');
+  bool udp_only = false;
+  app.add_flag("--udp-only", udp_only,
+               "no shared-memory transport (walk-launch restarts a killed recorder so: the new one may take the "
+               "dead one's shared-memory port, which the writers still hold)");
   CLI11_PARSE(app, argc, argv);
+  if (udp_only) setenv("WALK_DDS_NO_SHM", "1", 1);
   if (!std::isfinite(cfg.duration_s)) {
     std::cerr << "walk-recorder: --duration must be a finite number of seconds >= 0, got " << cfg.duration_s << "\n";
     return 2;
