@@ -284,6 +284,18 @@ void applyNetworkOverrides(fdds::DomainParticipantQos& qos) {
   }
 }
 
+/// Removes the shared-memory transport; false if no transport is left.
+bool dropSharedMemory(fdds::DomainParticipantQos& qos) {
+  auto& ts = qos.transport().user_transports;
+  ts.erase(std::remove_if(ts.begin(), ts.end(),
+                          [](const auto& t) {
+                            return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+                                   nullptr;
+                          }),
+           ts.end());
+  return !ts.empty();
+}
+
 std::string fileUri(const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); }
 
 /// DDS Security properties (PKI-DH, Access-Permissions, AES-GCM-GMAC) for `identity` of `dir`.
@@ -376,28 +388,15 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
   if (const char* no_shm = std::getenv("WALK_DDS_NO_SHM"); no_shm != nullptr && std::string(no_shm) == "1") {
     // UDP only (walk-recorder --udp-only): a participant restarted after a SIGKILL may take the
     // dead one's shared-memory port, which the writers still hold mapped from before.
-    auto& ts = qos.transport().user_transports;
-    ts.erase(std::remove_if(ts.begin(), ts.end(),
-                            [](const auto& t) {
-                              return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
-                                     nullptr;
-                            }),
-             ts.end());
-    if (ts.empty()) throw std::runtime_error("walk_dds: WALK_DDS_NO_SHM=1 needs a UDPv4 transport in profile 'walk_participant'");
+    if (!dropSharedMemory(qos))
+      throw std::runtime_error("walk_dds: WALK_DDS_NO_SHM=1 needs a UDPv4 transport in profile 'walk_participant'");
   }
   if (const char* dir = std::getenv("WALK_SECURITY_DIR"); dir != nullptr && *dir != '\0') {
     impl_->security_identity = securityIdentityFor(dir, name);
     applySecurity(qos, dir, impl_->security_identity);
     // Secure participants talk UDP only: with shared memory beside UDP, Fast DDS 2.9.1 left some
     // pairs of authenticated participants unmatched in about half of the runs of the walk.
-    auto& ts = qos.transport().user_transports;
-    ts.erase(std::remove_if(ts.begin(), ts.end(),
-                            [](const auto& t) {
-                              return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
-                                     nullptr;
-                            }),
-             ts.end());
-    if (ts.empty()) {
+    if (!dropSharedMemory(qos)) {
       throw std::runtime_error("walk_dds: DDS Security needs a UDPv4 transport in profile 'walk_participant'");
     }
   }

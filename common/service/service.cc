@@ -282,4 +282,18 @@ bool requireMatchedReaders(const std::string& who, const dds::detail::WriterBase
   throw std::runtime_error(os.str());
 }
 
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : list + ",") {
+    if (c == ',') {
+      if (!item.empty()) out.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace walk::service

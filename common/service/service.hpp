@@ -89,6 +89,9 @@ void waitForPeers(const std::string& who, dds::Reader<msg::ServiceStatus>& statu
                   const std::vector<std::string>& require, double timeout_s,
                   const std::vector<const dds::detail::WriterBase*>& writers);
 
+/// "a,b,,c" -> {"a", "b", "c"}: the non-empty items of a comma-separated list.
+std::vector<std::string> splitList(const std::string& list);
+
 /// Folder of the running executable (to find the other walk-* programs beside it).
 std::string executableDir();
 

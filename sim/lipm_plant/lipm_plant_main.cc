@@ -29,15 +29,7 @@ int main(int argc, char** argv) {
     o.startup_timeout = common.startup_timeout;
     o.plan_timeout = plan_timeout;
     o.verbose = common.verbose;
-    std::string item;
-    for (char c : require + ",") {
-      if (c == ',') {
-        if (!item.empty()) o.require.push_back(item);
-        item.clear();
-      } else {
-        item += c;
-      }
-    }
+    o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-lipm-plant", common.domain);
     walk::sim::LipmPlant plant(participant, o);
     try {

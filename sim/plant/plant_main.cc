@@ -49,15 +49,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.accuracy = accuracy;
     o.verbose = common.verbose;
-    std::string item;
-    for (char c : require + ",") {
-      if (c == ',') {
-        if (!item.empty()) o.require.push_back(item);
-        item.clear();
-      } else {
-        item += c;
-      }
-    }
+    o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-plant", common.domain);
     walk::sim::PlantService plant(participant, o);
     try {

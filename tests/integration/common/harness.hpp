@@ -91,4 +91,19 @@ inline std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+/// The pid walk-launch wrote for `name` in its pids.txt, waiting up to `timeout_s` for it; -1 if
+/// none.
+inline int waitForPid(const std::string& pids_file, const std::string& name, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream f(pids_file);
+    std::string n;
+    int pid;
+    while (f >> n >> pid)
+      if (n == name) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return -1;
+}
+
 }  // namespace walk::testing

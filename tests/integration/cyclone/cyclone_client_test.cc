@@ -27,6 +27,8 @@ using walk::testing::start;
 
 namespace {
 
+using walk::testing::waitForPid;
+
 const std::string kSrc = WALK_SOURCE_DIR;
 const std::string kBin = WALK_BIN_DIR;
 
@@ -43,19 +45,6 @@ std::string outDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
-}
-
-int waitForPid(const std::string& pids_file, const std::string& name, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    std::ifstream f(pids_file);
-    std::string n;
-    int pid;
-    while (f >> n >> pid)
-      if (n == name) return pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return -1;
 }
 
 /// "01107b9a.049fedaa.4e808f48.000001c1" (the client's log) -> "01.10.7b.9a.04.9f.ed.aa.4e.80.8f.48"

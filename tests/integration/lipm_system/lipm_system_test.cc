@@ -25,6 +25,8 @@ using walk::testing::start;
 
 namespace {
 
+using walk::testing::waitForPid;
+
 const std::string kSrc = WALK_SOURCE_DIR;
 const std::string kBin = WALK_BIN_DIR;
 
@@ -123,19 +125,6 @@ std::string realtimeScenario(const std::string& out, double duration, double pus
     << "walk: {steps: 2, start_time: 1.5, end_time: " << duration << "}\n";
   if (push > 0) f << "push: {fraction: " << push << ", time: 1.0}\n";
   return path;
-}
-
-int waitForPid(const std::string& pids_file, const std::string& name, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    std::ifstream f(pids_file);
-    std::string n;
-    int pid;
-    while (f >> n >> pid)
-      if (n == name) return pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return -1;
 }
 
 TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
