@@ -112,7 +112,9 @@ void to_json(json& j, const JointCommand& v) {
            {"qd_ref", v.qd_ref()},
            {"tau_ff", v.tau_ff()},
            {"com_jerk", v.com_jerk()},
-           {"hold", v.hold()}};
+           {"hold", v.hold()},
+           {"model_cop", v.model_cop()},
+           {"model_lipm_cop", v.model_lipm_cop()}};
 }
 
 void to_json(json& j, const Perturbation& v) {

@@ -84,7 +84,10 @@ RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_
   const bool keyed = topic.keyed;
   base_ = std::make_unique<detail::ReaderBase>(
       participant, topic.topic, topic.type_name, [name, keyed]() -> fdds::TopicDataType* { return new RawType(name, keyed); },
-      true, TopicKind::kState, static_cast<detail::SampleSink*>(this), ov);
+      // An exclusive-ownership topic (mpc/com_plan) needs the owned profile's deadline: without
+      // one, a killed owner is never replaced and the standby's samples never arrive.
+      true, topic.exclusive_ownership ? TopicKind::kOwnedState : TopicKind::kState,
+      static_cast<detail::SampleSink*>(this), ov);
 }
 
 RawReader::~RawReader() { base_.reset(); }

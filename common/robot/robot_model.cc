@@ -24,6 +24,7 @@ struct RobotModel::Impl {
   mutable SimTK::Matrix com_jac;
   mutable SimTK::Vector_<SimTK::SpatialVec> body_forces;
   mutable SimTK::Vector udot, residual, mobility_zero;
+  mutable Eigen::VectorXd scratch_tau;
 
   explicit Impl(const RobotDescription& desc) : d(desc) {
     robot = addRobot(d, matter);
@@ -205,6 +206,34 @@ void RobotModel::inverseDynamics(const Eigen::VectorXd& vd, const std::vector<Fr
                                                 m.residual);
   tau.resize(nv());
   for (int k = 0; k < nv(); ++k) tau(k) = m.residual[k];
+}
+
+RobotModel::Cop RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double ground_z) const {
+  // With no contact wrench, the residual on the Free base mobilizer is the wrench the contacts
+  // must supply: [moment about the base origin; force], ground axes (Simbody's Free mobilizer
+  // with identity frames, whose generalized speeds are the angular and linear velocity in ground).
+  constexpr double g = 9.81;
+  inverseDynamics(vd, {}, impl_->scratch_tau);
+  const Eigen::Vector3d moment = impl_->scratch_tau.segment<3>(0);
+  const Eigen::Vector3d force = impl_->scratch_tau.segment<3>(3);
+  if (!(force.z() > 1e-9)) {
+    std::ostringstream os;
+    os << "wholeBodyCop: the motion needs a vertical contact force of " << force.z() << " N (no CoP)";
+    throw ModelError(os.str());
+  }
+  // Moment about p on the plane: M_p = M_o + (o - p) x F; its x and y components vanish at
+  //   p_x = o_x - (M_o,y + (o_z - p_z) F_x) / F_z,  p_y = o_y + (M_o,x - (o_z - p_z) F_y) / F_z.
+  const Eigen::Vector3d o = impl_->q.head<3>();
+  const double h = o.z() - ground_z;
+  Cop out;
+  out.whole = Eigen::Vector3d(o.x() - (moment.y() + h * force.x()) / force.z(),
+                              o.y() + (moment.x() - h * force.y()) / force.z(), ground_z);
+  // (1) on the same motion: Newton for the whole system gives its CoM acceleration, F / m - g.
+  const Eigen::Vector3d c = comPosition();
+  const Eigen::Vector3d cdd = force / impl_->mass - Eigen::Vector3d(0, 0, g);
+  const double hc = c.z() - ground_z;
+  out.lipm = Eigen::Vector3d(c.x() - hc / g * cdd.x(), c.y() - hc / g * cdd.y(), ground_z);
+  return out;
 }
 
 const RobotConfig& RobotModel::config() const {

@@ -67,6 +67,19 @@ class RobotModel {
   /// on the floating base (zero when the wrenches are consistent with vd).
   void inverseDynamics(const Eigen::VectorXd& vd, const std::vector<FrameWrench>& wrenches,
                        Eigen::VectorXd& tau) const;
+  /// The centre of pressure of the whole model moving with accelerations `vd` (nv) from the
+  /// current state, on the horizontal plane z = ground_z: the point of that plane about which the
+  /// total contact wrench the motion needs (Newton-Euler of every body, gravity included) has no
+  /// horizontal moment: what the paper's Fig. 2 calls the CoP "evaluated with the whole dynamical
+  /// model". `lipm` is the approximation (1) on the same motion's CoM: c - (h / g) c_dd with
+  /// h = c_z - ground_z and c_dd the CoM acceleration of the motion (total force / mass - g).
+  /// Their difference is the motion's angular momentum and vertical CoM effects, which (1) omits.
+  /// Throws ModelError if the motion needs no upward force (no CoP exists).
+  struct Cop {
+    Eigen::Vector3d whole = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lipm = Eigen::Vector3d::Zero();
+  };
+  Cop wholeBodyCop(const Eigen::VectorXd& vd, double ground_z) const;
 
   /// The start posture of the config as a full configuration: joints from the config, base
   /// upright and placed so that the two sole frames' mean is at the world origin (soles at z = 0).

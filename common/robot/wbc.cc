@@ -171,7 +171,10 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   const double m = model_.totalMass();
   const Eigen::Vector3d force = m * (ref.acceleration + Eigen::Vector3d(0, 0, g));
   const Eigen::Vector3d c = ref.position;
-  const double ground_z = 0.5 * (ft[0].position.z() + ft[1].position.z());
+  // The ground under the feet in contact (a swing foot's height is not the ground's).
+  const double ground_z = ft[0].in_contact && !ft[1].in_contact   ? ft[0].position.z()
+                          : ft[1].in_contact && !ft[0].in_contact ? ft[1].position.z()
+                                                                  : 0.5 * (ft[0].position.z() + ft[1].position.z());
   Eigen::Vector3d zmp;
   zmp.head<2>() = c.head<2>() - (c.z() - ground_z) / force.z() * force.head<2>();
   zmp.z() = ground_z;
@@ -202,6 +205,14 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     w.torque = (cop - sole).cross(w.force);
   }
   model_.inverseDynamics(vd_, wrenches_, tau_);
+  try {
+    const RobotModel::Cop cop = model_.wholeBodyCop(vd_, ground_z);
+    out_.model_cop = cop.whole;
+    out_.model_lipm_cop = cop.lipm;
+  } catch (const ModelError&) {
+    // A reference accelerating down faster than gravity has no CoP: keep the last one, counted.
+    ++out_.model_cop_undefined;
+  }
   for (int j = 0; j < nj; ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
   integrate(q_ik_, v_ik_, dt);
   return out_;

@@ -73,6 +73,12 @@ struct WbcOutput {
   std::vector<double> tau_ff;  ///< [N m]
   int stance = 2;              ///< 0 left, 1 right, 2 double support
   Eigen::Vector3d zmp = Eigen::Vector3d::Zero();  ///< ZMP used for the wrench distribution
+  /// CoP of the whole model moving along the reference (q, v and the acceleration of this tick):
+  /// the paper's Fig. 2 "CoP evaluated with the whole dynamical model" (RobotModel::wholeBodyCop).
+  Eigen::Vector3d model_cop = Eigen::Vector3d::Zero();
+  /// The approximation (1) on the same motion's CoM (its difference from model_cop is Fig. 2's).
+  Eigen::Vector3d model_lipm_cop = Eigen::Vector3d::Zero();
+  long model_cop_undefined = 0;  ///< ticks whose reference needed no upward force (model_cop kept)
   double ik_error = 0.0;       ///< norm of the task error of the reference configuration
 };
 

@@ -366,6 +366,12 @@ bool WbcService::step(milliseconds timeout) {
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
   cmd_.tau_ff(out.tau_ff);
+  cmd_.model_cop().x(out.model_cop.x());
+  cmd_.model_cop().y(out.model_cop.y());
+  cmd_.model_cop().z(out.model_cop.z());
+  cmd_.model_lipm_cop().x(out.model_lipm_cop.x());
+  cmd_.model_lipm_cop().y(out.model_lipm_cop.y());
+  cmd_.model_lipm_cop().z(out.model_lipm_cop.z());
   if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
   command_writer_.write(cmd_);
   ++published_;

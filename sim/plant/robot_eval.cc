@@ -59,6 +59,9 @@ std::string RobotEvaluation::toJson() const {
      << ",\"max_cop_vs_lipm_time\":" << max_cop_vs_lipm_time << ",\"rms_cop_vs_lipm\":" << rms_cop_vs_lipm
      << ",\"max_cop_vs_lipm_between_touchdowns\":" << max_cop_vs_lipm_between_touchdowns
      << ",\"max_cop_vs_lipm_between_touchdowns_time\":" << max_cop_vs_lipm_between_touchdowns_time
+     << ",\"max_model_cop_vs_lipm\":" << max_model_cop_vs_lipm
+     << ",\"max_model_cop_vs_lipm_time\":" << max_model_cop_vs_lipm_time
+     << ",\"rms_model_cop_vs_lipm\":" << rms_model_cop_vs_lipm << ",\"model_cop_ticks\":" << model_cop_ticks
      << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
      << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
      << ",\"final_com_speed\":" << final_com_speed << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
@@ -111,6 +114,14 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
       if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) plans[p.tick()] = p;
+    } else if (topic == dds::topics::kJointCommand) {
+      msg::JointCommand c;
+      if (dds::decodeCdr(m.data, c) && !c.hold() && !c.q_ref().empty()) {
+        RobotTick& r = ticks[c.tick()];
+        r.have_model_cop = true;
+        r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());
+        r.model_lipm_cop = Eigen::Vector2d(c.model_lipm_cop().x(), c.model_lipm_cop().y());
+      }
     } else if (topic == dds::topics::kFootstepPlan) {
       msg::FootstepPlan p;
       if (dds::decodeCdr(m.data, p)) {
@@ -128,7 +139,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   }
   if (truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
   RobotEvaluation e;
-  double sp = 0, sv = 0, sc = 0;
+  double sp = 0, sv = 0, sc = 0, sm = 0;
   int np = 0, nc = 0;
   const msg::ComPlan* plan = nullptr;
   std::uint64_t plan_tick = 0;
@@ -211,6 +222,16 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       e.max_com_position = std::max(e.max_com_position, ep);
       e.max_com_velocity = std::max(e.max_com_velocity, ev);
     }
+    if (!r.in_impact && r.have_model_cop && r.t >= start_transient) {
+      const Eigen::Vector2d dm = r.model_cop - r.model_lipm_cop;
+      const double mm = dm.cwiseAbs().maxCoeff();
+      sm += dm.squaredNorm();
+      ++e.model_cop_ticks;
+      if (mm > e.max_model_cop_vs_lipm) {
+        e.max_model_cop_vs_lipm = mm;
+        e.max_model_cop_vs_lipm_time = r.t;
+      }
+    }
     if (!r.in_impact && r.have_plan && r.t >= start_transient) {
       const Eigen::Vector2d dc = r.cop - r.lipm_cop;
       const double m = dc.cwiseAbs().maxCoeff();
@@ -233,6 +254,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   e.rms_com_position = np ? std::sqrt(sp / np) : 0;
   e.rms_com_velocity = np ? std::sqrt(sv / np) : 0;
   e.rms_cop_vs_lipm = nc ? std::sqrt(sc / nc) : 0;
+  e.rms_model_cop_vs_lipm = e.model_cop_ticks ? std::sqrt(sm / static_cast<double>(e.model_cop_ticks)) : 0;
   if (have_steps) {
     e.planned_feet[0] = eig(steps.initial_left());
     e.planned_feet[1] = eig(steps.initial_right());
@@ -271,46 +293,59 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
 }
 
 void plotFig2(const RobotEvaluation& e, const std::string& png, const std::string& title) {
-  plot::Figure fig(1400, 900, 2, 1);
-  for (int axis = 0; axis < 2; ++axis) {
-    const bool lat = axis == 0;
-    const int c = lat ? 1 : 0;
-    auto& ax = fig.axes(axis, 0);
-    ax.title = title + (lat ? ": lateral (y)" : ": sagittal (x)");
-    ax.xlabel = "time [s]";
-    ax.ylabel = lat ? "y [m]" : "x [m]";
-    plot::Series com, cop, lcop, lo, hi;
-    for (const auto& r : e.ticks) {
-      com.x.push_back(r.t);
-      com.y.push_back(r.com(c));
-      cop.x.push_back(r.t);
-      cop.y.push_back(r.cop(c));
-      lo.x.push_back(r.t);
-      lo.y.push_back(r.bound_min(c));
-      hi.x.push_back(r.t);
-      hi.y.push_back(r.bound_max(c));
-      if (r.have_plan) {
-        lcop.x.push_back(r.t);
-        lcop.y.push_back(r.lipm_cop(c));
+  // Left: the paper's Fig. 2, one motion (walk-wbc's reference) under two models: the CoP of the
+  // whole model and the approximation (1). Right: what the robot did, the CoP of the contact forces
+  // against the LIPM CoP the MPC planned (model error plus the controller's tracking error).
+  plot::Figure fig(1800, 900, 2, 2);
+  for (int col = 0; col < 2; ++col) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const bool lat = axis == 0;
+      const int c = lat ? 1 : 0;
+      auto& ax = fig.axes(axis, col);
+      ax.title = title + (col == 0 ? ": reference motion, whole model vs (1), " : ": robot, contact forces vs MPC plan, ") + (lat ? "lateral (y)" : "sagittal (x)");
+      ax.xlabel = "time [s]";
+      ax.ylabel = lat ? "y [m]" : "x [m]";
+      plot::Series com, a, b, lo, hi;
+      for (const auto& r : e.ticks) {
+        com.x.push_back(r.t);
+        com.y.push_back(r.com(c));
+        lo.x.push_back(r.t);
+        lo.y.push_back(r.bound_min(c));
+        hi.x.push_back(r.t);
+        hi.y.push_back(r.bound_max(c));
+        if (col == 0 && r.have_model_cop) {
+          a.x.push_back(r.t);
+          a.y.push_back(r.model_lipm_cop(c));
+          b.x.push_back(r.t);
+          b.y.push_back(r.model_cop(c));
+        }
+        if (col == 1) {
+          if (r.have_plan) {
+            a.x.push_back(r.t);
+            a.y.push_back(r.lipm_cop(c));
+          }
+          b.x.push_back(r.t);
+          b.y.push_back(r.cop(c));
+        }
       }
+      com.label = "CoM (multibody, ground truth)";
+      com.color = {0.05, 0.2, 0.7};
+      com.width_px = 3.5;
+      a.label = col == 0 ? "CoP by (1) on the reference CoM" : "CoP (LIPM, MPC plan)";
+      a.color = {0.1, 0.6, 0.1};
+      a.width_px = 1.0;
+      b.label = col == 0 ? "CoP (whole model, reference motion)" : "CoP (contact forces, ground truth)";
+      b.color = {0.8, 0.1, 0.1};
+      b.width_px = 1.0;
+      lo.label = "support (feet)";
+      lo.color = hi.color = {0.1, 0.1, 0.1};
+      lo.dashed = hi.dashed = true;
+      ax.series.push_back(lo);
+      ax.series.push_back(hi);
+      ax.series.push_back(a);
+      ax.series.push_back(b);
+      ax.series.push_back(com);
     }
-    com.label = "CoM (multibody)";
-    com.color = {0.05, 0.2, 0.7};
-    com.width_px = 3.5;
-    cop.label = "CoP (multibody, contact forces)";
-    cop.color = {0.8, 0.1, 0.1};
-    cop.width_px = 1.0;
-    lcop.label = "CoP (LIPM, MPC plan)";
-    lcop.color = {0.1, 0.6, 0.1};
-    lcop.width_px = 1.0;
-    lo.label = "support (feet)";
-    lo.color = hi.color = {0.1, 0.1, 0.1};
-    lo.dashed = hi.dashed = true;
-    ax.series.push_back(lo);
-    ax.series.push_back(hi);
-    ax.series.push_back(lcop);
-    ax.series.push_back(cop);
-    ax.series.push_back(com);
   }
   fig.save(png);
 }
@@ -320,14 +355,16 @@ void writeCsv(const RobotEvaluation& e, const std::string& path) {
   if (!o) throw std::runtime_error("cannot write " + path);
   o << std::setprecision(9)
     << "t,com_x,com_y,com_z,vel_x,vel_y,cop_x,cop_y,lipm_cop_x,lipm_cop_y,lipm_com_x,lipm_com_y,est_x,est_y,est_z,"
-       "est_vx,est_vy,est_cop_x,est_cop_y,support_margin,feet_in_contact,in_impact,tilt,fz_l,fz_r\n";
+       "est_vx,est_vy,est_cop_x,est_cop_y,support_margin,feet_in_contact,in_impact,tilt,fz_l,fz_r,model_cop_x,"
+       "model_cop_y,model_lipm_cop_x,model_lipm_cop_y\n";
   for (const auto& r : e.ticks)
     o << r.t << ',' << r.com.x() << ',' << r.com.y() << ',' << r.com.z() << ',' << r.com_vel.x() << ','
       << r.com_vel.y() << ',' << r.cop.x() << ',' << r.cop.y() << ',' << r.lipm_cop.x() << ',' << r.lipm_cop.y() << ','
       << r.lipm_com.x() << ',' << r.lipm_com.y() << ',' << r.est_com.x() << ',' << r.est_com.y() << ','
       << r.est_com.z() << ',' << r.est_vel.x() << ',' << r.est_vel.y() << ',' << r.est_cop.x() << ','
       << r.est_cop.y() << ',' << r.support_margin << ',' << r.feet_in_contact << ',' << r.in_impact << ','
-      << r.tilt << ',' << r.fz[0] << ',' << r.fz[1] << '\n';
+      << r.tilt << ',' << r.fz[0] << ',' << r.fz[1] << ',' << r.model_cop.x() << ',' << r.model_cop.y() << ','
+      << r.model_lipm_cop.x() << ',' << r.model_lipm_cop.y() << '\n';
 }
 
 }  // namespace walk::sim

@@ -3,8 +3,10 @@
 // evaluation cannot see.
 //   - the ground-truth CoP against the true support: the convex hull of the soles in contact,
 //     placed by the ground-truth base pose and the joint encoders of the same tick;
-//   - Fig. 2 of the paper: the full model's CoP (ground truth) against the LIPM CoP the MPC
-//     planned at every tick (the plan's horizon[0] integrated with its jerk, as walk-wbc does);
+//   - Fig. 2 of the paper: the LIPM CoP the MPC planned at every tick (the plan's horizon[0]
+//     integrated with its jerk, as walk-wbc does) against the CoP of the whole model moving along
+//     the controller's reference (the paper's comparison: model error only), and against the
+//     ground-truth CoP of the contact forces (model error plus the controller's tracking error);
 //   - the estimator's CoM position and velocity against ground truth;
 //   - the final foot positions against the footstep plan.
 // Impact windows (a perturbation's time to time + duration + impact_window) are excluded from
@@ -28,6 +30,11 @@ struct RobotTick {
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();                                      ///< ground truth
   Eigen::Vector2d lipm_cop = Eigen::Vector2d::Zero();   ///< planned by the MPC (cart-table)
   Eigen::Vector2d lipm_com = Eigen::Vector2d::Zero();
+  bool have_model_cop = false;
+  /// CoP of the whole model moving along walk-wbc's reference of this tick (its joint command).
+  Eigen::Vector2d model_cop = Eigen::Vector2d::Zero();
+  /// Cart-table CoP of the same reference's CoM motion (the LIPM evaluated on what the model does).
+  Eigen::Vector2d model_lipm_cop = Eigen::Vector2d::Zero();
   Eigen::Vector3d est_com = Eigen::Vector3d::Zero(), est_vel = Eigen::Vector3d::Zero();
   Eigen::Vector2d est_cop = Eigen::Vector2d::Zero();
   Eigen::Vector2d bound_min = Eigen::Vector2d::Zero(), bound_max = Eigen::Vector2d::Zero();  ///< plan's box
@@ -49,6 +56,14 @@ struct RobotEvaluation {
   /// The same, also excluding the swing-foot touchdowns (touchdown - 20 ms to touchdown + 60 ms).
   double max_cop_vs_lipm_between_touchdowns = 0;
   double max_cop_vs_lipm_between_touchdowns_time = 0;
+  /// The paper's Fig. 2: max |CoP_whole - CoP_(1)| (per axis max) on one motion, walk-wbc's
+  /// reference (the MPC's CoM plan, the feet's splines, an upright trunk): the CoP of the whole
+  /// model against the approximation (1) on that motion's CoM; outside impacts and the start
+  /// transient. max_cop_vs_lipm above is what the robot did (contact forces against the plan).
+  double max_model_cop_vs_lipm = 0;
+  double max_model_cop_vs_lipm_time = 0;
+  double rms_model_cop_vs_lipm = 0;
+  std::uint64_t model_cop_ticks = 0;   ///< ticks compared
   double rms_com_position = 0;          ///< [m] estimator vs ground truth, outside impacts
   double rms_com_velocity = 0;          ///< [m/s]
   double max_com_position = 0;

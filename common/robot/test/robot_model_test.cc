@@ -119,5 +119,44 @@ TEST(RobotModelStatic, StandingWrenchesBalanceGravity) {
   EXPECT_GT(std::abs(tau(6 + model.description().jointIndex("l_knee"))), 5.0);
 }
 
+// Independent references for the whole-body CoP: at rest it is under the CoM whatever the
+// posture (the contacts carry the weight only); a rigid translation with acceleration a puts it
+// where the cart-table model does, c - (c_z - z0) a_xy / (g + a_z).
+TEST_F(RobotModelTest, WholeBodyCopAtRestIsUnderTheCoM) {
+  model_.setState(q_, Eigen::VectorXd::Zero(model_.nv()));
+  const Eigen::Vector3d c = model_.comPosition();
+  for (double z0 : {0.0, -0.3, 0.2}) {
+    const RobotModel::Cop p = model_.wholeBodyCop(Eigen::VectorXd::Zero(model_.nv()), z0);
+    EXPECT_NEAR(p.whole.x(), c.x(), 1e-9);
+    EXPECT_NEAR(p.whole.y(), c.y(), 1e-9);
+    EXPECT_DOUBLE_EQ(p.whole.z(), z0);
+    EXPECT_LT((p.lipm - p.whole).norm(), 1e-9);
+  }
+}
+
+TEST_F(RobotModelTest, WholeBodyCopOfARigidTranslationIsTheCartTableCop) {
+  model_.setState(q_, Eigen::VectorXd::Zero(model_.nv()));
+  const Eigen::Vector3d c = model_.comPosition();
+  const Eigen::Vector3d a(0.7, -1.3, 0.4);
+  Eigen::VectorXd vd = Eigen::VectorXd::Zero(model_.nv());
+  vd.segment<3>(3) = a;
+  const double z0 = -0.05;
+  const RobotModel::Cop p = model_.wholeBodyCop(vd, z0);
+  EXPECT_NEAR(p.whole.x(), c.x() - (c.z() - z0) * a.x() / (9.81 + a.z()), 1e-9);
+  EXPECT_NEAR(p.whole.y(), c.y() - (c.z() - z0) * a.y() / (9.81 + a.z()), 1e-9);
+  // (1) has g where the whole model has g + a_z; without vertical acceleration they agree.
+  EXPECT_NEAR(p.lipm.x(), c.x() - (c.z() - z0) * a.x() / 9.81, 1e-9);
+  vd(5) = 0.0;
+  const RobotModel::Cop flat = model_.wholeBodyCop(vd, z0);
+  EXPECT_LT((flat.lipm - flat.whole).norm(), 1e-9);
+}
+
+TEST_F(RobotModelTest, WholeBodyCopNeedsAnUpwardForce) {
+  model_.setState(q_, Eigen::VectorXd::Zero(model_.nv()));
+  Eigen::VectorXd vd = Eigen::VectorXd::Zero(model_.nv());
+  vd(5) = -9.81;  // free fall: no contact force at all
+  EXPECT_THROW(model_.wholeBodyCop(vd, 0.0), ModelError);
+}
+
 }  // namespace
 }  // namespace walk::robot

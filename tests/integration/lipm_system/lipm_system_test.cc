@@ -279,6 +279,14 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
     const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
     EXPECT_TRUE(ev.survived) << ev.reason;
     EXPECT_EQ(ev.ticks.at("plant/state").count, 10001u);
+    // The recording holds the plans of both MPCs: the primary's, then the standby's to the end.
+    const auto& plans = ev.ticks.at("mpc/com_plan");
+    // (The standby may be stopped before it answers the plant's last state, tick 10000, which
+    // no one uses.)
+    EXPECT_EQ(plans.first_tick, 0u);
+    EXPECT_GE(plans.last_tick, 9995u);
+    EXPECT_GE(plans.distinct_ticks, 2000u);
+    EXPECT_EQ(plans.missing_ticks, 0u);
     double worst = 0;
     for (std::size_t k = 0; k < rows.size(); ++k)
       worst = std::max(worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")));

@@ -55,7 +55,17 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
               "%.4f m at t = %.3f s (RMS %.4f m)\n",
               scheme.c_str(), e.survived, e.steps_done, e.steps_planned, e.min_support_margin, e.max_cop_vs_lipm,
               e.max_cop_vs_lipm_time, e.rms_cop_vs_lipm);
+  std::printf("[%s] Fig. 2 (the paper's: one motion, two models): max |CoP whole model - CoP (1)| %.4f m at t = %.3f s "
+              "(RMS %.4f m, %llu ticks)\n",
+              scheme.c_str(), e.max_model_cop_vs_lipm, e.max_model_cop_vs_lipm_time, e.rms_model_cop_vs_lipm,
+              static_cast<unsigned long long>(e.model_cop_ticks));
   ASSERT_EQ(e.ticks.size(), 10001u);
+  // Every tick after the start transient has the whole model's CoP of the controller's reference.
+  EXPECT_GE(e.model_cop_ticks, 9900u);
+  // The whole model's CoP stays within a swing leg's reach of (1) (measured 3.7-4.8 cm; a
+  // reference that shakes, e.g. integrating a plan's jerk from the wrong state, gives 20 cm).
+  EXPECT_LT(e.max_model_cop_vs_lipm, 0.06);
+  EXPECT_GT(e.max_model_cop_vs_lipm, 0.0);
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_planned, 6);
   EXPECT_EQ(e.steps_done, 6) << "final left (" << e.final_feet[0].transpose() << ") right ("
@@ -88,6 +98,59 @@ TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
   EXPECT_FALSE(e.fell);
   EXPECT_LT(e.rms_com_position, 0.005);
   EXPECT_LT(e.rms_com_velocity, 0.02);
+}
+
+// Hot standby on the robot: the primary MPC kills itself 50 ms after the push of the main
+// scenario (deploy/scenarios/main.yaml: qp, 2% at 2.5 s), in the push recovery; the standby's plans
+// take over (exclusive ownership), the robot finishes the walk, and the recording holds every plan
+// tick, the primary's then the standby's.
+TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
+  const std::string out = outDir("robot-standby");
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/main.yaml", "--out", out, "--standby",
+                      "--mpc-die-at", "2.55"},
+                     240, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6);
+  // Plans in the recording: every MPC tick from 0 (the standby may be stopped before it answers
+  // the last state, which no one uses); the longest wall-clock gap between new plan ticks.
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  std::map<std::uint64_t, std::uint64_t> first_seen;  // tick -> log time
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kComPlan) continue;
+    walk::msg::ComPlan p;
+    if (walk::dds::decodeCdr(m.data, p)) first_seen.emplace(p.tick(), m.log_time);
+  }
+  ASSERT_FALSE(first_seen.empty());
+  EXPECT_EQ(first_seen.begin()->first, 0u);
+  EXPECT_GE(first_seen.rbegin()->first, 9995u);
+  std::uint64_t gap = 0, gap_tick = 0, prev_time = 0, prev_tick = 0;
+  bool first = true;
+  for (const auto& [tick, t] : first_seen) {
+    if (!first) {
+      EXPECT_EQ(tick, prev_tick + 5) << "plan ticks missing after " << prev_tick;
+      if (t > prev_time && t - prev_time > gap) {
+        gap = t - prev_time;
+        gap_tick = prev_tick;
+      }
+    }
+    first = false;
+    prev_tick = tick;
+    prev_time = t;
+  }
+  // The failover proper: the primary's last plan (tick 2545) to the standby's first (2550). A
+  // longer gap later is the estimator's flow-control wait (every 1000 ticks, for the recorder) on
+  // the dead MPC's reader, once, until discovery drops it (README).
+  ASSERT_TRUE(first_seen.count(2545) && first_seen.count(2550));
+  const double failover_ms = static_cast<double>(first_seen.at(2550) - first_seen.at(2545)) / 1e6;
+  std::printf("standby: %zu plan ticks recorded; failover (plan 2545 -> 2550) %.1f ms wall; longest gap between new "
+              "plans %.1f ms after tick %llu\n",
+              first_seen.size(), failover_ms, static_cast<double>(gap) / 1e6, static_cast<unsigned long long>(gap_tick));
+  EXPECT_LT(failover_ms, 1000.0);
 }
 
 // Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory.

@@ -13,7 +13,3 @@ foreach(mode walk intruder)
   set_tests_properties(security_${mode} PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
     LABELS "integration;security")
 endforeach()
-# The intruder test's authorized push stopped reaching the plant in the last runs (0 applied,
-# the refusals of the intruders still hold); disabled until that is understood: run it with
-# ctest -R security_intruder -C ... after removing this line.
-set_tests_properties(security_intruder PROPERTIES DISABLED TRUE)

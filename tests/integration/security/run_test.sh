@@ -55,6 +55,12 @@ fi
 # The intruders' own credentials: a second CA with the same identity names.
 "$SRC/deploy/security/make-security.sh" "$WORK/rogue" > /dev/null 2>&1 || fail "rogue make-security.sh"
 DOMAIN=$(( 100 + ($$ % 120) ))
+# The canonical walk, then standing until 30 s: a secure discovery on a loaded machine can take
+# longer than the walk's 10 s before the authorized push is written (it was then acknowledged by a
+# plant already past its last tick, and never applied).
+sed 's/^duration: .*/duration: 30.0/; s/^name: .*/name: canonical-qp-long/' "$SCEN" > "$WORK/long.yaml"
+grep -q '^duration: 30.0' "$WORK/long.yaml" || fail "could not lengthen $SCEN"
+SCEN="$WORK/long.yaml"
 "$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --realtime \
   --domain "$DOMAIN" --timeout 90 > "$WORK/walk.txt" 2>&1 &
 L=$!; PIDS+=("$L")
@@ -82,10 +88,22 @@ A5=$!
 PIDS+=("$A1" "$A2" "$A3" "$A4" "$A5")
 wait "$A1"; R1=$?; wait "$A2"; R2=$?; wait "$A3"; R3=$?; wait "$A4"; R4=$?; wait "$A5"; R5=$?
 # 4. The control: walkctl with its own identity reads the state and pushes.
-WALK_SECURITY_DIR="$WORK/sec" "$CTL" echo plant/state --domain "$DOMAIN" --count 3 --timeout 10 > "$WORK/ok-echo.txt" 2>&1
-R6=$?
-WALK_SECURITY_DIR="$WORK/sec" "$CTL" push --domain "$DOMAIN" --fraction 0.05 --wait 10 > "$WORK/ok-push.txt" 2>&1
-R7=$?
+# Fast DDS 2.9.1 now and then leaves a secure reader/writer pair unmatched for good (README,
+# DDS Security): a second participant is then tried, once, and the retry is reported. A push is
+# retried only when it found no reader (nothing was written).
+RETRIES=0
+for attempt in 1 2; do
+  WALK_SECURITY_DIR="$WORK/sec" "$CTL" echo plant/state --domain "$DOMAIN" --count 3 --timeout 10 > "$WORK/ok-echo.txt" 2>&1
+  R6=$?
+  [ $R6 = 3 ] && grep -q "no writer on 'plant/state'" "$WORK/ok-echo.txt" && [ $attempt = 1 ] || break
+  cp "$WORK/ok-echo.txt" "$WORK/ok-echo-attempt1.txt"; RETRIES=$((RETRIES + 1))
+done
+for attempt in 1 2; do
+  WALK_SECURITY_DIR="$WORK/sec" "$CTL" push --domain "$DOMAIN" --fraction 0.02 --wait 10 > "$WORK/ok-push.txt" 2>&1
+  R7=$?
+  [ $R7 = 2 ] && grep -q "no reader of 'injector/perturbation' matched" "$WORK/ok-push.txt" && [ $attempt = 1 ] || break
+  cp "$WORK/ok-push.txt" "$WORK/ok-push-attempt1.txt"; RETRIES=$((RETRIES + 1))
+done
 kill -0 "$L" 2>/dev/null || fail "the walk ended before the intruders were done (too slow a machine?): $(tail -n 5 "$WORK/walk.txt")"
 # A stuck process at the end: its threads, for the report.
 for _ in $(seq 150); do grep -q "ticks in" "$WORK/walk/logs/walk-lipm-plant.log" 2>/dev/null && break; sleep 0.1; done
@@ -121,4 +139,4 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["messages"].get("injector/perturbation", 0) <= 1, s["messages"]
 PY
-echo "OK: no credentials and a foreign CA saw no plant/state and reached no reader; the planner's identity was refused the perturbation writer; walkctl read and pushed; exactly 1 perturbation applied"
+echo "OK: no credentials and a foreign CA saw no plant/state and reached no reader; the planner's identity was refused the perturbation writer; walkctl read and pushed ($RETRIES retried after an unmatched secure pair); exactly 1 perturbation applied"
