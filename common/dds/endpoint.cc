@@ -152,6 +152,11 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const
     qos.durability().kind = ov.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
     qos.ownership().kind = ov.exclusive_ownership ? fdds::EXCLUSIVE_OWNERSHIP_QOS : fdds::SHARED_OWNERSHIP_QOS;
     qos.expects_inline_qos(ov.expects_inline_qos);
+    if (ov.deadline_s > 0.0) {
+      qos.deadline().period = eprosima::fastrtps::Duration_t(ov.deadline_s);
+    } else {
+      qos.deadline().period = eprosima::fastrtps::c_TimeInfinite;
+    }
     if (ov.history_depth > 0) {
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = ov.history_depth;

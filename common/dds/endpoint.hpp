@@ -21,6 +21,9 @@ struct EndpointQosOverride {
   bool expects_inline_qos = false;  ///< readers only
   int ownership_strength = 0;       ///< writers with exclusive ownership only
   int history_depth = 0;            ///< 0 keeps the profile's
+  /// Readers: DEADLINE period [s], 0 = none. Without one an exclusive-ownership reader never
+  /// replaces an owner that stopped writing (a killed primary MPC: its standby's samples are lost).
+  double deadline_s = 0.0;
   /// Writers: ownership strength to use instead of the profile's, kept even when `set` is false.
   int strength = -1;                ///< -1 keeps the profile's
 };

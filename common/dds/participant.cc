@@ -223,6 +223,8 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
       e.exclusive_ownership = data.m_qos.m_ownership.kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
       e.reliable = data.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
       e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
+      const auto& dl = data.m_qos.m_deadline.period;
+      if (dl != eprosima::fastrtps::c_TimeInfinite) e.deadline_s = dl.to_ns() * 1e-9;
       endpoints[guid] = std::move(e);
     }
     changed();

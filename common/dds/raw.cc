@@ -1,5 +1,6 @@
 #include "dds/raw.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
@@ -61,12 +62,13 @@ std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpo
   for (const auto& e : endpoints) {
     if (!e.is_writer || e.topic != topic) continue;
     if (!out) {
-      out = RawTopic{e.topic, e.type_name, e.keyed, e.exclusive_ownership, e.reliable, e.transient_local};
+      out = RawTopic{e.topic, e.type_name, e.keyed, e.exclusive_ownership, e.reliable, e.transient_local, e.deadline_s};
       continue;
     }
     if (e.type_name != out->type_name) continue;
     out->reliable = out->reliable && e.reliable;
     out->transient_local = out->transient_local && e.transient_local;
+    out->deadline_s = (out->deadline_s == 0.0 || e.deadline_s == 0.0) ? 0.0 : std::max(out->deadline_s, e.deadline_s);
   }
   return out;
 }
@@ -80,14 +82,12 @@ RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_
   ov.exclusive_ownership = topic.exclusive_ownership;
   ov.expects_inline_qos = topic.keyed;
   ov.history_depth = 1000;
+  ov.deadline_s = topic.deadline_s;
   const std::string name = topic.type_name;
   const bool keyed = topic.keyed;
   base_ = std::make_unique<detail::ReaderBase>(
       participant, topic.topic, topic.type_name, [name, keyed]() -> fdds::TopicDataType* { return new RawType(name, keyed); },
-      // An exclusive-ownership topic (mpc/com_plan) needs the owned profile's deadline: without
-      // one, a killed owner is never replaced and the standby's samples never arrive.
-      true, topic.exclusive_ownership ? TopicKind::kOwnedState : TopicKind::kState,
-      static_cast<detail::SampleSink*>(this), ov);
+      true, TopicKind::kState, static_cast<detail::SampleSink*>(this), ov);
 }
 
 RawReader::~RawReader() { base_.reset(); }

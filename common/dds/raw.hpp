@@ -29,6 +29,9 @@ struct RawTopic {
   bool exclusive_ownership = false;
   bool reliable = true;          ///< all writers RELIABLE (else the reader is BEST_EFFORT)
   bool transient_local = false;  ///< all writers TRANSIENT_LOCAL (else the reader is VOLATILE)
+  /// The longest DEADLINE the writers offer [s], 0 if one offers none. An exclusive-ownership
+  /// reader needs one to replace an owner that stopped (a killed primary MPC): it gets this one.
+  double deadline_s = 0.0;
 };
 
 /// The RawTopic that matches every writer of `topic` (of its first type name) in `endpoints`:

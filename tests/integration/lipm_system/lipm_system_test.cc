@@ -304,7 +304,9 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
       last = static_cast<std::int64_t>(m.log_time);
       last_tick = p.tick();
     }
-    std::printf("kill after %d ms: failover time (longest gap between new plans) %.1f ms, CoM vs walk-lipm %.2g m\n",
+    // (The longest gap is the failover or, once after it, the estimator's flow-control wait on the
+    // dead MPC's reader, 0.5 s: README, hot standby.)
+    std::printf("kill after %d ms: longest wall-clock gap between new plans %.1f ms, CoM vs walk-lipm %.2g m\n",
                 delay_ms, gap / 1e6, worst);
     EXPECT_LT(gap, 2000000000);
   }
