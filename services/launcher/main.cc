@@ -229,6 +229,9 @@ int main(int argc, char** argv) {
                        false});
       require += ",walk-mpc-standby";
     }
+    if (realtime)
+      for (auto& sp : specs)
+        if (sp.name == "walk-estimator" || sp.name.rfind("walk-mpc", 0) == 0) sp.argv.push_back("--realtime");
     if (sc.push.push.fraction > 0) {
       specs.push_back({"walk-injector", {exe("walk-injector"), "--domain", dom, "--scenario", scen}, false});
       require += ",walk-injector";

@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "service name on system/status");
   app.add_option("--strength", strength, "ownership strength of mpc/com_plan (a hot standby runs lower)")
       ->check(CLI::Range(0, 1000000));
+  bool realtime = false;
+  app.add_flag("--realtime", realtime,
+               "the plant runs by the wall clock: no flow-control waits for slow readers (in lockstep, every 200 "
+               "plans, up to 0.5 s until every reader has acknowledged)");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain(name, [&] {
     walk::service::installStopHandlers();
@@ -45,6 +49,7 @@ int main(int argc, char** argv) {
     walk::dds::Participant participant(name, common.domain);
     walk::mpc::MpcService svc(participant, sc, name, strength);
     svc.setDieAt(die_at);
+    svc.setFlowControl(!realtime);
     if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
       svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");
       throw std::runtime_error("no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout");

@@ -116,7 +116,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   have_out_ = true;
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.
-  if (published_ % 200 == 0) plan_writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
+  if (flow_control_ && published_ % 200 == 0) plan_writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
   if (st == lipm::MpcStatus::Relaxed || st == lipm::MpcStatus::Failed) {
     status_.publishError(dds::status::kDegraded, std::string("qp ") + lipm::to_string(st) + " at tick " +
                                                      std::to_string(s.tick()));

@@ -56,6 +56,7 @@ class MpcService {
   msg::ComState last_state_;
   bool have_state_ = false;
   std::uint64_t published_ = 0;
+  bool flow_control_ = true;
   std::uint64_t repeated_ = 0;
   std::uint64_t rejected_ = 0;
   bool have_out_ = false;
@@ -63,6 +64,9 @@ class MpcService {
   /// Fault injection for tests: the process kills itself (SIGKILL) on the first CoM state of an
   /// MPC tick at or after plant time `t` [s]; < 0 never.
   void setDieAt(double t) { die_at_ = t; }
+  /// Lockstep (default): every 200 plans, wait up to 0.5 s until every reader has acknowledged.
+  /// Off in real time, where a dead reader would hold the loop that long.
+  void setFlowControl(bool on) { flow_control_ = on; }
 
  private:
   double die_at_ = -1.0;

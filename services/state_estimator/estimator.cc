@@ -92,7 +92,7 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
   com_writer_.write(out);
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.
-  if (published_ % 1000 == 0) com_writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
+  if (flow_control_ && published_ % 1000 == 0) com_writer_.waitForAcknowledgments(std::chrono::milliseconds(500));
   if (published_ % 200 == 1) {
     status_.publish(dds::status::kRunning, s.tick(), s.time(),
                     std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());

@@ -45,6 +45,9 @@ class Estimator {
   /// Setup-only.
   Estimator(dds::Participant& participant, const scenario::Scenario& sc, ComSource robot_source = nullptr);
   /// Setup-only: waits until the plant state has a writer and the CoM state a reader.
+  /// Lockstep (default): every 1000 states, wait up to 0.5 s until every reader (the recorder)
+  /// has acknowledged. Off in real time, where a dead reader would hold the loop that long.
+  void setFlowControl(bool on) { flow_control_ = on; }
   bool waitForPeers(std::chrono::milliseconds timeout);
   /// One tick: waits up to `timeout` for a plant state; publishes its ComState (quality 0, status
   /// degraded, when the source failed or the state is out of range). Returns false on timeout.
@@ -63,6 +66,7 @@ class Estimator {
   lipm::SupportSchedule schedule_;
   bool have_plan_ = false;
   std::uint64_t published_ = 0;
+  bool flow_control_ = true;
   std::uint64_t rejected_ = 0;
 };
 

@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--acceleration-filter", rs.acceleration_filter, "CoM acceleration low-pass time constant [s]")
       ->check(CLI::Range(0.0, 1.0));
+  bool realtime = false;
+  app.add_flag("--realtime", realtime,
+               "the plant runs by the wall clock: no flow-control waits for slow readers (in lockstep, every 1000 "
+               "states, up to 0.5 s until every reader has acknowledged)");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-estimator", [&] {
     walk::service::installStopHandlers();
@@ -36,6 +40,7 @@ int main(int argc, char** argv) {
     }
     walk::dds::Participant participant("walk-estimator", common.domain);
     walk::estimator::Estimator est(participant, sc, source);
+    est.setFlowControl(!realtime);
     const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
     if (!est.waitForPeers(timeout)) {
       est.status().publishError(walk::dds::status::kFailed, "no plant/state writer or com_state reader appeared");
