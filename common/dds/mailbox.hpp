@@ -1,13 +1,17 @@
 #pragma once
 // A bounded, thread-safe queue plus a latest-value slot: what a DDS listener hands samples to.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <thread>
+#include <algorithm>
 
 namespace walk::dds {
 
@@ -28,6 +32,7 @@ class Mailbox {
       }
       queue_.push_back(std::move(sample));
       ++received_;
+      size_.store(queue_.size(), std::memory_order_release);
     }
     cv_.notify_all();
   }
@@ -38,22 +43,26 @@ class Mailbox {
     if (queue_.empty()) return false;
     out = std::move(queue_.front());
     queue_.pop_front();
+    size_.store(queue_.size(), std::memory_order_release);
     return true;
   }
 
   /// Pops the oldest sample, waiting up to `timeout` for one; false on timeout.
   template <class Rep, class Period>
   bool waitForSample(T& out, std::chrono::duration<Rep, Period> timeout) {
+    spin(timeout);
     std::unique_lock<std::mutex> lock(mutex_);
     if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return false;
     out = std::move(queue_.front());
     queue_.pop_front();
+    size_.store(queue_.size(), std::memory_order_release);
     return true;
   }
 
   /// Waits up to `timeout` until a sample is queued (does not pop it).
   template <class Rep, class Period>
   bool waitFor(std::chrono::duration<Rep, Period> timeout) {
+    spin(timeout);
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
   }
@@ -79,7 +88,24 @@ class Mailbox {
   std::size_t capacity() const { return capacity_; }
 
  private:
+  // Spin-then-block (env WALK_DDS_SPIN_US, default 0): poll, yielding the CPU, before sleeping.
+  template <class Rep, class Period>
+  void spin(std::chrono::duration<Rep, Period> timeout) const {
+    static const long spin_us = [] {
+      const char* e = std::getenv("WALK_DDS_SPIN_US");
+      return e ? std::atol(e) : 0L;
+    }();
+    if (spin_us <= 0) return;
+    const auto until = std::chrono::steady_clock::now() +
+                       std::min<std::chrono::steady_clock::duration>(
+                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(timeout),
+                           std::chrono::microseconds(spin_us));
+    while (size_.load(std::memory_order_acquire) == 0 && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
+  }
+
   const std::size_t capacity_;
+  std::atomic<std::size_t> size_{0};
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<T> queue_;

@@ -129,6 +129,8 @@ Mpc::Mpc(const MpcParams& params) : params_(params) {
   } else {
     gains_ = std::make_unique<PreviewGains>(params_.lipm, PreviewParams{params_.T, params_.N, params_.r_over_q});
     zref_x_.resize(params_.N);
+    preview_err_.resize(params_.N, 2);
+    preview_jerks_.resize(params_.N, 2);
     zref_y_.resize(params_.N);
   }
 }
@@ -323,18 +325,18 @@ MpcStatus Mpc::stepPreview(std::int64_t tick, const State& xs, const State& ys, 
     horizon_.cop_x[0] = cop(params_.lipm, x);
     horizon_.cop_y[0] = cop(params_.lipm, y);
     int o = 0;
-    const auto& K = gains_->K();
-    const auto& Px = gains_->Px();
-    const Eigen::Vector3d ex = xs, ey = ys;
+    // The whole jerk sequence of (11) at once, both axes: J = -K (Px xhat - Zref). One pass over
+    // K (N x N; N = 300 for the paper's preview), no allocation.
+    preview_err_.col(0).noalias() = gains_->Px() * Eigen::Vector3d(xs);
+    preview_err_.col(1).noalias() = gains_->Px() * Eigen::Vector3d(ys);
+    preview_err_.col(0) -= zref_x_;
+    preview_err_.col(1) -= zref_y_;
+    // Two matrix-vector products (a matrix-matrix one would allocate GEMM blocking space).
+    preview_jerks_.col(0).noalias() = gains_->K() * preview_err_.col(0);
+    preview_jerks_.col(1).noalias() = gains_->K() * preview_err_.col(1);
     for (int i = 0; i < params_.N; ++i) {
-      // j_i = -K(i,:) (Px xhat - Zref)
-      double jx = 0.0, jy = 0.0;
-      for (int l = 0; l < params_.N; ++l) {
-        jx -= K(i, l) * (Px.row(l).dot(ex) - zref_x_(l));
-        jy -= K(i, l) * (Px.row(l).dot(ey) - zref_y_(l));
-      }
-      x = integrate(x, jx, params_.T);
-      y = integrate(y, jy, params_.T);
+      x = integrate(x, -preview_jerks_(i, 0), params_.T);
+      y = integrate(y, -preview_jerks_(i, 1), params_.T);
       if ((i + 1) % every == 0 && o + 1 <= out_n) {
         ++o;
         horizon_.t[static_cast<std::size_t>(o)] = t + (i + 1) * params_.T;

@@ -141,6 +141,7 @@ class Mpc {
   // preview / tracking
   std::unique_ptr<PreviewGains> gains_;
   Eigen::VectorXd zref_x_, zref_y_;
+  Eigen::MatrixXd preview_err_, preview_jerks_;  // N x 2 (x, y): Px xhat - Zref, and K times it
   std::vector<double> track_jx_, track_jy_;
   std::vector<State> track_x_, track_y_;
 

@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
       wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
       throw;
     }
+    std::fprintf(stderr, "walk-wbc: published %llu commands; whole-body step median %.1f us\n",
+                 static_cast<unsigned long long>(wbc.published()), wbc.medianComputeUs());
     wbc.status().publish(walk::dds::status::kDone);
     wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;

@@ -100,6 +100,7 @@ WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
       status_(participant, "walk-wbc") {
   if (opt_.settings.stabilizer)
     com_reader_ = std::make_unique<dds::Reader<msg::ComState>>(participant, dds::topics::kComState, 4096);
+  compute_us_.reserve(200000);
   const auto& names = wbc_.model().jointNames();
   cmd_.joint_names(names);
   in_.q = wbc_.referenceConfiguration();
@@ -359,7 +360,10 @@ bool WbcService::step(milliseconds timeout) {
   }
   in_.q = wbc_.referenceConfiguration();
   for (int j = 0; j < nj && j < static_cast<int>(s.q().size()); ++j) in_.q(7 + j) = s.q()[static_cast<std::size_t>(j)];
+  const auto tc = steady_clock::now();
   const robot::WbcOutput& out = wbc_.step(in_);
+  if (compute_us_.size() < compute_us_.capacity())
+    compute_us_.push_back(duration<double, std::micro>(steady_clock::now() - tc).count());
   cmd_.tick(k);
   cmd_.time(s.time());
   cmd_.hold(false);
@@ -380,6 +384,13 @@ bool WbcService::step(milliseconds timeout) {
                     duration<double, std::micro>(steady_clock::now() - t0).count());
   }
   return true;
+}
+
+double WbcService::medianComputeUs() const {
+  if (compute_us_.empty()) return 0.0;
+  std::vector<double> v = compute_us_;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace walk::wbc

@@ -112,6 +112,7 @@ class WbcService {
   msg::JointCommand cmd_;
   robot::WbcInput in_;
   std::uint64_t published_ = 0;
+  std::vector<double> compute_us_ = std::vector<double>();  // WholeBodyController::step times (capacity reserved)
   std::uint64_t rejected_ = 0;
   // Fallback (no plan): see step().
   bool fallback_ = false;
@@ -124,6 +125,8 @@ class WbcService {
  public:
   bool inFallback() const { return fallback_; }
   std::uint64_t fallbacks() const { return fallbacks_; }
+  /// Median wall time of WholeBodyController::step over the run [us] (0 if none).
+  double medianComputeUs() const;
 };
 
 }  // namespace walk::wbc

@@ -6,7 +6,8 @@
 //   MpcQpStep/N        the whole qp MPC step, both axes (bounds, rows, two solves)
 //   ClosedForm/N       the unconstrained closed form (11) of the same size: N x N gain times the
 //                      prediction error, for the ratio
-//   PreviewStep/300    the preview scheme's step (T = 5 ms, N = 300), both axes
+//   PreviewStep/0|1    the preview scheme's step (T = 5 ms, N = 300), both axes; 1: with the
+//                      predicted horizon of (11) that walk-mpc publishes
 //   PredictionMatrices/N  building Px, Pu of (8)-(9)
 #include <benchmark/benchmark.h>
 
@@ -140,7 +141,7 @@ BENCHMARK(ClosedForm)->Arg(16)->Arg(30)->Iterations(5)->Unit(benchmark::kMillise
 
 void PreviewStep(benchmark::State& state) {
   MpcParams p = MpcParams::defaults(Scheme::Preview);
-  p.predict_horizon = false;
+  p.predict_horizon = state.range(0) != 0;
   std::vector<double> us;
   for (auto _ : state) {
     Mpc mpc(p);
@@ -157,7 +158,7 @@ void PreviewStep(benchmark::State& state) {
   }
   report(state, us);
 }
-BENCHMARK(PreviewStep)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(PreviewStep)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 void PredictionMatrices(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
