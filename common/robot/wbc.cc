@@ -103,6 +103,22 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
 
+void WholeBodyController::save(Snapshot& s) const {
+  s.q_ik = q_ik_;
+  s.v_ik = v_ik_;
+  s.v_prev = v_prev_;
+  s.com_filtered = com_filtered_;
+  s.first = first_;
+}
+
+void WholeBodyController::restore(const Snapshot& s) {
+  q_ik_ = s.q_ik;
+  v_ik_ = s.v_ik;
+  v_prev_ = s.v_prev;
+  com_filtered_ = s.com_filtered;
+  first_ = s.first;
+}
+
 FootTarget WholeBodyController::target(Side side, double t) const {
   const int s = static_cast<int>(side);
   return footTarget(plan_, side, initial_[s], initial_yaw_[s], t, settings_.swing_height);

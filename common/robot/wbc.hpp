@@ -111,6 +111,16 @@ class WholeBodyController {
   const WbcSettings& settings() const { return settings_; }
   FootTarget target(Side side, double t) const;
 
+  /// What step() changes, to undo a step computed ahead of its input (walk-wbc's pipeline).
+  struct Snapshot {
+    Eigen::VectorXd q_ik, v_ik, v_prev;
+    Eigen::Vector3d com_filtered = Eigen::Vector3d::Zero();
+    bool first = true;
+  };
+  /// Loop-safe once `s` has been sized by a first save (no allocation).
+  void save(Snapshot& s) const;
+  void restore(const Snapshot& s);
+
  private:
   RobotModel model_;
   WbcSettings settings_;

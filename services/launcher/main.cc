@@ -122,13 +122,16 @@ int main(int argc, char** argv) {
   int domain = -1;
   bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
   std::string security_dir;
-  std::vector<std::string> evaluate_only;
+  std::vector<std::string> evaluate_only, wbc_args;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
   app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
+  app.add_option("--wbc-arg", wbc_args,
+                 "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
+      ->allow_extra_args(false);
   double mpc_die_at = -1.0;
   app.add_option("--mpc-die-at", mpc_die_at,
                  "fault injection for tests: the primary walk-mpc kills itself (SIGKILL) at this plant time [s]");
@@ -239,6 +242,7 @@ int main(int argc, char** argv) {
     if (robot) {
       specs.push_back({"walk-wbc", {exe("walk-wbc"), "--domain", dom, "--scenario", scen}, false});
       if (realtime) specs.back().argv.insert(specs.back().argv.end(), {"--plan-deadline", "0.05"});
+      specs.back().argv.insert(specs.back().argv.end(), wbc_args.begin(), wbc_args.end());
       require += ",walk-wbc";
     }
     launcher::ProcessSpec plant{robot ? "walk-plant" : "walk-lipm-plant",

@@ -31,7 +31,12 @@ int main(int argc, char** argv) {
   app.add_option("--rest-omega", o.rest_omega, "natural frequency [rad/s] of the CoM motion to rest in the fallback")
       ->check(CLI::Range(0.5, 10.0))
       ->capture_default_str();
+  bool no_pipeline = false;
+  app.add_flag("--no-pipeline", no_pipeline,
+               "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "
+               "command is computed while the plant steps; it does not depend on the state)");
   CLI11_PARSE(app, argc, argv);
+  o.pipeline = !no_pipeline;
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();
     o.scenario = walk::service::loadScenario(common);
@@ -50,8 +55,11 @@ int main(int argc, char** argv) {
       wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
       throw;
     }
-    std::fprintf(stderr, "walk-wbc: published %llu commands; whole-body step median %.1f us\n",
-                 static_cast<unsigned long long>(wbc.published()), wbc.medianComputeUs());
+    std::fprintf(stderr,
+                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone); whole-body step "
+                 "median %.1f us\n",
+                 static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
+                 static_cast<unsigned long long>(wbc.aheadUndone()), wbc.medianComputeUs());
     wbc.status().publish(walk::dds::status::kDone);
     wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;

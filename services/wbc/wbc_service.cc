@@ -268,8 +268,20 @@ bool WbcService::step(milliseconds timeout) {
   while (state_reader_.take(s)) {
   }
   const auto t0 = steady_clock::now();
-  takeFootstepPlans();
   const std::uint64_t k = s.tick();
+  if (ahead_) {
+    if (k == ahead_tick_ && steps_reader_.pending() == 0) {
+      // cmd_ is this tick's command, computed while the plant stepped.
+      ahead_ = false;
+      ++ahead_used_;
+      cmd_.time(s.time());
+      publishCommand(k, s.time(), t0);
+      computeAhead(k, s.time());
+      return true;
+    }
+    undoAhead();
+  }
+  takeFootstepPlans();
   const int nj = wbc_.model().numJoints();
   if (!started_) {
     if (static_cast<int>(s.q().size()) != nj)
@@ -282,16 +294,7 @@ bool WbcService::step(milliseconds timeout) {
   }
   // The reference at tick k: integrated tick by tick with the jerk of the plan in force (in the
   // fallback, with the last horizon, then the rest motion).
-  if (have_plan_) {
-    for (; ref_tick_ < k; ++ref_tick_) {
-      if (fallback_) {
-        advanceFallback(static_cast<double>(ref_tick_) * service::kPlantDt);
-      } else {
-        ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
-        ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
-      }
-    }
-  }
+  advanceReference(k);
   if (k % static_cast<std::uint64_t>(period_ticks_) == 0 || !have_plan_) {
     msg::ComPlan p;
     if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
@@ -349,23 +352,40 @@ bool WbcService::step(milliseconds timeout) {
     ++published_;
     return true;
   }
-  in_.time = s.time();
-  in_.com.position = Eigen::Vector3d(ref_x_(0), ref_y_(0), ref_z_);
-  in_.com.velocity = Eigen::Vector3d(ref_x_(1), ref_y_(1), 0.0);
-  in_.com.acceleration = Eigen::Vector3d(ref_x_(2), ref_y_(2), 0.0);
   if (opt_.settings.stabilizer) {
     msg::ComState cs;
     if (!waitComState(k, cs)) return false;
     in_.measured_com = Eigen::Vector3d(cs.com_position().x(), cs.com_position().y(), cs.com_position().z());
   }
-  in_.q = wbc_.referenceConfiguration();
-  for (int j = 0; j < nj && j < static_cast<int>(s.q().size()); ++j) in_.q(7 + j) = s.q()[static_cast<std::size_t>(j)];
+  computeCommand(k, s.time());
+  publishCommand(k, s.time(), t0);
+  computeAhead(k, s.time());
+  return true;
+}
+
+void WbcService::advanceReference(std::uint64_t k) {
+  if (!have_plan_) return;
+  for (; ref_tick_ < k; ++ref_tick_) {
+    if (fallback_) {
+      advanceFallback(static_cast<double>(ref_tick_) * service::kPlantDt);
+    } else {
+      ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
+      ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
+    }
+  }
+}
+
+void WbcService::computeCommand(std::uint64_t k, double t) {
+  in_.time = t;
+  in_.com.position = Eigen::Vector3d(ref_x_(0), ref_y_(0), ref_z_);
+  in_.com.velocity = Eigen::Vector3d(ref_x_(1), ref_y_(1), 0.0);
+  in_.com.acceleration = Eigen::Vector3d(ref_x_(2), ref_y_(2), 0.0);
   const auto tc = steady_clock::now();
   const robot::WbcOutput& out = wbc_.step(in_);
   if (compute_us_.size() < compute_us_.capacity())
     compute_us_.push_back(duration<double, std::micro>(steady_clock::now() - tc).count());
   cmd_.tick(k);
-  cmd_.time(s.time());
+  cmd_.time(t);
   cmd_.hold(false);
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
@@ -376,14 +396,40 @@ bool WbcService::step(milliseconds timeout) {
   cmd_.model_lipm_cop().x(out.model_lipm_cop.x());
   cmd_.model_lipm_cop().y(out.model_lipm_cop.y());
   cmd_.model_lipm_cop().z(out.model_lipm_cop.z());
+}
+
+void WbcService::publishCommand(std::uint64_t k, double t, steady_clock::time_point t0) {
   if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
   command_writer_.write(cmd_);
   ++published_;
   if (published_ % 200 == 1) {
-    status_.publish(rejected_ > 0 || fallbacks_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, s.time(),
+    status_.publish(rejected_ > 0 || fallbacks_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, t,
                     duration<double, std::micro>(steady_clock::now() - t0).count());
   }
-  return true;
+}
+
+void WbcService::computeAhead(std::uint64_t k, double t) {
+  const std::uint64_t n = k + 1;
+  if (!opt_.pipeline || opt_.settings.stabilizer || !have_plan_ || fallback_ || !started_ ||
+      n % static_cast<std::uint64_t>(period_ticks_) == 0 || steps_reader_.pending() > 0)
+    return;
+  wbc_.save(ahead_wbc_);
+  ahead_ref_x_ = ref_x_;
+  ahead_ref_y_ = ref_y_;
+  ahead_ref_tick_ = ref_tick_;
+  advanceReference(n);
+  computeCommand(n, t + service::kPlantDt);
+  ahead_ = true;
+  ahead_tick_ = n;
+}
+
+void WbcService::undoAhead() {
+  wbc_.restore(ahead_wbc_);
+  ref_x_ = ahead_ref_x_;
+  ref_y_ = ahead_ref_y_;
+  ref_tick_ = ahead_ref_tick_;
+  ahead_ = false;
+  ++ahead_undone_;
 }
 
 double WbcService::medianComputeUs() const {

@@ -50,6 +50,13 @@ struct WbcServiceOptions {
   /// (for the online schemes, the measured state); 0: the controller's own cart-table state
   /// driven by the plans' jerks (the reduced plant's view, which the robot then tracks).
   double reference_blend = 0.0;
+  /// Compute the command of tick k+1 right after answering tick k, while the plant steps, when
+  /// nothing it depends on can change before tick k+1's state arrives: not an MPC tick (whose
+  /// plan the controller waits for), no stabilizer (which feeds back the measured CoM), no
+  /// fallback, no new footstep plan pending. The command does not depend on the measured state
+  /// otherwise (the reference is the controller's own), so it is the same command, sent as soon
+  /// as the state arrives; a computed-ahead command whose conditions fail is undone and redone.
+  bool pipeline = true;
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -90,6 +97,12 @@ class WbcService {
   void enterFallback(std::uint64_t tick, double t);
   void advanceFallback(double t);
   bool waitComState(std::uint64_t tick, msg::ComState& out);
+  void advanceReference(std::uint64_t tick);
+  /// in_ (but the measured CoM) and cmd_ for tick k at plant time t, from the reference at k.
+  void computeCommand(std::uint64_t k, double t);
+  void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);
+  void computeAhead(std::uint64_t k, double t);
+  void undoAhead();
 
   WbcServiceOptions opt_;
   int period_ticks_;
@@ -114,6 +127,12 @@ class WbcService {
   std::uint64_t published_ = 0;
   std::vector<double> compute_us_ = std::vector<double>();  // WholeBodyController::step times (capacity reserved)
   std::uint64_t rejected_ = 0;
+  // Pipeline (options.pipeline): cmd_ holds tick ahead_tick_'s command, computed ahead.
+  bool ahead_ = false;
+  std::uint64_t ahead_tick_ = 0, ahead_used_ = 0, ahead_undone_ = 0;
+  robot::WholeBodyController::Snapshot ahead_wbc_;
+  lipm::State ahead_ref_x_ = lipm::State::Zero(), ahead_ref_y_ = lipm::State::Zero();
+  std::uint64_t ahead_ref_tick_ = 0;
   // Fallback (no plan): see step().
   bool fallback_ = false;
   double play_end_ = 0.0;        // [s] the horizon is played until then, then the rest motion
@@ -127,6 +146,9 @@ class WbcService {
   std::uint64_t fallbacks() const { return fallbacks_; }
   /// Median wall time of WholeBodyController::step over the run [us] (0 if none).
   double medianComputeUs() const;
+  /// Commands sent as computed ahead, and computed-ahead commands undone (their input changed).
+  std::uint64_t aheadUsed() const { return ahead_used_; }
+  std::uint64_t aheadUndone() const { return ahead_undone_; }
 };
 
 }  // namespace walk::wbc

@@ -153,12 +153,24 @@ TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
   EXPECT_LT(failover_ms, 1000.0);
 }
 
-// Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory.
+// Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory. The
+// second runs walk-wbc without its pipeline (every command computed after its state arrived),
+// which must not change a thing either.
 TEST(RobotSystem, LockstepRunsAreRepeatable) {
   std::vector<std::map<std::uint64_t, walk::msg::GroundTruth>> runs(2);
   for (int i = 0; i < 2; ++i) {
     const std::string out = outDir("robot-repeat-" + std::to_string(i));
-    const auto r = launch("robot-canonical-tracking.yaml", out);
+    const auto r = i == 0 ? launch("robot-canonical-tracking.yaml", out)
+                          : run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-tracking.yaml",
+                                 "--out", out, "--wbc-arg=--no-pipeline"},
+                                240, out + "/launch.txt");
+    if (i == 1) {
+      const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
+      EXPECT_NE(wbc.find("(0 computed ahead"), std::string::npos) << wbc;
+    } else {
+      const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
+      EXPECT_NE(wbc.find("(8000 computed ahead, 0 of those undone)"), std::string::npos) << wbc;
+    }
     ASSERT_FALSE(r.timed_out) << r.output;
     const auto f = walk::mcap::readMcap(out + "/run.mcap");
     for (const auto& m : f.messages) {
