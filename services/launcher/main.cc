@@ -123,12 +123,18 @@ int main(int argc, char** argv) {
   bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
   std::string security_dir;
   std::vector<std::string> evaluate_only, wbc_args;
+  int spin_us = -1;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
   app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
+  app.add_option("--spin-us", spin_us,
+                 "how long every process polls for its next sample before it sleeps, in microseconds (env "
+                 "WALK_DDS_SPIN_US of the children; default 500 in lockstep, where the processes wait for each other "
+                 "in turn, 0 in real time)")
+      ->check(CLI::Range(0, 100000));
   app.add_option("--wbc-arg", wbc_args,
                  "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
       ->allow_extra_args(false);
@@ -275,6 +281,12 @@ int main(int argc, char** argv) {
     } else if (const char* env = std::getenv("WALK_SECURITY_DIR"); env != nullptr && *env != '\0') {
       std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n", env);
     }
+
+    // Lockstep: a tick is a chain of processes answering each other; polling briefly before
+    // sleeping takes the wake-up latency off each hop (measured: 1.25 -> 1.45x real time on the
+    // robot). Real time: no polling, the CPU is the plant's.
+    if (spin_us < 0) spin_us = realtime ? 0 : 500;
+    setenv("WALK_DDS_SPIN_US", std::to_string(spin_us).c_str(), 1);
 
     service::installStopHandlers();
     // The launcher's own view of the run: statuses, for progress and failures.

@@ -35,7 +35,6 @@ RobotComSource::RobotComSource(const robot::RobotConfig& config, const RobotSour
   }
   imu_in_base_ = model_.framePose(model_.frameIndex(config.imu_frame)).linear();
   jf_.resize(6, model_.nv());
-  jc_.resize(3, model_.nv());
 }
 
 std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& out) {
@@ -67,6 +66,9 @@ std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& 
   }
   if (!q_.allFinite() || !v_.allFinite()) return "plant/state has non-finite joint or IMU values";
   model_.setState(q_, v_);
+  // The CoM with the base at the origin, for below: moving the base by p and its velocity by u
+  // moves the CoM by p and its velocity by u (the orientation and joints unchanged).
+  const Eigen::Vector3d c_local = model_.comPosition(), cv_local = model_.comVelocity();
   Eigen::Vector3d sole[2], sole_vel[2], ankle[2], foot_com[2];
   for (int i = 0; i < 2; ++i) {
     sole[i] = model_.framePose(sole_[i]).translation();
@@ -118,13 +120,9 @@ std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& 
     contact_[i] = contact[i];
   }
 
-  // CoM at the full configuration.
-  q_.head<3>() = base_;
-  v_.segment<3>(3) = base_vel_;
-  model_.setState(q_, v_);
-  const Eigen::Vector3d c = model_.comPosition();
-  model_.comJacobian(jc_);
-  const Eigen::Vector3d cv = jc_ * v_;
+  // CoM at the full configuration (base translated to base_, moving at base_vel_).
+  const Eigen::Vector3d c = base_ + c_local;
+  const Eigen::Vector3d cv = base_vel_ + cv_local;
   const double m = model_.totalMass();
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
   for (int i = 0; i < 2; ++i) {

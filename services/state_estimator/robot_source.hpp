@@ -58,7 +58,6 @@ class RobotComSource {
   Eigen::Matrix3d imu_in_base_ = Eigen::Matrix3d::Identity();
   Eigen::VectorXd q_, v_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jf_;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> jc_;
   Eigen::Vector3d anchor_[2];
   bool contact_[2] = {true, true};
   bool first_ = true;

@@ -269,17 +269,23 @@ bool WbcService::step(milliseconds timeout) {
   }
   const auto t0 = steady_clock::now();
   const std::uint64_t k = s.tick();
+  const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
+  bool ahead_mpc = false;  // an MPC tick's command computed ahead: its plan decides below
   if (ahead_) {
     if (k == ahead_tick_ && steps_reader_.pending() == 0) {
-      // cmd_ is this tick's command, computed while the plant stepped.
       ahead_ = false;
-      ++ahead_used_;
-      cmd_.time(s.time());
-      publishCommand(k, s.time(), t0);
-      computeAhead(k, s.time());
-      return true;
+      if (!mpc_tick) {
+        // cmd_ is this tick's command, computed while the plant stepped.
+        ++ahead_used_;
+        cmd_.time(s.time());
+        publishCommand(k, s.time(), t0);
+        computeAhead(k, s.time());
+        return true;
+      }
+      ahead_mpc = true;
+    } else {
+      undoAhead();
     }
-    undoAhead();
   }
   takeFootstepPlans();
   const int nj = wbc_.model().numJoints();
@@ -295,7 +301,9 @@ bool WbcService::step(milliseconds timeout) {
   // The reference at tick k: integrated tick by tick with the jerk of the plan in force (in the
   // fallback, with the last horizon, then the rest motion).
   advanceReference(k);
-  if (k % static_cast<std::uint64_t>(period_ticks_) == 0 || !have_plan_) {
+  const double z_before = ref_z_;
+  bool accepted = false;  // a valid plan for this tick was applied
+  if (mpc_tick || !have_plan_) {
     msg::ComPlan p;
     if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
       // In the fallback, only a plan already there for this tick (a restarted MPC) ends it.
@@ -333,6 +341,7 @@ bool WbcService::step(milliseconds timeout) {
           ref_z_ = h.com_position().z();
           ref_tick_ = k;
           plan_ = std::move(p);
+          accepted = have_plan_;  // (the first plan also sets the reference: blend 1)
           have_plan_ = true;
         } else {
           ++rejected_;
@@ -341,6 +350,20 @@ bool WbcService::step(milliseconds timeout) {
         }
       }
     }
+  }
+  if (ahead_mpc) {
+    // With reference_blend 0 the command of an MPC tick does not depend on its plan (the plan's
+    // jerk acts from this tick on): the one computed ahead stands once the plan has come, valid,
+    // with the same CoM height, and the controller did not fall back.
+    if (accepted && !fallback_ && ref_z_ == z_before && opt_.reference_blend == 0.0) {
+      ++ahead_used_;
+      cmd_.time(s.time());
+      publishCommand(k, s.time(), t0);
+      computeAhead(k, s.time());
+      return true;
+    }
+    wbc_.restore(ahead_wbc_);  // the reference is already this tick's: recompute from it
+    ++ahead_undone_;
   }
   if (!have_plan_) {
     // No valid plan yet: servos hold the posture.
@@ -411,7 +434,8 @@ void WbcService::publishCommand(std::uint64_t k, double t, steady_clock::time_po
 void WbcService::computeAhead(std::uint64_t k, double t) {
   const std::uint64_t n = k + 1;
   if (!opt_.pipeline || opt_.settings.stabilizer || !have_plan_ || fallback_ || !started_ ||
-      n % static_cast<std::uint64_t>(period_ticks_) == 0 || steps_reader_.pending() > 0)
+      (n % static_cast<std::uint64_t>(period_ticks_) == 0 && opt_.reference_blend != 0.0) ||
+      steps_reader_.pending() > 0)
     return;
   wbc_.save(ahead_wbc_);
   ahead_ref_x_ = ref_x_;

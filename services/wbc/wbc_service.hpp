@@ -50,12 +50,13 @@ struct WbcServiceOptions {
   /// (for the online schemes, the measured state); 0: the controller's own cart-table state
   /// driven by the plans' jerks (the reduced plant's view, which the robot then tracks).
   double reference_blend = 0.0;
-  /// Compute the command of tick k+1 right after answering tick k, while the plant steps, when
-  /// nothing it depends on can change before tick k+1's state arrives: not an MPC tick (whose
-  /// plan the controller waits for), no stabilizer (which feeds back the measured CoM), no
-  /// fallback, no new footstep plan pending. The command does not depend on the measured state
-  /// otherwise (the reference is the controller's own), so it is the same command, sent as soon
-  /// as the state arrives; a computed-ahead command whose conditions fail is undone and redone.
+  /// Compute the command of tick k+1 right after answering tick k, while the plant steps: it
+  /// does not depend on the measured state (the reference is the controller's own) and, with
+  /// reference_blend 0, not on tick k+1's plan either (the plan's jerk acts from k+1 on). It is
+  /// sent as soon as tick k+1's state (and, on an MPC tick, its plan) has arrived, unless
+  /// something it depends on changed: a new footstep plan, a plan rejected or missing (the
+  /// fallback), another CoM height; then it is undone and computed again. Never with the
+  /// stabilizer (which feeds back the measured CoM) or in the fallback. Same commands either way.
   bool pipeline = true;
 };
 
