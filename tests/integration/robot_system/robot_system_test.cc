@@ -253,6 +253,28 @@ TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
 
 INSTANTIATE_TEST_SUITE_P(RobotSystem, MpcLoss, ::testing::Values(3.6, 6.55));
 
+// Real time with every process: the plant paced by the wall clock, late commands missed and
+// counted; the qp walk completes on this 2-core machine (README, speed), a few ticks in a
+// hundred at most answered late.
+TEST(RobotSystem, RealTimeCanonicalWalkSurvives) {
+  const std::string out = outDir("robot-realtime-qp");
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-qp.yaml", "--out", out,
+                      "--realtime"},
+                     240, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  const std::string plant = walk::testing::readFile(out + "/logs/walk-plant.log");
+  const auto pos = plant.find(" missed deadlines");
+  ASSERT_NE(pos, std::string::npos) << plant;
+  const auto b = plant.rfind(' ', pos - 1);
+  const long missed = std::stol(plant.substr(b + 1, pos - b - 1));
+  std::printf("real time, qp: %ld of 10000 ticks missed their command\n", missed);
+  EXPECT_LT(missed, 300);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6);
+}
+
 // Real time without any controller: every joint command is lost, the servos hold their last
 // reference (the start posture) and every tick is counted as a missed deadline; the robot stands.
 TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
