@@ -132,8 +132,9 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
   app.add_option("--spin-us", spin_us,
                  "how long every process polls for its next sample before it sleeps, in microseconds (env "
-                 "WALK_DDS_SPIN_US of the children; default 500: a tick is a chain of processes answering each other, "
-                 "and polling takes the wake-up latency off each hop)")
+                 "WALK_DDS_SPIN_US of the children; default 500 on the robot, where a tick is a chain of processes "
+                 "answering each other and polling takes the wake-up latency off each hop; 0 on the reduced plant, "
+                 "whose ticks are so short that polling processes only take the CPU from the others)")
       ->check(CLI::Range(0, 100000));
   app.add_option("--wbc-arg", wbc_args,
                  "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
@@ -282,10 +283,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n", env);
     }
 
-    // A tick is a chain of processes answering each other; polling briefly before sleeping takes
-    // the wake-up latency off each hop (README, speed: lockstep 1.25 -> 1.45x real time on the
-    // robot; in real time the robot walks with it and falls without).
-    if (spin_us < 0) spin_us = 500;
+    // On the robot a tick is a chain of processes answering each other; polling briefly before
+    // sleeping takes the wake-up latency off each hop (README, speed: lockstep 1.25 -> 1.45x real
+    // time; in real time the robot walks with it and falls without). The reduced plant's ticks
+    // are ~0.1 ms: there polling only takes the two cores from the processes that work (9.7x ->
+    // 6-8x real time).
+    if (spin_us < 0) spin_us = robot ? 500 : 0;
     setenv("WALK_DDS_SPIN_US", std::to_string(spin_us).c_str(), 1);
 
     service::installStopHandlers();
