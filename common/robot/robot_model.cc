@@ -216,9 +216,10 @@ RobotModel::Cop RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double groun
   inverseDynamics(vd, {}, impl_->scratch_tau);
   const Eigen::Vector3d moment = impl_->scratch_tau.segment<3>(0);
   const Eigen::Vector3d force = impl_->scratch_tau.segment<3>(3);
-  if (!(force.z() > 1e-9)) {
+  if (!(force.z() > 0.01 * impl_->mass * g)) {
     std::ostringstream os;
-    os << "wholeBodyCop: the motion needs a vertical contact force of " << force.z() << " N (no CoP)";
+    os << "wholeBodyCop: the motion needs a vertical contact force of " << force.z()
+       << " N, less than 1% of the weight (no meaningful CoP)";
     throw ModelError(os.str());
   }
   // Moment about p on the plane: M_p = M_o + (o - p) x F; its x and y components vanish at

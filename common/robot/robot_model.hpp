@@ -74,7 +74,8 @@ class RobotModel {
   /// model". `lipm` is the approximation (1) on the same motion's CoM: c - (h / g) c_dd with
   /// h = c_z - ground_z and c_dd the CoM acceleration of the motion (total force / mass - g).
   /// Their difference is the motion's angular momentum and vertical CoM effects, which (1) omits.
-  /// Throws ModelError if the motion needs no upward force (no CoP exists).
+  /// Throws ModelError if the motion needs an upward force under 1% of the weight (no meaningful
+  /// CoP: near free fall).
   struct Cop {
     Eigen::Vector3d whole = Eigen::Vector3d::Zero();
     Eigen::Vector3d lipm = Eigen::Vector3d::Zero();

@@ -69,6 +69,14 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
   left_sole_ = model_.frameIndex(config.left.sole_frame);
   right_sole_ = model_.frameIndex(config.right.sole_frame);
   trunk_ = model_.frameIndex(config.trunk_frame);
+  const FootConfig* feet[2] = {&config.left, &config.right};
+  for (int i = 0; i < 2; ++i) {
+    ankle_[i] = model_.frameIndex(feet[i]->ankle_frame);
+    const FrameDescription& f = model_.description().frames[static_cast<std::size_t>(ankle_[i])];
+    const BodyDescription& b = model_.description().bodies[static_cast<std::size_t>(f.body)];
+    foot_mass_[i] = b.mass;
+    ankle_to_foot_com_[i] = f.body_to_frame.inverse() * b.com;
+  }
   const int nv = model_.nv(), nj = model_.numJoints();
   jac_.resize(18, nv);
   jjt_.resize(18, 18);
@@ -231,6 +239,32 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   }
   for (int j = 0; j < nj; ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
   integrate(q_ik_, v_ik_, dt);
+  return out_;
+}
+
+const WbcOutput& WholeBodyController::feedForwardWithMeasuredWrenches(const Eigen::Vector3d force[2],
+                                                                     const Eigen::Vector3d torque[2]) {
+  // The model still holds this tick's reference state (step sets it before its inverse dynamics).
+  const double g = settings_.gravity, mg = model_.totalMass() * g;
+  for (int s = 0; s < 2; ++s) {
+    FrameWrench& w = wrenches_[static_cast<size_t>(s)];
+    w.frame = s == 0 ? left_sole_ : right_sole_;
+    const Eigen::Vector3d weight(0, 0, foot_mass_[s] * g);
+    const Eigen::Isometry3d xa = model_.framePose(ankle_[s]);
+    const Eigen::Vector3d a = xa.translation(), fc = xa * ankle_to_foot_com_[s];
+    const Eigen::Vector3d grf = force[s] + weight;
+    if (!(grf.z() > 0.01 * mg) || !grf.allFinite() || !torque[s].allFinite()) {
+      w.force.setZero();
+      w.torque.setZero();
+      continue;
+    }
+    const Eigen::Vector3d m_ankle = torque[s] + (fc - a).cross(weight);
+    const Eigen::Vector3d sole = model_.framePose(w.frame).translation();
+    w.force = grf;
+    w.torque = m_ankle + (a - sole).cross(grf);
+  }
+  model_.inverseDynamics(vd_, wrenches_, tau_);
+  for (int j = 0; j < model_.numJoints(); ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
   return out_;
 }
 

@@ -51,6 +51,10 @@ struct WbcSettings {
   double damping = 1e-8;         ///< damped least squares regularization
   double swing_height = 0.05;    ///< [m] swing foot clearance
   double gravity = 9.81;         ///< [m/s^2]
+  /// Contact wrenches of the feed-forward inverse dynamics: false, the ones the reference needs
+  /// (the cart-table ZMP's total force split over the feet in contact); true, the ones the ankle
+  /// sensors measure (feedForwardWithMeasuredWrenches after step).
+  bool measured_wrenches = false;
   /// Optional CoM stabilizer: adds stabilizer_gain * (reference - measured) to the CoM
   /// reference (x, y). Off by default; the MPC does balance.
   bool stabilizer = false;
@@ -105,6 +109,11 @@ class WholeBodyController {
   void setPlan(const FootstepPlan& plan);
   /// One control tick. Throws std::invalid_argument on wrong input sizes (setup mistake).
   const WbcOutput& step(const WbcInput& input);
+  /// After step: the feed-forward torques again, with the contact wrenches the ankle sensors
+  /// measure (force and torque about the sensor, world axes, as in plant/state). Each foot's
+  /// ground reaction is its sensor's plus the foot's weight (a static foot); a foot carrying
+  /// less than 1% of the weight carries none. Loop-safe.
+  const WbcOutput& feedForwardWithMeasuredWrenches(const Eigen::Vector3d force[2], const Eigen::Vector3d torque[2]);
 
   const RobotModel& model() const { return model_; }
   const Eigen::VectorXd& referenceConfiguration() const { return q_ik_; }
@@ -126,6 +135,9 @@ class WholeBodyController {
   WbcSettings settings_;
   FootstepPlan plan_;
   int left_sole_ = 0, right_sole_ = 0, trunk_ = 0;
+  int ankle_[2] = {0, 0};
+  double foot_mass_[2] = {0.0, 0.0};
+  Eigen::Vector3d ankle_to_foot_com_[2];  // foot body's CoM in the ankle frame
   Eigen::Vector3d initial_[2];
   double initial_yaw_[2] = {0.0, 0.0};
   Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, zero_v_;

@@ -31,12 +31,19 @@ int main(int argc, char** argv) {
   app.add_option("--rest-omega", o.rest_omega, "natural frequency [rad/s] of the CoM motion to rest in the fallback")
       ->check(CLI::Range(0.5, 10.0))
       ->capture_default_str();
+  std::string wrenches = "planned";
+  app.add_option("--wrenches", wrenches,
+                 "contact wrenches of the feed-forward inverse dynamics: planned (the cart-table ZMP's force split "
+                 "over the feet in contact) or measured (the ankle sensors of the state answered)")
+      ->check(CLI::IsMember({"planned", "measured"}))
+      ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,
                "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "
                "command is computed while the plant steps; it does not depend on the state)");
   CLI11_PARSE(app, argc, argv);
   o.pipeline = !no_pipeline;
+  o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();
     o.scenario = walk::service::loadScenario(common);

@@ -278,6 +278,7 @@ bool WbcService::step(milliseconds timeout) {
         // cmd_ is this tick's command, computed while the plant stepped.
         ++ahead_used_;
         cmd_.time(s.time());
+        applyMeasuredWrenches(s);
         publishCommand(k, s.time(), t0);
         computeAhead(k, s.time());
         return true;
@@ -358,6 +359,7 @@ bool WbcService::step(milliseconds timeout) {
     if (accepted && !fallback_ && ref_z_ == z_before && opt_.reference_blend == 0.0) {
       ++ahead_used_;
       cmd_.time(s.time());
+      applyMeasuredWrenches(s);
       publishCommand(k, s.time(), t0);
       computeAhead(k, s.time());
       return true;
@@ -381,9 +383,21 @@ bool WbcService::step(milliseconds timeout) {
     in_.measured_com = Eigen::Vector3d(cs.com_position().x(), cs.com_position().y(), cs.com_position().z());
   }
   computeCommand(k, s.time());
+  applyMeasuredWrenches(s);
   publishCommand(k, s.time(), t0);
   computeAhead(k, s.time());
   return true;
+}
+
+void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
+  if (!opt_.settings.measured_wrenches) return;
+  const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
+  Eigen::Vector3d f[2], t[2];
+  for (int i = 0; i < 2; ++i) {
+    f[i] = Eigen::Vector3d(w[i]->force().x(), w[i]->force().y(), w[i]->force().z());
+    t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
+  }
+  cmd_.tau_ff(wbc_.feedForwardWithMeasuredWrenches(f, t).tau_ff);
 }
 
 void WbcService::advanceReference(std::uint64_t k) {

@@ -99,6 +99,8 @@ class WbcService {
   void advanceFallback(double t);
   bool waitComState(std::uint64_t tick, msg::ComState& out);
   void advanceReference(std::uint64_t tick);
+  /// With settings.measured_wrenches: cmd_'s feed-forward torques from the state's ankle wrenches.
+  void applyMeasuredWrenches(const msg::PlantState& s);
   /// in_ (but the measured CoM) and cmd_ for tick k at plant time t, from the reference at k.
   void computeCommand(std::uint64_t k, double t);
   void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);

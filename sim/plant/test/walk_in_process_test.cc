@@ -264,6 +264,46 @@ void checkWalk(double step_length, bool stabilizer) {
 // Open loop on the CoM (the preview reference streamed as in the `tracking` scheme): works in
 // place; forward, the real CoM drifts from the reference and the robot falls after the last
 // step, so the forward walk turns on the WBC's CoM stabilizer.
+// Standing still, the ankle sensors of the physical plant carry the weight the controller plans
+// for: the feed-forward torques from the measured wrenches (WbcSettings::measured_wrenches)
+// agree with the ones from the planned wrenches.
+TEST(WalkInProcess, MeasuredWrenchesGiveThePlannedTorquesWhenStanding) {
+  PlantConfig pc;
+  Plant plant(pc);
+  plant.resetToStart();
+  const robot::RobotConfig cfg = robot::loadRobotConfig(plant.config().robot_config);
+  robot::WholeBodyController wbc(cfg, robot::WbcSettings());
+  wbc.reset(plant.groundTruth().q);
+  wbc.setPlan(FootstepPlan());
+  const Eigen::Vector3d c0 = plant.groundTruth().com_position;
+  JointCommand cmd;
+  std::vector<double> planned, measured;
+  for (int k = 0; k < 1500; ++k) {
+    robot::WbcInput in;
+    in.time = plant.time();
+    in.com.position = c0;
+    const robot::WbcOutput& out = wbc.step(in);
+    planned = out.tau_ff;
+    const Sensors& s = plant.sensors();
+    const Eigen::Vector3d f[2] = {s.ankle_left.force, s.ankle_right.force};
+    const Eigen::Vector3d t[2] = {s.ankle_left.torque, s.ankle_right.torque};
+    measured = wbc.feedForwardWithMeasuredWrenches(f, t).tau_ff;
+    cmd.q_ref = out.q_ref;
+    cmd.qd_ref = out.qd_ref;
+    cmd.tau_ff = planned;
+    plant.step(cmd);
+  }
+  ASSERT_EQ(planned.size(), measured.size());
+  double worst = 0, largest = 0;
+  for (std::size_t j = 0; j < planned.size(); ++j) {
+    worst = std::max(worst, std::fabs(planned[j] - measured[j]));
+    largest = std::max(largest, std::fabs(planned[j]));
+  }
+  std::printf("standing 1.5 s: largest joint torque %.2f N m, largest planned - measured %.3f N m\n", largest, worst);
+  EXPECT_GT(largest, 5.0);
+  EXPECT_LT(worst, 0.05 * largest);
+}
+
 TEST(WalkInProcess, StepsInPlace) { checkWalk(0.0, false); }
 TEST(WalkInProcess, WalksForwardWithStabilizer) { checkWalk(0.2, true); }
 
