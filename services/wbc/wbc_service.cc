@@ -145,7 +145,10 @@ bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out, double deadline
     const auto left = deadline - steady_clock::now();
     if (left <= nanoseconds(0)) return false;
     if (plan_reader_.waitForSample(out, std::min(duration_cast<milliseconds>(left) + milliseconds(1), milliseconds(20)))) {
-      if (out.tick() == tick) return true;
+      // A later tick's plan (real time only: in lockstep no state after this tick exists yet):
+      // the MPC is alive and the controller is late, or this tick's plan was dropped in an
+      // ownership hand-over to the standby. It is the plan in force now.
+      if (out.tick() >= tick) return true;
       continue;  // older ticks (or the MPC's repeats of its last plan)
     }
     if (service::stopRequested()) return false;
@@ -167,6 +170,7 @@ void WbcService::enterFallback(std::uint64_t tick, double t) {
       first_cancelled = std::min(first_cancelled, st.liftoff_time);
     }
   }
+  cancelled_steps_ += pending_steps_.steps.size() - kept.steps.size();
   pending_steps_ = kept;
   wbc_.setPlan(kept);
   const auto& h = plan_.horizon();
@@ -326,7 +330,19 @@ bool WbcService::step(milliseconds timeout) {
         if (!fallback_) enterFallback(k, s.time());
       } else {
         const std::string err = checkPlanForRobot(p);
-        if (err.empty()) {
+        if (err.empty() && fallback_ && cancelled_steps_ > 0) {
+          // The MPC plans for the footstep plan it knows, whose cancelled steps will not be
+          // taken: following it would put the CoP where no foot is. The robot stays at rest.
+          if (!told_plans_ignored_) {
+            told_plans_ignored_ = true;
+            status_.publishError(dds::status::kDegraded,
+                                 "com_plan back at tick " + std::to_string(k) + ", ignored: " +
+                                     std::to_string(cancelled_steps_) +
+                                     " steps were cancelled, the robot stays at rest");
+            std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, ignored (%zu steps cancelled): staying at rest\n",
+                         s.time(), cancelled_steps_);
+          }
+        } else if (err.empty()) {
           if (fallback_) {
             fallback_ = false;
             status_.publishError(dds::status::kDegraded,

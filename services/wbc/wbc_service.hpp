@@ -84,9 +84,11 @@ class WbcService {
   /// steps not yet lifted, plays the last plan's predicted horizon up to its end or the lift-off
   /// of the first cancelled step (the planned CoP stays inside the real support there: the feet
   /// that were to lift stay down), then brings the CoM to rest over the middle of the feet in
-  /// double support; status degraded, with the reason. A plan for the current tick ends the
-  /// fallback (a restarted MPC). Throws std::runtime_error only with the stabilizer, when a CoM
-  /// state never arrives within plan_timeout.
+  /// double support; status degraded, with the reason. A plan for the current tick (a restarted
+  /// MPC) ends the fallback only if no step was cancelled; otherwise the MPC plans for footsteps
+  /// that will not be taken, and its plans are ignored: the robot stays at rest (said once on
+  /// the status). Throws std::runtime_error only with the stabilizer, when a CoM state never
+  /// arrives within plan_timeout.
   bool step(std::chrono::milliseconds timeout);
   dds::StatusPublisher& status() { return status_; }
   std::uint64_t published() const { return published_; }
@@ -141,6 +143,8 @@ class WbcService {
   double play_end_ = 0.0;        // [s] the horizon is played until then, then the rest motion
   Eigen::Vector2d rest_goal_ = Eigen::Vector2d::Zero();
   std::uint64_t fallbacks_ = 0;
+  std::size_t cancelled_steps_ = 0;  // footsteps the fallback cancelled (plans are then ignored)
+  bool told_plans_ignored_ = false;
   double fallback_t0_ = 0.0;     // [s] reference time at the fallback
   Eigen::Matrix<double, 2, 2> fallback_offset_ = Eigen::Matrix<double, 2, 2>::Zero();  // (axis, pos/vel)
 
