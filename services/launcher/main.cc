@@ -251,7 +251,9 @@ int main(int argc, char** argv) {
       // Real time: an MPC tick's plan may be late by the QoS deadline of mpc/com_plan (50 ms); with
       // a standby, by the ownership hand-over too (the readers' deadline, then the next MPC tick:
       // 65 ms measured), which must not look like a dead MPC.
-      if (realtime) specs.back().argv.insert(specs.back().argv.end(), {"--plan-deadline", standby ? "0.15" : "0.05"});
+      if (realtime)
+        specs.back().argv.insert(specs.back().argv.end(),
+                                 {"--plan-deadline", standby ? "0.15" : "0.05", "--plan-wait", "0.0005"});
       specs.back().argv.insert(specs.back().argv.end(), wbc_args.begin(), wbc_args.end());
       require += ",walk-wbc";
     }

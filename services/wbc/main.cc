@@ -37,6 +37,11 @@ int main(int argc, char** argv) {
                  "over the feet in contact) or measured (the ankle sensors of the state answered)")
       ->check(CLI::IsMember({"planned", "measured"}))
       ->capture_default_str();
+  app.add_option("--plan-wait", o.plan_wait,
+                 "real time: seconds an MPC tick waits for its plan before its command goes out with the plan in "
+                 "force (the late plan is taken as soon as it comes; the fallback only after --plan-deadline); < 0: "
+                 "wait up to --plan-deadline (lockstep)")
+      ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,
                "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "
@@ -63,10 +68,11 @@ int main(int argc, char** argv) {
       throw;
     }
     std::fprintf(stderr,
-                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone); whole-body step "
-                 "median %.1f us\n",
+                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans); "
+                 "whole-body step median %.1f us\n",
                  static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
-                 static_cast<unsigned long long>(wbc.aheadUndone()), wbc.medianComputeUs());
+                 static_cast<unsigned long long>(wbc.aheadUndone()), static_cast<unsigned long long>(wbc.latePlans()),
+                 wbc.medianComputeUs());
     wbc.status().publish(walk::dds::status::kDone);
     wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;

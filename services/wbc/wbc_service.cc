@@ -274,7 +274,21 @@ bool WbcService::step(milliseconds timeout) {
   const auto t0 = steady_clock::now();
   const std::uint64_t k = s.tick();
   const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
+  // A late plan (options.plan_wait): take it as soon as it comes, or fall back once none has come
+  // within plan_deadline.
+  msg::ComPlan late;
+  bool have_late = false, overdue_event = false;
+  if (overdue_ && !fallback_) {
+    msg::ComPlan p;
+    while (plan_reader_.take(p))
+      if (p.tick() >= overdue_tick_) {
+        late = std::move(p);
+        have_late = true;
+      }
+    overdue_event = have_late || steady_clock::now() - overdue_since_ > duration<double>(opt_.plan_deadline);
+  }
   bool ahead_mpc = false;  // an MPC tick's command computed ahead: its plan decides below
+  if (ahead_ && overdue_event) undoAhead();
   if (ahead_) {
     if (k == ahead_tick_ && steps_reader_.pending() == 0) {
       ahead_ = false;
@@ -308,11 +322,20 @@ bool WbcService::step(milliseconds timeout) {
   advanceReference(k);
   const double z_before = ref_z_;
   bool accepted = false;  // a valid plan for this tick was applied
+  if (overdue_event) {
+    if (have_late) {
+      applyPlan(late, k, s.time());
+    } else {
+      overdue_ = false;
+      enterFallback(k, s.time());
+    }
+  }
   if (mpc_tick || !have_plan_) {
     msg::ComPlan p;
     if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
       // In the fallback, only a plan already there for this tick (a restarted MPC) ends it.
-      const double wait = fallback_ ? 0.0 : (have_plan_ ? opt_.plan_deadline : opt_.plan_timeout);
+      const bool tolerate_late = opt_.plan_wait >= 0.0 && have_plan_ && !fallback_;
+      const double wait = fallback_ ? 0.0 : (tolerate_late ? opt_.plan_wait : have_plan_ ? opt_.plan_deadline : opt_.plan_timeout);
       bool got = waitPlan(k, p, wait);
       if (!got && fallback_) {
         while (plan_reader_.take(p)) {
@@ -327,44 +350,19 @@ bool WbcService::step(milliseconds timeout) {
         if (!have_plan_)
           throw std::runtime_error("no com_plan for tick " + std::to_string(k) + " from walk-mpc within " +
                                    std::to_string(opt_.plan_timeout) + " s");
-        if (!fallback_) enterFallback(k, s.time());
-      } else {
-        const std::string err = checkPlanForRobot(p);
-        if (err.empty() && fallback_ && cancelled_steps_ > 0) {
-          // The MPC plans for the footstep plan it knows, whose cancelled steps will not be
-          // taken: following it would put the CoP where no foot is. The robot stays at rest.
-          if (!told_plans_ignored_) {
-            told_plans_ignored_ = true;
-            status_.publishError(dds::status::kDegraded,
-                                 "com_plan back at tick " + std::to_string(k) + ", ignored: " +
-                                     std::to_string(cancelled_steps_) +
-                                     " steps were cancelled, the robot stays at rest");
-            std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, ignored (%zu steps cancelled): staying at rest\n",
-                         s.time(), cancelled_steps_);
+        if (tolerate_late) {
+          // The plan in force goes on; the next ticks take this one as soon as it comes.
+          if (!overdue_) {
+            overdue_ = true;
+            overdue_tick_ = k;
+            overdue_since_ = steady_clock::now() - duration_cast<steady_clock::duration>(duration<double>(opt_.plan_wait));
+            ++late_plans_;
           }
-        } else if (err.empty()) {
-          if (fallback_) {
-            fallback_ = false;
-            status_.publishError(dds::status::kDegraded,
-                                 "com_plan back at tick " + std::to_string(k) + ": fallback ended (cancelled steps stay cancelled)");
-            std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, fallback ended\n", s.time());
-          }
-          const auto& h = p.horizon()[0];
-          const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
-          const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
-          const double a = have_plan_ ? opt_.reference_blend : 1.0;
-          ref_x_ += a * (hx - ref_x_);
-          ref_y_ += a * (hy - ref_y_);
-          ref_z_ = h.com_position().z();
-          ref_tick_ = k;
-          plan_ = std::move(p);
-          accepted = have_plan_;  // (the first plan also sets the reference: blend 1)
-          have_plan_ = true;
-        } else {
-          ++rejected_;
-          status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
-                                                           (have_plan_ ? "; the last valid plan goes on" : ""));
+        } else if (!fallback_) {
+          enterFallback(k, s.time());
         }
+      } else {
+        accepted = applyPlan(p, k, s.time());
       }
     }
   }
@@ -414,6 +412,48 @@ void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
     t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
   }
   cmd_.tau_ff(wbc_.feedForwardWithMeasuredWrenches(f, t).tau_ff);
+}
+
+bool WbcService::applyPlan(msg::ComPlan& p, std::uint64_t k, double t) {
+  bool accepted = false;
+  const std::string err = checkPlanForRobot(p);
+  if (err.empty() && fallback_ && cancelled_steps_ > 0) {
+    // The MPC plans for the footstep plan it knows, whose cancelled steps will not be
+    // taken: following it would put the CoP where no foot is. The robot stays at rest.
+    if (!told_plans_ignored_) {
+      told_plans_ignored_ = true;
+      status_.publishError(dds::status::kDegraded,
+                           "com_plan back at tick " + std::to_string(k) + ", ignored: " +
+                               std::to_string(cancelled_steps_) +
+                               " steps were cancelled, the robot stays at rest");
+      std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, ignored (%zu steps cancelled): staying at rest\n",
+                   t, cancelled_steps_);
+    }
+  } else if (err.empty()) {
+    if (fallback_) {
+      fallback_ = false;
+      status_.publishError(dds::status::kDegraded,
+                           "com_plan back at tick " + std::to_string(k) + ": fallback ended (cancelled steps stay cancelled)");
+      std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, fallback ended\n", t);
+    }
+    const auto& h = p.horizon()[0];
+    const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
+    const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
+    const double a = have_plan_ ? opt_.reference_blend : 1.0;
+    ref_x_ += a * (hx - ref_x_);
+    ref_y_ += a * (hy - ref_y_);
+    ref_z_ = h.com_position().z();
+    ref_tick_ = k;
+    plan_ = std::move(p);
+    accepted = have_plan_;  // (the first plan also sets the reference: blend 1)
+    have_plan_ = true;
+  } else {
+    ++rejected_;
+    status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
+                                                     (have_plan_ ? "; the last valid plan goes on" : ""));
+  }
+  if (accepted) overdue_ = false;
+  return accepted;
 }
 
 void WbcService::advanceReference(std::uint64_t k) {

@@ -58,6 +58,11 @@ struct WbcServiceOptions {
   /// fallback), another CoM height; then it is undone and computed again. Never with the
   /// stabilizer (which feeds back the measured CoM) or in the fallback. Same commands either way.
   bool pipeline = true;
+  /// [s] Real time: how long an MPC tick waits for its plan before the command goes out with the
+  /// plan in force; the late plan is taken on the first tick it is there, and only if none has
+  /// come within plan_deadline does the controller fall back. < 0 (lockstep, the default): the
+  /// tick waits for its plan up to plan_deadline.
+  double plan_wait = -1.0;
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -108,6 +113,9 @@ class WbcService {
   void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);
   void computeAhead(std::uint64_t k, double t);
   void undoAhead();
+  /// Applies a received plan at tick k (validity, the end of a fallback, the reference). Returns
+  /// true if a valid plan replaced a plan in force.
+  bool applyPlan(msg::ComPlan& p, std::uint64_t k, double t);
 
   WbcServiceOptions opt_;
   int period_ticks_;
@@ -143,7 +151,10 @@ class WbcService {
   double play_end_ = 0.0;        // [s] the horizon is played until then, then the rest motion
   Eigen::Vector2d rest_goal_ = Eigen::Vector2d::Zero();
   std::uint64_t fallbacks_ = 0;
-  std::size_t cancelled_steps_ = 0;  // footsteps the fallback cancelled (plans are then ignored)
+  std::size_t cancelled_steps_ = 0;
+  bool overdue_ = false;  // an MPC tick's plan is late (plan_wait): see step()
+  std::uint64_t overdue_tick_ = 0, late_plans_ = 0;
+  std::chrono::steady_clock::time_point overdue_since_;  // footsteps the fallback cancelled (plans are then ignored)
   bool told_plans_ignored_ = false;
   double fallback_t0_ = 0.0;     // [s] reference time at the fallback
   Eigen::Matrix<double, 2, 2> fallback_offset_ = Eigen::Matrix<double, 2, 2>::Zero();  // (axis, pos/vel)
@@ -156,6 +167,8 @@ class WbcService {
   /// Commands sent as computed ahead, and computed-ahead commands undone (their input changed).
   std::uint64_t aheadUsed() const { return ahead_used_; }
   std::uint64_t aheadUndone() const { return ahead_undone_; }
+  /// MPC ticks whose plan was late (plan_wait) and went out with the plan in force.
+  std::uint64_t latePlans() const { return late_plans_; }
 };
 
 }  // namespace walk::wbc

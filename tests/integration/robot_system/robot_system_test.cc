@@ -169,7 +169,7 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
       EXPECT_NE(wbc.find("(0 computed ahead"), std::string::npos) << wbc;
     } else {
       const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
-      EXPECT_NE(wbc.find("(10000 computed ahead, 0 of those undone)"), std::string::npos) << wbc;
+      EXPECT_NE(wbc.find("(10000 computed ahead, 0 of those undone;"), std::string::npos) << wbc;
     }
     ASSERT_FALSE(r.timed_out) << r.output;
     const auto f = walk::mcap::readMcap(out + "/run.mcap");
