@@ -276,13 +276,11 @@ bool WbcService::step(milliseconds timeout) {
   const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
   // A late plan (options.plan_wait): take it as soon as it comes, or fall back once none has come
   // within plan_deadline.
-  msg::ComPlan late;
   bool have_late = false, overdue_event = false;
   if (overdue_ && !fallback_) {
-    msg::ComPlan p;
-    while (plan_reader_.take(p))
-      if (p.tick() >= overdue_tick_) {
-        late = std::move(p);
+    while (plan_reader_.take(plan_scratch_))
+      if (plan_scratch_.tick() >= overdue_tick_) {
+        std::swap(late_plan_, plan_scratch_);
         have_late = true;
       }
     overdue_event = have_late || steady_clock::now() - overdue_since_ > duration<double>(opt_.plan_deadline);
@@ -293,12 +291,7 @@ bool WbcService::step(milliseconds timeout) {
     if (k == ahead_tick_ && steps_reader_.pending() == 0) {
       ahead_ = false;
       if (!mpc_tick) {
-        // cmd_ is this tick's command, computed while the plant stepped.
-        ++ahead_used_;
-        cmd_.time(s.time());
-        applyMeasuredWrenches(s);
-        publishCommand(k, s.time(), t0);
-        computeAhead(k, s.time());
+        sendAhead(s, t0);  // cmd_ is this tick's command, computed while the plant stepped
         return true;
       }
       ahead_mpc = true;
@@ -324,7 +317,7 @@ bool WbcService::step(milliseconds timeout) {
   bool accepted = false;  // a valid plan for this tick was applied
   if (overdue_event) {
     if (have_late) {
-      applyPlan(late, k, s.time());
+      applyPlan(late_plan_, k, s.time());
     } else {
       overdue_ = false;
       enterFallback(k, s.time());
@@ -371,11 +364,7 @@ bool WbcService::step(milliseconds timeout) {
     // jerk acts from this tick on): the one computed ahead stands once the plan has come, valid,
     // with the same CoM height, and the controller did not fall back.
     if (accepted && !fallback_ && ref_z_ == z_before && opt_.reference_blend == 0.0) {
-      ++ahead_used_;
-      cmd_.time(s.time());
-      applyMeasuredWrenches(s);
-      publishCommand(k, s.time(), t0);
-      computeAhead(k, s.time());
+      sendAhead(s, t0);
       return true;
     }
     wbc_.restore(ahead_wbc_);  // the reference is already this tick's: recompute from it
@@ -515,6 +504,14 @@ void WbcService::computeAhead(std::uint64_t k, double t) {
   computeCommand(n, t + service::kPlantDt);
   ahead_ = true;
   ahead_tick_ = n;
+}
+
+void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0) {
+  ++ahead_used_;
+  cmd_.time(s.time());
+  applyMeasuredWrenches(s);
+  publishCommand(s.tick(), s.time(), t0);
+  computeAhead(s.tick(), s.time());
 }
 
 void WbcService::undoAhead() {

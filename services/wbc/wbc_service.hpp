@@ -112,6 +112,8 @@ class WbcService {
   void computeCommand(std::uint64_t k, double t);
   void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);
   void computeAhead(std::uint64_t k, double t);
+  /// Sends cmd_, computed ahead for the state `s`, and computes the next one ahead.
+  void sendAhead(const msg::PlantState& s, std::chrono::steady_clock::time_point t0);
   void undoAhead();
   /// Applies a received plan at tick k (validity, the end of a fallback, the reference). Returns
   /// true if a valid plan replaced a plan in force.
@@ -154,7 +156,8 @@ class WbcService {
   std::size_t cancelled_steps_ = 0;
   bool overdue_ = false;  // an MPC tick's plan is late (plan_wait): see step()
   std::uint64_t overdue_tick_ = 0, late_plans_ = 0;
-  std::chrono::steady_clock::time_point overdue_since_;  // footsteps the fallback cancelled (plans are then ignored)
+  std::chrono::steady_clock::time_point overdue_since_;
+  msg::ComPlan late_plan_, plan_scratch_;  // the newest late plan, and a sample being taken  // footsteps the fallback cancelled (plans are then ignored)
   bool told_plans_ignored_ = false;
   double fallback_t0_ = 0.0;     // [s] reference time at the fallback
   Eigen::Matrix<double, 2, 2> fallback_offset_ = Eigen::Matrix<double, 2, 2>::Zero();  // (axis, pos/vel)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -89,6 +90,15 @@ inline std::string readFile(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+/// The integer just before `before_word` (after one space) in `text`, e.g. 42 in "published 42
+/// plans" for "plans"; 0 if `before_word` is absent.
+inline std::uint64_t numberAfter(const std::string& text, const std::string& before_word) {
+  const auto pos = text.find(before_word);
+  if (pos == std::string::npos || pos < 2) return 0;
+  const auto b = text.rfind(' ', pos - 2);
+  return std::stoull(text.substr(b + 1, pos - b - 2));
 }
 
 /// The pid walk-launch wrote for `name` in its pids.txt, waiting up to `timeout_s` for it; -1 if

@@ -312,14 +312,6 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
   }
 }
 
-std::uint64_t numberAfter(const std::string& text, const std::string& before_word) {
-  // The integer just before `before_word` in `text`, e.g. "published 42 plans".
-  const auto pos = text.find(before_word);
-  if (pos == std::string::npos) return 0;
-  auto b = text.rfind(' ', pos - 2);
-  return std::stoull(text.substr(b + 1, pos - b - 2));
-}
-
 TEST(LipmSystem, RecorderLosesNothingOverSixtySeconds) {
   const std::string out = outDir("sixty-seconds");
   const std::string path = out + "/scenario.yaml";
@@ -335,10 +327,10 @@ TEST(LipmSystem, RecorderLosesNothingOverSixtySeconds) {
   const auto plant = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
   const auto est = walk::testing::readFile(out + "/logs/walk-estimator.log");
   const auto mpc = walk::testing::readFile(out + "/logs/walk-mpc.log");
-  const std::uint64_t states = numberAfter(plant, "states published");
-  const std::uint64_t coms = numberAfter(est, "com states");
-  const std::uint64_t plans = numberAfter(mpc, "plans and");
-  const std::uint64_t repeats = numberAfter(mpc, "repeats");
+  const std::uint64_t states = walk::testing::numberAfter(plant, "states published");
+  const std::uint64_t coms = walk::testing::numberAfter(est, "com states");
+  const std::uint64_t plans = walk::testing::numberAfter(mpc, "plans and");
+  const std::uint64_t repeats = walk::testing::numberAfter(mpc, "repeats");
   EXPECT_EQ(states, 60001u) << plant;
   EXPECT_EQ(ev.messages.at("plant/state"), states);
   EXPECT_EQ(ev.messages.at("plant/ground_truth"), states);

@@ -263,12 +263,10 @@ TEST(RobotSystem, RealTimeCanonicalWalkSurvives) {
                      240, out + "/launch.txt");
   ASSERT_FALSE(r.timed_out) << r.output;
   const std::string plant = walk::testing::readFile(out + "/logs/walk-plant.log");
-  const auto pos = plant.find(" missed deadlines");
-  ASSERT_NE(pos, std::string::npos) << plant;
-  const auto b = plant.rfind(' ', pos - 1);
-  const long missed = std::stol(plant.substr(b + 1, pos - b - 1));
-  std::printf("real time, qp: %ld of 10000 ticks missed their command\n", missed);
-  EXPECT_LT(missed, 300);
+  ASSERT_NE(plant.find(" missed deadlines"), std::string::npos) << plant;
+  const auto missed = walk::testing::numberAfter(plant, "missed deadlines");
+  std::printf("real time, qp: %llu of 10000 ticks missed their command\n", static_cast<unsigned long long>(missed));
+  EXPECT_LT(missed, 300u);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
   EXPECT_TRUE(e.survived) << e.reason;
