@@ -19,10 +19,11 @@ inline constexpr const char* kStatus = "system/status";                 // walk:
 
 /// QoS kind of a topic; each maps to one writer and one reader profile of deploy/qos/walk_qos.xml.
 enum class TopicKind {
-  kState,   ///< RELIABLE, VOLATILE, KEEP_LAST 50: walk_state_writer / walk_state_reader
+  kState,   ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 5000: walk_state_writer / walk_state_reader
   kPlan,    ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: walk_plan_writer / walk_plan_reader
   kStatus,  ///< RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: walk_status_writer / walk_status_reader
-  /// RELIABLE, VOLATILE, KEEP_LAST 50, EXCLUSIVE ownership with a deadline: walk_owned_writer /
+  /// RELIABLE, KEEP_LAST 5000, EXCLUSIVE ownership with a deadline, TRANSIENT_LOCAL writer and
+  /// VOLATILE reader: walk_owned_writer /
   /// walk_owned_reader. mpc/com_plan, so a hot-standby MPC of lower strength takes over when the
   /// primary stops (the reader's deadline sets how fast).
   kOwnedState,

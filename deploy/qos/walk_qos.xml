@@ -89,7 +89,11 @@
     <!-- mpc/com_plan: a state stream with EXCLUSIVE ownership, so a hot-standby MPC (lower
          strength) takes over when the primary stops. The reader's deadline (50 ms wall time) is
          how long a silent owner keeps the stream; in lockstep the plans come well under 1 ms
-         apart, and the MPC repeats its last plan while the pipeline waits. -->
+         apart, and the MPC repeats its last plan while the pipeline waits.
+         The writer keeps its history for late joiners (TRANSIENT_LOCAL, as the state streams):
+         a reader's side may report the match before the writer's side has it, and a VOLATILE
+         writer sends nothing to a reader it has not matched yet (the recorder lost the first
+         plans of a run so). The controllers' readers stay VOLATILE: no old plan for them. -->
     <data_writer profile_name="walk_owned_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
@@ -99,7 +103,7 @@
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>100</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>

@@ -18,8 +18,10 @@ namespace walk::launcher {
 namespace {
 struct TickSet {
   std::set<std::uint64_t> seen;
-  std::uint64_t count = 0, dup = 0;
+  std::uint64_t count = 0, dup = 0, back = 0, last = 0;
   void add(std::uint64_t t) {
+    if (count > 0 && t < last) ++back;
+    last = t;
     ++count;
     if (!seen.insert(t).second) ++dup;
   }
@@ -27,6 +29,7 @@ struct TickSet {
     TopicCount c;
     c.count = count;
     c.duplicates = dup;
+    c.out_of_order = back;
     c.distinct_ticks = seen.size();
     if (seen.empty()) return c;
     c.first_tick = *seen.begin();
@@ -56,7 +59,7 @@ std::string Evaluation::toJson() const {
   for (const auto& [t, c] : ticks) {
     os << (first ? "" : ",") << "\"" << t << "\":{\"count\":" << c.count << ",\"first\":" << c.first_tick
        << ",\"last\":" << c.last_tick << ",\"distinct\":" << c.distinct_ticks << ",\"missing\":" << c.missing_ticks
-       << ",\"duplicates\":" << c.duplicates << "}";
+       << ",\"duplicates\":" << c.duplicates << ",\"out_of_order\":" << c.out_of_order << "}";
     first = false;
   }
   os << "}}";

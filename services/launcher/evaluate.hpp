@@ -17,6 +17,7 @@ struct TopicCount {
   std::uint64_t distinct_ticks = 0;
   std::uint64_t missing_ticks = 0;  ///< between first and last, at the topic's period
   std::uint64_t duplicates = 0;
+  std::uint64_t out_of_order = 0;   ///< samples whose tick is before the one recorded just before
 };
 
 struct Evaluation {

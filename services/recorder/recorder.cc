@@ -120,7 +120,13 @@ void Recorder::drain() {
   for (auto& [topic, s] : streams_) {
     dds::RawSample sample;
     while (s.reader->take(sample)) {
-      const std::int64_t log = sample.meta.reception_time_ns > 0 ? sample.meta.reception_time_ns : nowNs();
+      // A reliable reader hands one writer's samples over in order, but a sample repaired after a
+      // loss carries the later time of its retransmission: ordering a stream by reception time
+      // would put it after samples it precedes. Log times stay monotonic per stream, so the merge
+      // across streams below keeps each stream in the order it was taken.
+      std::int64_t log = sample.meta.reception_time_ns > 0 ? sample.meta.reception_time_ns : nowNs();
+      log = std::max(log, s.last_log_ns);
+      s.last_log_ns = log;
       batch.push_back(Item{log, &s, std::move(sample)});
     }
   }

@@ -67,6 +67,7 @@ class Recorder {
     std::uint16_t channel = 0;
     std::uint32_t sequence = 0;
     std::uint64_t count = 0;
+    std::int64_t last_log_ns = 0;  ///< log time of the last sample written (monotonic per stream)
   };
 
   void discover();

@@ -451,8 +451,23 @@ void WbcService::advanceReference(std::uint64_t k) {
     if (fallback_) {
       advanceFallback(static_cast<double>(ref_tick_) * service::kPlantDt);
     } else {
-      ref_x_ = lipm::integrate(ref_x_, plan_.jerk().x(), service::kPlantDt);
-      ref_y_ = lipm::integrate(ref_y_, plan_.jerk().y(), service::kPlantDt);
+      // The plan's jerk holds over its own control period. Past it (the next plan is late: an
+      // ownership hand-over, a loaded machine in real time) the jerk is the one the plan
+      // predicted for that interval of its horizon, not the first one held on.
+      double jx = plan_.jerk().x(), jy = plan_.jerk().y();
+      const auto& h = plan_.horizon();
+      const double t = static_cast<double>(ref_tick_) * service::kPlantDt;
+      if (h.size() >= 3 && t >= h[1].t() - 1e-9) {
+        std::size_t i = 1;
+        while (i + 2 < h.size() && h[i + 1].t() <= t + 1e-9) ++i;
+        const double span = h[i + 1].t() - h[i].t();
+        if (span > 1e-9) {
+          jx = (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span;
+          jy = (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span;
+        }
+      }
+      ref_x_ = lipm::integrate(ref_x_, jx, service::kPlantDt);
+      ref_y_ = lipm::integrate(ref_y_, jy, service::kPlantDt);
     }
   }
 }

@@ -85,6 +85,7 @@ TEST_P(SchemeWalk, CanonicalWalkCompletesAndMatchesWalkLipm) {
     EXPECT_EQ(c.count, 10001u) << t;
     EXPECT_EQ(c.missing_ticks, 0u) << t;
     EXPECT_EQ(c.duplicates, 0u) << t;
+    EXPECT_EQ(c.out_of_order, 0u) << t;
   }
   // One plan per control tick (the MPC may repeat its last plan while the pipeline waits, e.g.
   // after the plant stopped: repeats carry the same tick).
