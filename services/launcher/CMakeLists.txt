@@ -5,3 +5,7 @@ walk_warnings(walk_launcher)
 add_executable(walk-launch main.cc)
 target_link_libraries(walk-launch PRIVATE walk_launcher)
 walk_warnings(walk-launch)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(walk_evaluate_test SOURCES test/evaluate_test.cc LIBS walk_launcher LABELS launcher)
+endif()

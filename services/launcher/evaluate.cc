@@ -17,13 +17,13 @@ namespace walk::launcher {
 
 namespace {
 struct TickSet {
-  std::set<std::uint64_t> seen;
+  std::map<std::uint64_t, std::uint64_t> seen;  // tick -> log time of its first sample [ns]
   std::uint64_t count = 0, dup = 0, back = 0, last = 0;
-  void add(std::uint64_t t) {
+  void add(std::uint64_t t, std::uint64_t log_ns) {
     if (count > 0 && t < last) ++back;
     last = t;
     ++count;
-    if (!seen.insert(t).second) ++dup;
+    if (!seen.emplace(t, log_ns).second) ++dup;
   }
   TopicCount finish(std::uint64_t period) const {
     TopicCount c;
@@ -32,8 +32,16 @@ struct TickSet {
     c.out_of_order = back;
     c.distinct_ticks = seen.size();
     if (seen.empty()) return c;
-    c.first_tick = *seen.begin();
-    c.last_tick = *seen.rbegin();
+    c.first_seen_ns = seen;
+    c.first_tick = seen.begin()->first;
+    c.last_tick = seen.rbegin()->first;
+    // The longest wall-clock wait for a new tick (with a hot standby, the failover).
+    for (auto it = seen.begin(), prev = it++; it != seen.end(); prev = it++) {
+      if (it->second > prev->second && it->second - prev->second > c.max_gap_ns) {
+        c.max_gap_ns = it->second - prev->second;
+        c.max_gap_after_tick = prev->first;
+      }
+    }
     const std::uint64_t expected = (c.last_tick - c.first_tick) / period + 1;
     c.missing_ticks = expected > seen.size() ? expected - seen.size() : 0;
     return c;
@@ -41,13 +49,24 @@ struct TickSet {
 };
 }  // namespace
 
+std::uint64_t TopicCount::longestWaitNear(std::uint64_t tick, std::uint64_t window) const {
+  std::uint64_t longest = 0;
+  auto it = first_seen_ns.lower_bound(tick > window ? tick - window : 0);
+  if (it == first_seen_ns.end()) return 0;
+  for (auto prev = it++; it != first_seen_ns.end() && prev->first <= tick + window; prev = it++)
+    if (it->second > prev->second) longest = std::max(longest, it->second - prev->second);
+  return longest;
+}
+
 std::string Evaluation::toJson() const {
   std::ostringstream os;
   os << std::setprecision(9) << "{\"file\":\"" << file << "\",\"truncated\":" << (truncated ? "true" : "false")
      << ",\"survived\":" << (survived ? "true" : "false") << ",\"reason\":\"" << reason << "\",\"fell\":"
      << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg << ",\"min_com_height\":" << min_com_height
      << ",\"min_margin_true_outside_impact\":" << min_margin_true_outside_impact
-     << ",\"relaxed_plans\":" << relaxed_plans << ",\"failed_plans\":" << failed_plans << ",\"lipm_summary\":"
+     << ",\"relaxed_plans\":" << relaxed_plans;
+  if (failover_ms >= 0) os << ",\"failover_ms\":" << failover_ms;
+  os << ",\"failed_plans\":" << failed_plans << ",\"lipm_summary\":"
      << summary.toJson() << ",\"messages\":{";
   bool first = true;
   for (const auto& [t, n] : messages) {
@@ -59,7 +78,8 @@ std::string Evaluation::toJson() const {
   for (const auto& [t, c] : ticks) {
     os << (first ? "" : ",") << "\"" << t << "\":{\"count\":" << c.count << ",\"first\":" << c.first_tick
        << ",\"last\":" << c.last_tick << ",\"distinct\":" << c.distinct_ticks << ",\"missing\":" << c.missing_ticks
-       << ",\"duplicates\":" << c.duplicates << ",\"out_of_order\":" << c.out_of_order << "}";
+       << ",\"duplicates\":" << c.duplicates << ",\"out_of_order\":" << c.out_of_order << ",\"max_gap_ms\":" << static_cast<double>(c.max_gap_ns) / 1e6
+       << ",\"max_gap_after_tick\":" << c.max_gap_after_tick << "}";
     first = false;
   }
   os << "}}";
@@ -102,7 +122,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
     if (topic == dds::topics::kGroundTruth) {
       msg::GroundTruth gt;
       if (!dds::decodeCdr(m.data, gt)) continue;
-      ticksets[topic].add(gt.tick());
+      ticksets[topic].add(gt.tick(), m.log_time);
       lipm::TickRecord r;
       r.t = gt.time();
       r.x = lipm::State(gt.com_position().x(), gt.com_velocity().x(), 0);
@@ -119,14 +139,14 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       e.min_com_height = std::min(e.min_com_height, gt.com_position().z());
     } else if (topic == dds::topics::kPlantState) {
       msg::PlantState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick());
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time);
     } else if (topic == dds::topics::kComState) {
       msg::ComState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick());
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time);
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
       if (dds::decodeCdr(m.data, p)) {
-        ticksets[topic].add(p.tick());
+        ticksets[topic].add(p.tick(), m.log_time);
         period = std::max(1, static_cast<int>(std::lround(p.control_period() / service::kPlantDt)));
         if (p.status() == "relaxed") ++e.relaxed_plans;
         if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
@@ -137,7 +157,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       }
     } else if (topic == dds::topics::kJointCommand) {
       msg::JointCommand c;
-      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick());
+      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick(), m.log_time);
     } else if (topic == dds::topics::kFootstepPlan) {
       msg::FootstepPlan p;
       if (dds::decodeCdr(m.data, p)) {

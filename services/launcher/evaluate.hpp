@@ -18,6 +18,13 @@ struct TopicCount {
   std::uint64_t missing_ticks = 0;  ///< between first and last, at the topic's period
   std::uint64_t duplicates = 0;
   std::uint64_t out_of_order = 0;   ///< samples whose tick is before the one recorded just before
+  /// The longest wall-clock wait [ns of log time] from one tick's first sample to the next tick's
+  /// (for mpc/com_plan with a hot standby: the failover), and the tick before it.
+  std::uint64_t max_gap_ns = 0, max_gap_after_tick = 0;
+  std::map<std::uint64_t, std::uint64_t> first_seen_ns;  ///< tick -> log time of its first sample
+  /// The longest wall-clock wait [ns] from one tick's first sample to the next tick's, over the
+  /// ticks from `tick` - `window` to `tick` + `window` (e.g. around the moment an MPC was killed).
+  std::uint64_t longestWaitNear(std::uint64_t tick, std::uint64_t window) const;
 };
 
 struct Evaluation {
@@ -35,6 +42,7 @@ struct Evaluation {
   int relaxed_plans = 0, failed_plans = 0;
   bool survived = false;
   std::string reason;                             ///< why not, if not
+  double failover_ms = -1;                        ///< set by walk-launch --standby --mpc-die-at
   std::string toJson() const;
 };
 

@@ -177,7 +177,15 @@ int main(int argc, char** argv) {
     // Evaluates the recordings of one run into summary.json and run.png of `out`; 0 survived, 4 did not.
     bool mpc_lost = false;  // the MPC died without a standby: the walk was cut short on purpose
     auto evaluate = [&](const std::vector<std::string>& files) -> int {
-      const auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
+      auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
+      if (standby && mpc_die_at >= 0 && ev.ticks.count(dds::topics::kComPlan)) {
+        // The failover: the longest wait for a new plan tick around the kill (the primary's last
+        // plan to the standby's first), in wall time.
+        const auto kill_tick = static_cast<std::uint64_t>(std::llround(mpc_die_at / service::kPlantDt));
+        ev.failover_ms = static_cast<double>(ev.ticks.at(dds::topics::kComPlan).longestWaitNear(kill_tick, 10)) / 1e6;
+        std::fprintf(stderr, "walk-launch: failover at t = %.3f s: %.1f ms of wall time between new plans\n", mpc_die_at,
+                     ev.failover_ms);
+      }
       {
         std::ofstream js(fs::path(out) / "summary.json");
         js << ev.toJson() << "\n";
