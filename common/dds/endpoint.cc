@@ -1,6 +1,8 @@
 #include "dds/endpoint.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -34,6 +36,21 @@ bool pollUntil(Pred pred, std::chrono::milliseconds timeout) {
 eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
   const auto s = ms.count() / 1000;
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(s), static_cast<uint32_t>((ms.count() % 1000) * 1000000));
+}
+
+/// WALK_OWNED_DEADLINE_MS: the deadline of the exclusive-ownership streams (mpc/com_plan) in
+/// place of the QoS file's 50 ms, for writers and readers alike (walk-launch --realtime sets it:
+/// a hot standby then takes over after that much silence of the primary). Unset, empty or not a
+/// positive number: the QoS file's.
+double ownedDeadlineOverride() {
+  const char* env = std::getenv("WALK_OWNED_DEADLINE_MS");
+  if (env == nullptr || *env == '\0') return 0.0;
+  char* end = nullptr;
+  const double ms = std::strtod(env, &end);
+  if (end == env || *end != '\0' || !(ms > 0.0) || ms > 60000.0)
+    throw std::invalid_argument(std::string("WALK_OWNED_DEADLINE_MS='") + env +
+                                "' is not a deadline in ms (a number in (0, 60000])");
+  return ms * 1e-3;
 }
 
 }  // namespace
@@ -70,6 +87,8 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
     }
   }
   if (ov.strength >= 0) qos.ownership_strength().value = static_cast<uint32_t>(ov.strength);
+  if (kind == TopicKind::kOwnedState && !ov.set)
+    if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");
@@ -162,6 +181,8 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const
       qos.history().depth = ov.history_depth;
     }
   }
+  if (kind == TopicKind::kOwnedState && !ov.set)
+    if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   impl_->reader = sub->create_datareader(t, qos, impl_.get(), fdds::StatusMask::data_available());
   if (impl_->reader == nullptr) {
     throw std::runtime_error("walk_dds: cannot create reader on '" + topic + "' (type '" + type_name + "')");

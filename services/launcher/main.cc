@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   std::string security_dir;
   std::vector<std::string> evaluate_only, wbc_args;
   int spin_us = -1;
+  double owned_deadline_ms = -1;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
@@ -136,6 +137,11 @@ int main(int argc, char** argv) {
                  "answering each other and polling takes the wake-up latency off each hop; 0 on the reduced plant, "
                  "whose ticks are so short that polling processes only take the CPU from the others)")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--plan-owner-deadline", owned_deadline_ms,
+                 "DDS deadline of mpc/com_plan in ms (env WALK_OWNED_DEADLINE_MS of the children): how long a "
+                 "silent primary MPC keeps the stream before a hot standby takes over (default 20 with --realtime, "
+                 "where the robot walks on during the hand-over; otherwise 0: the QoS file's 50)")
+      ->check(CLI::Range(0.0, 60000.0));
   app.add_option("--wbc-arg", wbc_args,
                  "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
       ->allow_extra_args(false);
@@ -303,6 +309,16 @@ int main(int argc, char** argv) {
     // 6-8x real time).
     if (spin_us < 0) spin_us = robot ? 500 : 0;
     setenv("WALK_DDS_SPIN_US", std::to_string(spin_us).c_str(), 1);
+    // In real time the plant runs on while a hot standby takes over; the controller plays the last
+    // plan's horizon meanwhile, so the push recovery starts that much later (with 50 ms, killing
+    // the primary at the push's very moment made the robot fall 2 of 3 times). The MPC publishes
+    // every 5 ms: 20 ms is four plans missed. In lockstep the wall-clock gaps between plans are
+    // not the robot's time; the QoS file's 50 ms stays.
+    if (owned_deadline_ms < 0) owned_deadline_ms = realtime ? 20.0 : 0.0;
+    if (owned_deadline_ms > 0)
+      setenv("WALK_OWNED_DEADLINE_MS", std::to_string(owned_deadline_ms).c_str(), 1);
+    else
+      unsetenv("WALK_OWNED_DEADLINE_MS");
 
     service::installStopHandlers();
     // The launcher's own view of the run: statuses, for progress and failures.
