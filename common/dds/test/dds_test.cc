@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -274,6 +275,43 @@ TEST(Discovery, MonitorListsRemoteTopic) {
       EXPECT_FALSE(e.exclusive_ownership);
     }
   }
+}
+
+// WALK_OWNED_DEADLINE_MS replaces the QoS file's deadline of the exclusive-ownership plan stream
+// (what walk-launch --realtime sets), as other participants discover it; a bad value is refused.
+TEST(Discovery, OwnedDeadlineFromTheEnvironment) {
+  const int domain = uniqueTestDomainId();
+  Participant mine("monitor", domain);
+  DiscoveryMonitor monitor(mine);
+  auto deadlineOf = [&](int strength) {
+    Participant other("other" + std::to_string(strength), domain);
+    Writer<walk::msg::ComPlan> w(other, topics::kComPlan, strength);
+    double d = -1;
+    const auto until = std::chrono::steady_clock::now() + 5s;
+    while (d < 0 && std::chrono::steady_clock::now() < until) {
+      for (const auto& e : monitor.endpoints())
+        if (e.topic == topics::kComPlan && e.is_writer && e.exclusive_ownership) d = e.deadline_s;
+      std::this_thread::sleep_for(10ms);
+    }
+    return d;
+  };
+  ::unsetenv("WALK_OWNED_DEADLINE_MS");
+  EXPECT_NEAR(deadlineOf(10), 0.050, 1e-9);  // deploy/qos/walk_qos.xml
+  ASSERT_EQ(::setenv("WALK_OWNED_DEADLINE_MS", "20", 1), 0);
+  // The first writer may still be listed until its participant's removal reaches the monitor.
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  double d = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    d = deadlineOf(20);
+    if (std::fabs(d - 0.020) < 1e-9) break;
+  }
+  EXPECT_NEAR(d, 0.020, 1e-9);
+  for (const char* bad : {"abc", "-5", "0", "20ms"}) {
+    ASSERT_EQ(::setenv("WALK_OWNED_DEADLINE_MS", bad, 1), 0);
+    Participant p("bad", domain);
+    EXPECT_THROW(Writer<walk::msg::ComPlan>(p, topics::kComPlan, 10), std::invalid_argument) << bad;
+  }
+  ::unsetenv("WALK_OWNED_DEADLINE_MS");
 }
 
 TEST(Raw, RawReaderBytesDecodeToPublishedValues) {

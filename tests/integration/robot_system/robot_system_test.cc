@@ -273,6 +273,30 @@ TEST(RobotSystem, RealTimeCanonicalWalkSurvives) {
   EXPECT_EQ(e.steps_done, 6);
 }
 
+// Real time, hot standby, the primary SIGKILLed at the push's very moment (2.5 s): the plant runs
+// on during the hand-over and the controller plays the last plan's horizon meanwhile, so the push
+// recovery starts as late as the failover. With mpc/com_plan's 20 ms real-time deadline
+// (walk-launch --plan-owner-deadline) the robot survives; with the QoS file's 50 ms it fell 2 of 3
+// times (README, "Hot standby").
+TEST(RobotSystem, RealTimeHotStandbyTakesOverAtThePush) {
+  const std::string out = outDir("robot-rt-standby");
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/main.yaml", "--out", out, "--realtime",
+                      "--standby", "--mpc-die-at", "2.5"},
+                     240, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid"), std::string::npos) << r.output;
+  const std::string summary = walk::testing::readFile(out + "/summary.json");
+  ASSERT_NE(summary.find("\"failover_ms\":"), std::string::npos) << summary;
+  const double failover_ms = std::stod(summary.substr(summary.find("\"failover_ms\":") + 14));
+  std::printf("real time, standby: failover %.1f ms of wall time\n", failover_ms);
+  EXPECT_GT(failover_ms, 5.0);    // at least one plan period without a plan
+  EXPECT_LT(failover_ms, 100.0);  // measured 20-50 ms (deploy/failover-sweep.sh --realtime)
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6);
+}
+
 // Real time without any controller: every joint command is lost, the servos hold their last
 // reference (the start posture) and every tick is counted as a missed deadline; the robot stands.
 TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
