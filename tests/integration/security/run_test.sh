@@ -69,7 +69,8 @@ for _ in $(seq 600); do
   kill -0 "$L" 2>/dev/null || fail "secure walk ended early: $(tail -n 20 "$WORK/walk.txt")"
   sleep 0.1
 done
-grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" || fail "secure walk did not start within 60 s"
+grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" ||
+  fail "secure walk did not start within 60 s: $(grep -c 'secure matching incomplete' "$WORK/walk.txt") attempts ended by incomplete secure matching; last lines: $(tail -n 12 "$WORK/walk.txt")"
 CTL="$BIN/walkctl"
 # 1. No credentials at all.
 env -u WALK_SECURITY_DIR "$CTL" echo plant/state --domain "$DOMAIN" --count 1 --timeout 3 > "$WORK/anon-echo.txt" 2>&1 &
