@@ -61,6 +61,9 @@ std::string RobotEvaluation::toJson() const {
      << ",\"max_cop_vs_lipm_between_touchdowns_time\":" << max_cop_vs_lipm_between_touchdowns_time
      << ",\"max_model_cop_vs_lipm\":" << max_model_cop_vs_lipm
      << ",\"max_model_cop_vs_lipm_time\":" << max_model_cop_vs_lipm_time
+     << ",\"max_model_cop_vs_lipm_x\":" << max_model_cop_vs_lipm_x << ",\"max_model_cop_vs_lipm_x_time\":"
+     << max_model_cop_vs_lipm_x_time << ",\"max_model_cop_vs_lipm_y\":" << max_model_cop_vs_lipm_y
+     << ",\"max_model_cop_vs_lipm_y_time\":" << max_model_cop_vs_lipm_y_time
      << ",\"rms_model_cop_vs_lipm\":" << rms_model_cop_vs_lipm << ",\"model_cop_ticks\":" << model_cop_ticks
      << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
      << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
@@ -230,6 +233,14 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       if (mm > e.max_model_cop_vs_lipm) {
         e.max_model_cop_vs_lipm = mm;
         e.max_model_cop_vs_lipm_time = r.t;
+      }
+      if (std::fabs(dm.x()) > e.max_model_cop_vs_lipm_x) {
+        e.max_model_cop_vs_lipm_x = std::fabs(dm.x());
+        e.max_model_cop_vs_lipm_x_time = r.t;
+      }
+      if (std::fabs(dm.y()) > e.max_model_cop_vs_lipm_y) {
+        e.max_model_cop_vs_lipm_y = std::fabs(dm.y());
+        e.max_model_cop_vs_lipm_y_time = r.t;
       }
     }
     if (!r.in_impact && r.have_plan && r.t >= start_transient) {

@@ -62,6 +62,10 @@ struct RobotEvaluation {
   /// transient. max_cop_vs_lipm above is what the robot did (contact forces against the plan).
   double max_model_cop_vs_lipm = 0;
   double max_model_cop_vs_lipm_time = 0;
+  /// The same per axis: y is the lateral position the paper's Figs. 1 and 2 draw, and its "always
+  /// less than 2 cm" is said of those figures; x, sagittal, has the swing leg's forward swing.
+  double max_model_cop_vs_lipm_x = 0, max_model_cop_vs_lipm_x_time = 0;
+  double max_model_cop_vs_lipm_y = 0, max_model_cop_vs_lipm_y_time = 0;
   double rms_model_cop_vs_lipm = 0;
   std::uint64_t model_cop_ticks = 0;   ///< ticks compared
   double rms_com_position = 0;          ///< [m] estimator vs ground truth, outside impacts

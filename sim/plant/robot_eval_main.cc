@@ -37,10 +37,11 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr,
                  "walk-robot-eval: %s%s%s; Fig. 2, largest |CoP - LIPM CoP| outside impacts: whole model on the "
-                 "reference %.4f m at t = %.3f s (RMS %.4f m), contact forces %.4f m at t = %.3f s (RMS %.4f m); "
-                 "estimator RMS %.4f m, %.4f m/s\n",
+                 "reference %.4f m at t = %.3f s (RMS %.4f m; lateral %.4f m, sagittal %.4f m), contact forces "
+                 "%.4f m at t = %.3f s (RMS %.4f m); estimator RMS %.4f m, %.4f m/s\n",
                  e.survived ? "SURVIVED" : "DID NOT SURVIVE", e.survived ? "" : ": ", e.reason.c_str(),
-                 e.max_model_cop_vs_lipm, e.max_model_cop_vs_lipm_time, e.rms_model_cop_vs_lipm, e.max_cop_vs_lipm,
+                 e.max_model_cop_vs_lipm, e.max_model_cop_vs_lipm_time, e.rms_model_cop_vs_lipm,
+                 e.max_model_cop_vs_lipm_y, e.max_model_cop_vs_lipm_x, e.max_cop_vs_lipm,
                  e.max_cop_vs_lipm_time, e.rms_cop_vs_lipm, e.rms_com_position, e.rms_com_velocity);
     return e.survived ? 0 : 4;
   });

@@ -56,15 +56,21 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
               scheme.c_str(), e.survived, e.steps_done, e.steps_planned, e.min_support_margin, e.max_cop_vs_lipm,
               e.max_cop_vs_lipm_time, e.rms_cop_vs_lipm);
   std::printf("[%s] Fig. 2 (the paper's: one motion, two models): max |CoP whole model - CoP (1)| %.4f m at t = %.3f s "
-              "(RMS %.4f m, %llu ticks)\n",
+              "(RMS %.4f m, %llu ticks); lateral %.4f m at t = %.3f s, sagittal %.4f m at t = %.3f s\n",
               scheme.c_str(), e.max_model_cop_vs_lipm, e.max_model_cop_vs_lipm_time, e.rms_model_cop_vs_lipm,
-              static_cast<unsigned long long>(e.model_cop_ticks));
+              static_cast<unsigned long long>(e.model_cop_ticks), e.max_model_cop_vs_lipm_y,
+              e.max_model_cop_vs_lipm_y_time, e.max_model_cop_vs_lipm_x, e.max_model_cop_vs_lipm_x_time);
   ASSERT_EQ(e.ticks.size(), 10001u);
   // Every tick after the start transient has the whole model's CoP of the controller's reference.
   EXPECT_GE(e.model_cop_ticks, 9900u);
   // The whole model's CoP stays within a swing leg's reach of (1) (measured 3.7-4.8 cm; a
   // reference that shakes, e.g. integrating a plan's jerk from the wrong state, gives 20 cm).
   EXPECT_LT(e.max_model_cop_vs_lipm, 0.06);
+  // Laterally, the axis of the paper's Figs. 1 and 2 and of its "always less than 2 cm": measured
+  // 0.9 (tracking), 2.3 (preview, 120 ms after the last touchdown, where its plan reacts to the
+  // landing) and 1.4 cm (qp). Sagittally the swing leg's forward swing gives 3.7-4.8 cm.
+  EXPECT_LT(e.max_model_cop_vs_lipm_y, 0.03);
+  EXPECT_LE(e.max_model_cop_vs_lipm_y, e.max_model_cop_vs_lipm);
   EXPECT_GT(e.max_model_cop_vs_lipm, 0.0);
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_planned, 6);
