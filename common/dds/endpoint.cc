@@ -40,8 +40,8 @@ eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
 
 /// WALK_OWNED_DEADLINE_MS: the deadline of the exclusive-ownership streams (mpc/com_plan) in
 /// place of the QoS file's 50 ms, for writers and readers alike (walk-launch --realtime sets it:
-/// a hot standby then takes over after that much silence of the primary). Unset, empty or not a
-/// positive number: the QoS file's.
+/// a hot standby then takes over after that much silence of the primary). Unset or empty: the QoS
+/// file's; anything but a number of ms in (0, 60000] is an error naming the variable.
 double ownedDeadlineOverride() {
   const char* env = std::getenv("WALK_OWNED_DEADLINE_MS");
   if (env == nullptr || *env == '\0') return 0.0;

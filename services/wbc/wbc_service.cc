@@ -41,6 +41,19 @@ std::string checkPlanForRobot(const msg::ComPlan& p) {
   return "";
 }
 
+void planJerkAt(const msg::ComPlan& p, double t, double& jx, double& jy) {
+  jx = p.jerk().x();
+  jy = p.jerk().y();
+  const auto& h = p.horizon();
+  if (h.size() < 3 || t < h[1].t() - 1e-9) return;
+  std::size_t i = 1;
+  while (i + 2 < h.size() && h[i + 1].t() <= t + 1e-9) ++i;
+  const double span = h[i + 1].t() - h[i].t();
+  if (span <= 1e-9) return;
+  jx = (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span;
+  jy = (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span;
+}
+
 robot::ComReference referenceFromPlan(const msg::ComPlan& p, double t) {
   const auto& h = p.horizon()[0];
   robot::ComReference r;
@@ -454,18 +467,8 @@ void WbcService::advanceReference(std::uint64_t k) {
       // The plan's jerk holds over its own control period. Past it (the next plan is late: an
       // ownership hand-over, a loaded machine in real time) the jerk is the one the plan
       // predicted for that interval of its horizon, not the first one held on.
-      double jx = plan_.jerk().x(), jy = plan_.jerk().y();
-      const auto& h = plan_.horizon();
-      const double t = static_cast<double>(ref_tick_) * service::kPlantDt;
-      if (h.size() >= 3 && t >= h[1].t() - 1e-9) {
-        std::size_t i = 1;
-        while (i + 2 < h.size() && h[i + 1].t() <= t + 1e-9) ++i;
-        const double span = h[i + 1].t() - h[i].t();
-        if (span > 1e-9) {
-          jx = (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span;
-          jy = (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span;
-        }
-      }
+      double jx = 0, jy = 0;
+      planJerkAt(plan_, static_cast<double>(ref_tick_) * service::kPlantDt, jx, jy);
       ref_x_ = lipm::integrate(ref_x_, jx, service::kPlantDt);
       ref_y_ = lipm::integrate(ref_y_, jy, service::kPlantDt);
     }

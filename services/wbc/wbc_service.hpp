@@ -73,6 +73,12 @@ std::string checkPlanForRobot(const msg::ComPlan& p);
 /// from horizon[0] with zero velocity and acceleration). Loop-safe.
 robot::ComReference referenceFromPlan(const msg::ComPlan& p, double elapsed);
 
+/// The jerk (x, y) the plan asks for at time `t` [s, plant time]: its own jerk over its first
+/// horizon interval (its control period) and before; past it, the jerk its predicted horizon has
+/// over the interval containing t (from the samples' accelerations; the last interval's beyond
+/// the end). What a late plan is played with. Loop-safe.
+void planJerkAt(const msg::ComPlan& p, double t, double& jx, double& jy);
+
 /// Footstep plan message -> the controller's plan. Throws std::invalid_argument on a bad side,
 /// NaN or inverted times.
 robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p);

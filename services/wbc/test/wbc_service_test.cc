@@ -46,6 +46,55 @@ TEST(WbcReference, MatchesCartTableIntegration) {
   }
 }
 
+// A late plan is played with its horizon's jerks: a horizon made by integrating known jerks over
+// its intervals (the MPC's first interval is its 5 ms control period, the rest 10 ms here) gives
+// back those jerks, and integrating tick by tick with them from horizon[0] lands on every sample.
+TEST(WbcReference, LatePlanFollowsItsHorizon) {
+  const double jerks[][2] = {{3.0, -7.0}, {-2.0, 4.0}, {5.0, 1.5}, {-1.0, -3.0}};
+  const double spans[] = {0.005, 0.010, 0.010, 0.010};
+  msg::ComPlan p = makePlan();  // jerk (3, -7) at t = 0.1
+  lipm::State x(0.01, 0.3, -0.5), y(-0.02, 0.1, 1.2);
+  double t = 0.1;
+  for (int i = 0; i < 4; ++i) {
+    x = lipm::integrate(x, jerks[i][0], spans[i]);
+    y = lipm::integrate(y, jerks[i][1], spans[i]);
+    t += spans[i];
+    msg::HorizonSample h;
+    h.t(t);
+    h.com_position(vec3(x(0), y(0), 0.8));
+    h.com_velocity(vec3(x(1), y(1), 0.0));
+    h.com_acceleration(vec3(x(2), y(2), 0.0));
+    p.horizon().push_back(h);
+  }
+  double jx = 0, jy = 0;
+  // Inside the first interval (and before it): the plan's own jerk, exactly.
+  for (double s : {0.09, 0.1, 0.102, 0.1049}) {
+    planJerkAt(p, s, jx, jy);
+    EXPECT_EQ(jx, 3.0) << s;
+    EXPECT_EQ(jy, -7.0) << s;
+  }
+  // Later intervals, and past the end the last one's.
+  const std::pair<double, int> at[] = {{0.105, 1}, {0.110, 1}, {0.1149, 1}, {0.115, 2}, {0.131, 3}, {0.2, 3}};
+  for (const auto& [s, k] : at) {
+    planJerkAt(p, s, jx, jy);
+    EXPECT_NEAR(jx, jerks[k][0], 1e-6) << s;
+    EXPECT_NEAR(jy, jerks[k][1], 1e-6) << s;
+  }
+  // Played open loop at 1 kHz from horizon[0], the reference passes through every sample.
+  lipm::State rx(0.01, 0.3, -0.5), ry(-0.02, 0.1, 1.2);
+  for (int k = 0; k < 35; ++k) {
+    planJerkAt(p, 0.1 + k * 1e-3, jx, jy);
+    rx = lipm::integrate(rx, jx, 1e-3);
+    ry = lipm::integrate(ry, jy, 1e-3);
+    for (const auto& h : p.horizon())
+      if (std::fabs(h.t() - (0.1 + (k + 1) * 1e-3)) < 1e-9) {
+        EXPECT_NEAR(rx(0), h.com_position().x(), 1e-9) << h.t();
+        EXPECT_NEAR(ry(1), h.com_velocity().y(), 1e-9) << h.t();
+        EXPECT_NEAR(rx(2), h.com_acceleration().x(), 1e-9) << h.t();
+      }
+  }
+}
+
 TEST(WbcReference, RejectsBadPlans) {
   EXPECT_EQ(checkPlanForRobot(makePlan()), "");
   msg::ComPlan p = makePlan();
