@@ -67,6 +67,8 @@ class Estimator {
   bool have_plan_ = false;
   std::uint64_t published_ = 0;
   bool flow_control_ = true;
+  int flow_timeouts_ = 0;        ///< flow-control waits of 0.5 s that timed out (the first few are logged)
+  bool flow_timed_out_ = false;  ///< the last flow-control wait timed out
   std::uint64_t rejected_ = 0;
 };
 
