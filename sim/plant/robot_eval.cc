@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -314,6 +315,12 @@ void plotFig2(const RobotEvaluation& e, const std::string& png, const std::strin
       const int c = lat ? 1 : 0;
       auto& ax = fig.axes(axis, col);
       ax.title = title + (col == 0 ? ": reference motion, whole model vs (1), " : ": robot, contact forces vs MPC plan, ") + (lat ? "lateral (y)" : "sagittal (x)");
+      if (col == 0 && e.model_cop_ticks > 0) {
+        char max[64];
+        std::snprintf(max, sizeof max, ", max difference %.1f cm",
+                      100.0 * (lat ? e.max_model_cop_vs_lipm_y : e.max_model_cop_vs_lipm_x));
+        ax.title += max;
+      }
       ax.xlabel = "time [s]";
       ax.ylabel = lat ? "y [m]" : "x [m]";
       plot::Series com, a, b, lo, hi;
