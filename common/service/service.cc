@@ -237,6 +237,17 @@ msg::WalkCommand toWalkCommand(const lipm::WalkParams& w, std::uint32_t id) {
   return c;
 }
 
+void FlowControl::afterWrite(const dds::detail::WriterBase& writer, std::uint64_t published) {
+  if (!enabled_ || published % every_ != 0) return;
+  const bool acked = writer.waitForAcknowledgments(std::chrono::milliseconds(timed_out_ ? 20 : 500));
+  if (!acked && !timed_out_ && ++timeouts_ <= 3)
+    std::fprintf(stderr,
+                 "%s: flow control: not every reader of %s acknowledged within 0.5 s (one that died?); waiting "
+                 "20 ms only until they do\n",
+                 who_.c_str(), writer.topicName().c_str());
+  timed_out_ = !acked;
+}
+
 void waitForPeers(const std::string& who, dds::Reader<msg::ServiceStatus>& status,
                   const std::vector<std::string>& require, double timeout_s,
                   const std::vector<const dds::detail::WriterBase*>& writers) {

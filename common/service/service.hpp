@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lipm/support.hpp"
@@ -80,6 +81,27 @@ void armExitWatchdog(double seconds, int code);
 /// the service, for messages.
 bool requireMatchedReaders(const std::string& who, const dds::detail::WriterBase& writer,
                            std::chrono::milliseconds timeout);
+
+/// Lockstep flow control of one writer: every `every` samples, wait until every reader has
+/// acknowledged everything written, so no reader (the recorder) falls further behind than the
+/// writers' history. A reader that died (SIGKILL) stays matched until discovery drops it (its
+/// lease, 20 s) and never acknowledges: after one wait timed out (0.5 s) the next ones wait 20 ms
+/// only, until one succeeds again; the first few timeouts are logged. Off: no waits (real time).
+class FlowControl {
+ public:
+  FlowControl(std::string who, std::uint64_t every) : who_(std::move(who)), every_(every) {}
+  void setEnabled(bool on) { enabled_ = on; }
+  /// After the `published`-th sample was written on `writer`. Loop-safe (waits only every
+  /// `every` samples; logs only on a timeout).
+  void afterWrite(const dds::detail::WriterBase& writer, std::uint64_t published);
+
+ private:
+  std::string who_;
+  std::uint64_t every_;
+  bool enabled_ = true;
+  bool timed_out_ = false;  ///< the last wait timed out
+  int timeouts_ = 0;        ///< 0.5 s waits that timed out
+};
 
 /// Before tick 0 of a plant: waits until every service of `require` said ready (or running) on
 /// `status`, then requireMatchedReaders(5 s) for each writer of `writers`. Throws

@@ -1,6 +1,7 @@
 #include "services/launcher/evaluate.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <iomanip>
 #include <set>
@@ -16,6 +17,22 @@
 namespace walk::launcher {
 
 namespace {
+/// The longest wall-clock wait [ns] from one tick's first sample to the next tick's, over the
+/// ticks `from`..`to` of `seen` (tick -> log time); `after` gets the tick before it.
+std::uint64_t longestWait(const std::map<std::uint64_t, std::uint64_t>& seen, std::uint64_t from, std::uint64_t to,
+                          std::uint64_t* after = nullptr) {
+  std::uint64_t longest = 0;
+  auto it = seen.lower_bound(from);
+  if (it == seen.end()) return 0;
+  for (auto prev = it++; it != seen.end() && prev->first <= to; prev = it++) {
+    if (it->second > prev->second && it->second - prev->second > longest) {
+      longest = it->second - prev->second;
+      if (after) *after = prev->first;
+    }
+  }
+  return longest;
+}
+
 struct TickSet {
   std::map<std::uint64_t, std::uint64_t> seen;  // tick -> log time of its first sample [ns]
   std::uint64_t count = 0, dup = 0, back = 0, last = 0;
@@ -25,37 +42,28 @@ struct TickSet {
     ++count;
     if (!seen.emplace(t, log_ns).second) ++dup;
   }
-  TopicCount finish(std::uint64_t period) const {
+  /// Once, at the end: the counts, and the ticks' log times moved into the result.
+  TopicCount finish(std::uint64_t period) {
     TopicCount c;
     c.count = count;
     c.duplicates = dup;
     c.out_of_order = back;
     c.distinct_ticks = seen.size();
     if (seen.empty()) return c;
-    c.first_seen_ns = seen;
     c.first_tick = seen.begin()->first;
     c.last_tick = seen.rbegin()->first;
     // The longest wall-clock wait for a new tick (with a hot standby, the failover).
-    for (auto it = seen.begin(), prev = it++; it != seen.end(); prev = it++) {
-      if (it->second > prev->second && it->second - prev->second > c.max_gap_ns) {
-        c.max_gap_ns = it->second - prev->second;
-        c.max_gap_after_tick = prev->first;
-      }
-    }
+    c.max_gap_ns = longestWait(seen, c.first_tick, c.last_tick, &c.max_gap_after_tick);
     const std::uint64_t expected = (c.last_tick - c.first_tick) / period + 1;
     c.missing_ticks = expected > seen.size() ? expected - seen.size() : 0;
+    c.first_seen_ns = std::move(seen);
     return c;
   }
 };
 }  // namespace
 
 std::uint64_t TopicCount::longestWaitNear(std::uint64_t tick, std::uint64_t window) const {
-  std::uint64_t longest = 0;
-  auto it = first_seen_ns.lower_bound(tick > window ? tick - window : 0);
-  if (it == first_seen_ns.end()) return 0;
-  for (auto prev = it++; it != first_seen_ns.end() && prev->first <= tick + window; prev = it++)
-    if (it->second > prev->second) longest = std::max(longest, it->second - prev->second);
-  return longest;
+  return longestWait(first_seen_ns, tick > window ? tick - window : 0, tick + window);
 }
 
 std::string Evaluation::toJson() const {
@@ -172,7 +180,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
     }
   }
-  for (const auto& [t, ts] : ticksets)
+  for (auto& [t, ts] : ticksets)
     e.ticks[t] = ts.finish(t == dds::topics::kComPlan ? static_cast<std::uint64_t>(period) : 1u);
   if (!impacts.empty()) {
     e.impact_start = impacts.front().first;

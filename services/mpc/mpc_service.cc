@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "dds/topics.hpp"
 #include "service/service.hpp"
@@ -117,17 +116,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   have_out_ = true;
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.
-  // A reader that died (SIGKILL) stays matched until discovery drops it (its lease, 20 s) and
-  // never acknowledges: after one wait timed out, the next ones wait 20 ms only, until one
-  // succeeds again (the dead reader dropped). A live slow reader still gets time to catch up.
-  if (flow_control_ && published_ % 200 == 0) {
-    const auto wait = std::chrono::milliseconds(flow_timed_out_ ? 20 : 500);
-    const bool acked = plan_writer_.waitForAcknowledgments(wait);
-    if (!acked && !flow_timed_out_ && ++flow_timeouts_ <= 3)
-      std::fprintf(stderr, "walk-mpc: flow control: not every reader of mpc/com_plan acknowledged within 0.5 s (one that "
-                           "died?); waiting 20 ms only until they do\n");
-    flow_timed_out_ = !acked;
-  }
+  flow_.afterWrite(plan_writer_.base(), published_);
   if (st == lipm::MpcStatus::Relaxed || st == lipm::MpcStatus::Failed) {
     status_.publishError(dds::status::kDegraded, std::string("qp ") + lipm::to_string(st) + " at tick " +
                                                      std::to_string(s.tick()));

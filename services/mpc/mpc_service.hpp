@@ -24,6 +24,7 @@
 #include "dds/writer.hpp"
 #include "lipm/mpc.hpp"
 #include "scenario/scenario.hpp"
+#include "service/service.hpp"
 
 namespace walk::mpc {
 
@@ -56,9 +57,7 @@ class MpcService {
   msg::ComState last_state_;
   bool have_state_ = false;
   std::uint64_t published_ = 0;
-  bool flow_control_ = true;
-  int flow_timeouts_ = 0;        ///< flow-control waits of 0.5 s that timed out (the first few are logged)
-  bool flow_timed_out_ = false;  ///< the last flow-control wait timed out
+  service::FlowControl flow_{"walk-mpc", 200};
   std::uint64_t repeated_ = 0;
   std::uint64_t rejected_ = 0;
   bool have_out_ = false;
@@ -68,7 +67,7 @@ class MpcService {
   void setDieAt(double t) { die_at_ = t; }
   /// Lockstep (default): every 200 plans, wait up to 0.5 s until every reader has acknowledged.
   /// Off in real time, where a dead reader would hold the loop that long.
-  void setFlowControl(bool on) { flow_control_ = on; }
+  void setFlowControl(bool on) { flow_.setEnabled(on); }
 
  private:
   double die_at_ = -1.0;

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "dds/topics.hpp"
 #include "service/service.hpp"
@@ -93,17 +92,7 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
   com_writer_.write(out);
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.
-  // A reader that died (SIGKILL) stays matched until discovery drops it (its lease, 20 s) and
-  // never acknowledges: after one wait timed out, the next ones wait 20 ms only, until one
-  // succeeds again (the dead reader dropped). A live slow reader still gets time to catch up.
-  if (flow_control_ && published_ % 1000 == 0) {
-    const auto wait = std::chrono::milliseconds(flow_timed_out_ ? 20 : 500);
-    const bool acked = com_writer_.waitForAcknowledgments(wait);
-    if (!acked && !flow_timed_out_ && ++flow_timeouts_ <= 3)
-      std::fprintf(stderr, "walk-estimator: flow control: not every reader of estimator/com_state acknowledged within 0.5 s (one that "
-                           "died?); waiting 20 ms only until they do\n");
-    flow_timed_out_ = !acked;
-  }
+  flow_.afterWrite(com_writer_.base(), published_);
   if (published_ % 200 == 1) {
     status_.publish(dds::status::kRunning, s.tick(), s.time(),
                     std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());

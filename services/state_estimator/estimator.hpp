@@ -23,6 +23,7 @@
 #include "dds/writer.hpp"
 #include "lipm/support.hpp"
 #include "scenario/scenario.hpp"
+#include "service/service.hpp"
 
 namespace walk::estimator {
 
@@ -47,7 +48,7 @@ class Estimator {
   /// Setup-only: waits until the plant state has a writer and the CoM state a reader.
   /// Lockstep (default): every 1000 states, wait up to 0.5 s until every reader (the recorder)
   /// has acknowledged. Off in real time, where a dead reader would hold the loop that long.
-  void setFlowControl(bool on) { flow_control_ = on; }
+  void setFlowControl(bool on) { flow_.setEnabled(on); }
   bool waitForPeers(std::chrono::milliseconds timeout);
   /// One tick: waits up to `timeout` for a plant state; publishes its ComState (quality 0, status
   /// degraded, when the source failed or the state is out of range). Returns false on timeout.
@@ -66,9 +67,7 @@ class Estimator {
   lipm::SupportSchedule schedule_;
   bool have_plan_ = false;
   std::uint64_t published_ = 0;
-  bool flow_control_ = true;
-  int flow_timeouts_ = 0;        ///< flow-control waits of 0.5 s that timed out (the first few are logged)
-  bool flow_timed_out_ = false;  ///< the last flow-control wait timed out
+  service::FlowControl flow_{"walk-estimator", 1000};
   std::uint64_t rejected_ = 0;
 };
 

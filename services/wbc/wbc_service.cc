@@ -337,7 +337,7 @@ bool WbcService::step(milliseconds timeout) {
     }
   }
   if (mpc_tick || !have_plan_) {
-    msg::ComPlan p;
+    msg::ComPlan& p = plan_in_;
     if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
       // In the fallback, only a plan already there for this tick (a restarted MPC) ends it.
       const bool tolerate_late = opt_.plan_wait >= 0.0 && have_plan_ && !fallback_;
@@ -446,7 +446,7 @@ bool WbcService::applyPlan(msg::ComPlan& p, std::uint64_t k, double t) {
     ref_y_ += a * (hy - ref_y_);
     ref_z_ = h.com_position().z();
     ref_tick_ = k;
-    plan_ = std::move(p);
+    std::swap(plan_, p);  // p keeps the old plan's buffers for the next take
     accepted = have_plan_;  // (the first plan also sets the reference: blend 1)
     have_plan_ = true;
   } else {

@@ -121,8 +121,9 @@ class WbcService {
   /// Sends cmd_, computed ahead for the state `s`, and computes the next one ahead.
   void sendAhead(const msg::PlantState& s, std::chrono::steady_clock::time_point t0);
   void undoAhead();
-  /// Applies a received plan at tick k (validity, the end of a fallback, the reference). Returns
-  /// true if a valid plan replaced a plan in force.
+  /// Applies a received plan at tick k (validity, the end of a fallback, the reference); a valid
+  /// one is swapped into plan_ (p then holds the old plan). Returns true if a valid plan replaced
+  /// a plan in force.
   bool applyPlan(msg::ComPlan& p, std::uint64_t k, double t);
 
   WbcServiceOptions opt_;
@@ -163,7 +164,9 @@ class WbcService {
   bool overdue_ = false;  // an MPC tick's plan is late (plan_wait): see step()
   std::uint64_t overdue_tick_ = 0, late_plans_ = 0;
   std::chrono::steady_clock::time_point overdue_since_;
-  msg::ComPlan late_plan_, plan_scratch_;  // the newest late plan, and a sample being taken  // footsteps the fallback cancelled (plans are then ignored)
+  // The newest late plan, a sample being taken, this MPC tick's plan: members, so that taking a
+  // plan reuses their buffers (applyPlan swaps a taken plan with plan_).
+  msg::ComPlan late_plan_, plan_scratch_, plan_in_;
   bool told_plans_ignored_ = false;
   double fallback_t0_ = 0.0;     // [s] reference time at the fallback
   Eigen::Matrix<double, 2, 2> fallback_offset_ = Eigen::Matrix<double, 2, 2>::Zero();  // (axis, pos/vel)

@@ -33,10 +33,13 @@ std::string outDir(const std::string& name) {
   return d.string();
 }
 
-// Runs a scenario through deploy/launch.sh (hard timeout; launch.sh stops what it started).
-walk::testing::RunResult launch(const std::string& scenario, const std::string& out) {
-  return run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/" + scenario, "--out", out}, 240,
-             out + "/launch.txt");
+// Runs deploy/scenarios/`scenario` through deploy/launch.sh into `out`, `args` after (hard timeout;
+// launch.sh stops what it started).
+walk::testing::RunResult launch(const std::string& scenario, const std::string& out,
+                                const std::vector<std::string>& args = {}) {
+  std::vector<std::string> argv{kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/" + scenario, "--out", out};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run(argv, 240, out + "/launch.txt");
 }
 
 class RobotScheme : public ::testing::TestWithParam<std::string> {};
@@ -112,9 +115,7 @@ TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
 // tick, the primary's then the standby's.
 TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
   const std::string out = outDir("robot-standby");
-  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/main.yaml", "--out", out, "--standby",
-                      "--mpc-die-at", "2.55"},
-                     240, out + "/launch.txt");
+  const auto r = launch("main.yaml", out, {"--standby", "--mpc-die-at", "2.55"});
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid"), std::string::npos) << r.output;
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -167,9 +168,7 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
   for (int i = 0; i < 2; ++i) {
     const std::string out = outDir("robot-repeat-" + std::to_string(i));
     const auto r = i == 0 ? launch("robot-canonical-tracking.yaml", out)
-                          : run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-tracking.yaml",
-                                 "--out", out, "--wbc-arg=--no-pipeline"},
-                                240, out + "/launch.txt");
+                          : launch("robot-canonical-tracking.yaml", out, {"--wbc-arg=--no-pipeline"});
     if (i == 1) {
       const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
       EXPECT_NE(wbc.find("(0 computed ahead"), std::string::npos) << wbc;
@@ -212,9 +211,7 @@ class MpcLoss : public ::testing::TestWithParam<double> {};
 TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
   const double die_at = GetParam();
   const std::string out = outDir("robot-mpc-lost-" + std::to_string(static_cast<int>(die_at * 1000)));
-  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-preview.yaml", "--out", out,
-                      "--mpc-die-at", std::to_string(die_at)},
-                     240, out + "/launch.txt");
+  const auto r = launch("robot-canonical-preview.yaml", out, {"--mpc-die-at", std::to_string(die_at)});
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_NE(r.output.find("DEGRADED: walk-mpc"), std::string::npos) << r.output;
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -264,9 +261,7 @@ INSTANTIATE_TEST_SUITE_P(RobotSystem, MpcLoss, ::testing::Values(3.6, 6.55));
 // hundred at most answered late.
 TEST(RobotSystem, RealTimeCanonicalWalkSurvives) {
   const std::string out = outDir("robot-realtime-qp");
-  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/robot-canonical-qp.yaml", "--out", out,
-                      "--realtime"},
-                     240, out + "/launch.txt");
+  const auto r = launch("robot-canonical-qp.yaml", out, {"--realtime"});
   ASSERT_FALSE(r.timed_out) << r.output;
   const std::string plant = walk::testing::readFile(out + "/logs/walk-plant.log");
   ASSERT_NE(plant.find(" missed deadlines"), std::string::npos) << plant;
@@ -286,9 +281,7 @@ TEST(RobotSystem, RealTimeCanonicalWalkSurvives) {
 // times (README, "Hot standby").
 TEST(RobotSystem, RealTimeHotStandbyTakesOverAtThePush) {
   const std::string out = outDir("robot-rt-standby");
-  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/main.yaml", "--out", out, "--realtime",
-                      "--standby", "--mpc-die-at", "2.5"},
-                     240, out + "/launch.txt");
+  const auto r = launch("main.yaml", out, {"--realtime", "--standby", "--mpc-die-at", "2.5"});
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid"), std::string::npos) << r.output;
   const std::string summary = walk::testing::readFile(out + "/summary.json");
