@@ -202,6 +202,12 @@ int ReaderBase::matched() const {
   return st.current_count;
 }
 
+std::uint64_t ReaderBase::rejected() const {
+  fdds::SampleRejectedStatus st;
+  impl_->reader->get_sample_rejected_status(st);
+  return static_cast<std::uint64_t>(st.total_count);
+}
+
 bool ReaderBase::waitForWriters(int n, std::chrono::milliseconds timeout) const {
   return pollUntil([&] { return matched() >= n; }, timeout);
 }

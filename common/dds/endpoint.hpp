@@ -80,6 +80,9 @@ class ReaderBase {
 
   int matched() const;
   bool waitForWriters(int n, std::chrono::milliseconds timeout) const;
+  /// Samples the reader's DDS history refused (SampleRejectedStatus: history or resource limits
+  /// full) since it was created. Loop-safe.
+  std::uint64_t rejected() const;
   const std::string& topicName() const { return topic_; }
 
  private:

@@ -388,8 +388,7 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
   }
   applyNetworkOverrides(qos);
   if (const char* no_shm = std::getenv("WALK_DDS_NO_SHM"); no_shm != nullptr && std::string(no_shm) == "1") {
-    // UDP only (walk-recorder --udp-only): a participant restarted after a SIGKILL may take the
-    // dead one's shared-memory port, which the writers still hold mapped from before.
+    // UDP only (walk-recorder --udp-only, or a whole deployment): no shared-memory transport.
     if (!dropSharedMemory(qos))
       throw std::runtime_error("walk_dds: WALK_DDS_NO_SHM=1 needs a UDPv4 transport in profile 'walk_participant'");
   }

@@ -56,6 +56,8 @@ class RawReader : private detail::SampleSink {
   std::size_t pending() const { return mailbox_.pending(); }
   std::uint64_t received() const { return mailbox_.received(); }
   std::uint64_t dropped() const { return mailbox_.dropped(); }
+  /// Samples refused by the DDS history (see detail::ReaderBase::rejected). Loop-safe.
+  std::uint64_t rejected() const { return base_->rejected(); }
   int matched() const;
   bool waitForWriters(int n, std::chrono::milliseconds timeout) const;
   const RawTopic& topic() const { return topic_; }

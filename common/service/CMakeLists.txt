@@ -1,10 +1,14 @@
 # walk_service: what every service process shares (signals, command line, plan conversions,
 # input validation). Services depend on common/, never on each other.
 find_package(CLI11 REQUIRED)
+# walk_realtime: SCHED_FIFO, locked memory, CPU affinity (POSIX only; the recorder uses it too).
+add_library(walk_realtime realtime.cc)
+target_include_directories(walk_realtime PUBLIC ${PROJECT_SOURCE_DIR}/common)
+walk_warnings(walk_realtime)
 add_library(walk_service service.cc)
 target_include_directories(walk_service PUBLIC ${PROJECT_SOURCE_DIR}/common)
 find_package(Threads REQUIRED)
-target_link_libraries(walk_service PUBLIC walk_lipm walk_scenario walk_dds CLI11::CLI11 Threads::Threads)
+target_link_libraries(walk_service PUBLIC walk_realtime walk_lipm walk_scenario walk_dds CLI11::CLI11 Threads::Threads)
 walk_warnings(walk_service)
 
 if(WALK_BUILD_TESTS)

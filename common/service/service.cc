@@ -49,6 +49,20 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
   app.add_flag("--verbose,-v", o.verbose, "print progress to stderr");
   app.add_option("--startup-timeout", o.startup_timeout, "seconds to wait for peers before failing")
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--rt-priority", o.realtime.priority,
+                 "SCHED_FIFO priority 1..99 with locked memory (default 0: normal scheduling; walk-launch --realtime "
+                 "sets it for the 1 kHz chain)")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", o.realtime.cpu, "pin the process to this CPU (default -1: no pinning)")
+      ->check(CLI::Range(-1, 1023));
+}
+
+void applyRealtimeOptions(const std::string& who, const CommonOptions& o) {
+  if (o.realtime.priority == 0 && o.realtime.cpu < 0) return;
+  const RealtimeResult r = applyRealtime(o.realtime);
+  std::istringstream lines(r.warnings);
+  for (std::string line; std::getline(lines, line);) std::cerr << who << ": warning: " << line << std::endl;
+  std::cerr << who << ": " << describe(o.realtime, r) << std::endl;
 }
 
 scenario::Scenario loadScenario(const CommonOptions& o) {

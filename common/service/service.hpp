@@ -13,6 +13,7 @@
 #include "scenario/scenario.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
+#include "service/realtime.hpp"
 #include "walk_types.h"
 
 namespace CLI {
@@ -34,9 +35,13 @@ struct CommonOptions {
   std::string scenario;      ///< scenario YAML ("" = the canonical walk, qp scheme)
   bool verbose = false;
   double startup_timeout = 30.0;  ///< [s] waiting for peers before failing
+  RealtimeOptions realtime;       ///< --rt-priority, --cpu (real-time scheduling, off by default)
 };
-/// Adds --domain, --scenario, --verbose, --startup-timeout to `app`.
+/// Adds --domain, --scenario, --verbose, --startup-timeout, --rt-priority, --cpu to `app`.
 void addCommonOptions(CLI::App& app, CommonOptions& o);
+/// Applies o.realtime (applyRealtime) and prints what it got, or its warnings, on stderr prefixed
+/// with `who`. Call before the DDS participant exists. Setup only.
+void applyRealtimeOptions(const std::string& who, const CommonOptions& o);
 /// Loads the scenario named in the options (or the default). Throws scenario::ScenarioError.
 scenario::Scenario loadScenario(const CommonOptions& o);
 

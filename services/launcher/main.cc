@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   std::string security_dir;
   std::vector<std::string> evaluate_only, wbc_args;
   int spin_us = -1;
+  int rt_priority = -1;
   double owned_deadline_ms = -1;
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
@@ -137,6 +138,12 @@ int main(int argc, char** argv) {
                  "answering each other and polling takes the wake-up latency off each hop; 0 on the reduced plant, "
                  "whose ticks are so short that polling processes only take the CPU from the others)")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--rt-priority", rt_priority,
+                 "with --realtime: SCHED_FIFO priority of the 1 kHz chain (plant P, walk-wbc P-1, walk-estimator "
+                 "P-2, walk-mpc P-3, walk-recorder P-10; memory locked), so that other programs cannot delay a tick or "
+                 "starve the recording; 0 turns it off (default 80; a process that is not allowed warns and runs "
+                 "with normal scheduling)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--plan-owner-deadline", owned_deadline_ms,
                  "DDS deadline of mpc/com_plan in ms (env WALK_OWNED_DEADLINE_MS of the children): how long a "
                  "silent primary MPC keeps the stream before a hot standby takes over (default 20 with --realtime, "
@@ -232,6 +239,13 @@ int main(int argc, char** argv) {
     };
     if (!evaluate_only.empty()) return evaluate(evaluate_only);
     std::vector<launcher::ProcessSpec> specs;
+    if (rt_priority < 0) rt_priority = 80;
+    if (rt_priority > 0 && rt_priority < 11) throw std::invalid_argument("--rt-priority must be 0 or 11..99");
+    // The recorder, in real time, under the chain but above every normal program: a starved
+    // recorder loses the run.
+    const auto recorderRt = [&](std::vector<std::string>& argv) {
+      if (realtime && rt_priority > 0) argv.insert(argv.end(), {"--rt-priority", std::to_string(rt_priority - 10)});
+    };
     std::string require = "walk-estimator,walk-mpc,walk-planner", expect;
     if (!no_record) {
       // The recorder is ready once it has subscribed to every stream of the run, so the lockstep
@@ -240,6 +254,7 @@ int main(int argc, char** argv) {
       if (robot) expect += ",wbc/joint_command";
       if (sc.push.push.fraction > 0) expect += ",injector/perturbation";
       specs.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", mcap, "--expect", expect}, false});
+      recorderRt(specs.back().argv);
       require += ",walk-recorder";
     }
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
@@ -256,6 +271,16 @@ int main(int argc, char** argv) {
     if (realtime)
       for (auto& sp : specs)
         if (sp.name == "walk-estimator" || sp.name.rfind("walk-mpc", 0) == 0) sp.argv.push_back("--realtime");
+    // Real time: the chain that answers each tick runs under SCHED_FIFO, above every normal
+    // program; the processes a tick waits on later get lower priorities.
+    const auto rtArgs = [&](launcher::ProcessSpec& sp, int below) {
+      if (realtime && rt_priority > 0)
+        sp.argv.insert(sp.argv.end(), {"--rt-priority", std::to_string(rt_priority - below)});
+    };
+    for (auto& sp : specs) {
+      if (sp.name == "walk-estimator") rtArgs(sp, 2);
+      if (sp.name.rfind("walk-mpc", 0) == 0) rtArgs(sp, 3);
+    }
     if (sc.push.push.fraction > 0) {
       specs.push_back({"walk-injector", {exe("walk-injector"), "--domain", dom, "--scenario", scen}, false});
       require += ",walk-injector";
@@ -268,6 +293,7 @@ int main(int argc, char** argv) {
       if (realtime)
         specs.back().argv.insert(specs.back().argv.end(),
                                  {"--plan-deadline", standby ? "0.15" : "0.05", "--plan-wait", "0.0005"});
+      rtArgs(specs.back(), 1);
       specs.back().argv.insert(specs.back().argv.end(), wbc_args.begin(), wbc_args.end());
       require += ",walk-wbc";
     }
@@ -276,6 +302,7 @@ int main(int argc, char** argv) {
                                  "--require", require},
                                 true};
     if (realtime) plant.argv.push_back("--realtime");
+    rtArgs(plant, 0);
     specs.push_back(plant);
     if (describe) {
       std::printf("plant=%s push=%d duration=%.6g ticks=%lld require=%s expect=%s\n", plant.name.c_str(),
@@ -382,10 +409,13 @@ int main(int argc, char** argv) {
             partner_alive = true;
         if (c.spec.name == "walk-recorder" && rc == 0) {
           // The recorder died: what it wrote reads back up to its last flush; start a new file
-          // and go on.
+          // and go on. The new recorder records from its own start (--live): asking the writers
+          // for their kept history while they publish at 1 kHz stalled the fast streams for good
+          // on a loaded machine (README, "Recorder restart").
           const std::string next = (fs::path(out) / ("run-" + std::to_string(++recorder_restarts) + ".mcap")).string();
           launcher::ProcessSpec spec = c.spec;
-          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next, "--udp-only"};
+          spec.argv = {exe("walk-recorder"), "--domain", dom, "--out", next, "--live", "--verbose"};
+          recorderRt(spec.argv);
           std::fprintf(stderr, "walk-launch: RECORDER RESTART: walk-recorder (pid %d) died (%s); recording to %s\n",
                        c.pid, c.describe().c_str(), next.c_str());
           dead_recorders.push_back(c);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain(name, [&] {
     walk::service::installStopHandlers();
+    walk::service::applyRealtimeOptions(name, common);
     auto sc = walk::service::loadScenario(common);
     if (!scheme.empty() && walk::lipm::parseScheme(scheme) != sc.mpc.scheme) {
       const auto keep = sc.mpc;

@@ -6,7 +6,7 @@ target_link_libraries(walk_recorder_lib PUBLIC walk_dds walk_dds_json walk_mcap)
 
 add_executable(walk-recorder main.cc)
 walk_warnings(walk-recorder)
-target_link_libraries(walk-recorder PRIVATE walk_recorder_lib CLI11::CLI11)
+target_link_libraries(walk-recorder PRIVATE walk_recorder_lib walk_realtime CLI11::CLI11)
 install(TARGETS walk-recorder RUNTIME DESTINATION bin)
 
 if(WALK_BUILD_TESTS)

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
 #include "recorder.hpp"
+#include "service/realtime.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -28,9 +30,15 @@ int main(int argc, char** argv) {
                  "announce ready on system/status only once these topics are subscribed (comma separated)")
       ->delimiter(',');
   bool udp_only = false;
-  app.add_flag("--udp-only", udp_only,
-               "no shared-memory transport (walk-launch restarts a killed recorder so: the new one may take the "
-               "dead one's shared-memory port, which the writers still hold)");
+  app.add_flag("--udp-only", udp_only, "no shared-memory transport: UDP on loopback only (env WALK_DDS_NO_SHM=1)");
+  app.add_flag("--live", cfg.live,
+               "record the state streams from now on, without the writers' kept history (for a recorder that "
+               "joins a running system; walk-launch restarts a killed recorder so)");
+  walk::service::RealtimeOptions rt;
+  app.add_option("--rt-priority", rt.priority,
+                 "SCHED_FIFO priority 1..99 with locked memory, so that a loaded machine cannot starve the recording "
+                 "(default 0: normal scheduling; walk-launch --realtime sets it below the 1 kHz chain's)")
+      ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
   if (udp_only) setenv("WALK_DDS_NO_SHM", "1", 1);
   if (!std::isfinite(cfg.duration_s)) {
@@ -38,6 +46,12 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (rt.priority > 0) {
+    const auto got = walk::service::applyRealtime(rt);
+    std::istringstream lines(got.warnings);
+    for (std::string line; std::getline(lines, line);) std::cerr << "walk-recorder: warning: " << line << std::endl;
+    std::cerr << "walk-recorder: " << walk::service::describe(rt, got) << std::endl;
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {

@@ -77,6 +77,10 @@ void Recorder::discover() {
   for (const auto& [topic, unused] : topics) {
     auto rt = dds::rawTopicFor(endpoints, topic);
     if (!rt) continue;
+    if (config_.live) {
+      const auto kind = dds::kindOfTopic(topic);
+      if (kind == dds::TopicKind::kState || kind == dds::TopicKind::kOwnedState) rt->transient_local = false;
+    }
     auto it = streams_.find(topic);
     if (it != streams_.end()) {
       const auto& cur = it->second.reader->topic();
@@ -182,6 +186,8 @@ void Recorder::progress() {
   os << std::chrono::duration<double>(now - started_).count() << " s";
   for (const auto& [topic, s] : streams_) os << "  " << topic << "=" << s.count;
   if (const auto d = dropped(); d > 0) os << "  dropped=" << d;
+  for (const auto& [topic, s] : streams_)
+    if (const auto r = s.reader->rejected(); r > 0) os << "  rejected(" << topic << ")=" << r;
   std::cerr << os.str() << std::endl;
 }
 

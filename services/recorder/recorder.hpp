@@ -26,6 +26,13 @@ struct RecorderConfig {
   /// Announce "ready" only once these topics are subscribed with a matched writer, so that a
   /// lockstep plant waiting for the recorder loses no sample of them. Empty: ready at start.
   std::vector<std::string> expect;
+  /// Record the streams from now on: the state streams (1 kHz, 5000 samples kept by each writer)
+  /// are subscribed VOLATILE, so their writers do not replay their history to this recorder;
+  /// plans, commands and status (one sample kept) still arrive from their latest. For a recorder
+  /// that joins a running system (walk-launch restarts a killed one so): a late joiner that asks
+  /// for the history gets it as repairs while the live samples already arrive, and the live ones
+  /// fill the reader's history ahead of the gap (DDS rejects further samples, the stream stalls).
+  bool live = false;
 };
 
 /// Records raw CDR samples of every discovered topic (ours and foreign) with log time =

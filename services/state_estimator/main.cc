@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-estimator", [&] {
     walk::service::installStopHandlers();
+    walk::service::applyRealtimeOptions("walk-estimator", common);
     const auto sc = walk::service::loadScenario(common);
     walk::estimator::ComSource source;
     if (!robot.empty() || sc.plant.type == "robot") {

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();
+    walk::service::applyRealtimeOptions("walk-wbc", common);
     o.scenario = walk::service::loadScenario(common);
     walk::dds::Participant participant("walk-wbc", common.domain);
     walk::wbc::WbcService wbc(participant, o);

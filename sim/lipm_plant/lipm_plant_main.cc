@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-lipm-plant", [&] {
     walk::service::installStopHandlers();
+    walk::service::applyRealtimeOptions("walk-lipm-plant", common);
     walk::sim::LipmPlantOptions o;
     o.scenario = walk::service::loadScenario(common);
     o.realtime = realtime || o.scenario.plant.mode == "realtime";

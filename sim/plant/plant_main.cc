@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-plant", [&] {
     walk::service::installStopHandlers();
+    walk::service::applyRealtimeOptions("walk-plant", common);
     walk::sim::PlantServiceOptions o;
     o.scenario = walk::service::loadScenario(common);
     o.robot_config = robot;

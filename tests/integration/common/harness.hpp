@@ -85,6 +85,32 @@ inline RunResult run(const std::vector<std::string>& argv, double timeout_s, con
 
 inline bool alive(pid_t pid) { return pid > 0 && kill(pid, 0) == 0; }
 
+/// N busy-loop processes (a loaded machine), started here and stopped by pid when this object
+/// goes out of scope.
+class CpuHogs {
+ public:
+  explicit CpuHogs(int n) {
+    for (int i = 0; i < n; ++i) {
+      const pid_t pid = fork();
+      if (pid == 0) {
+        volatile std::uint64_t spin = 0;
+        for (;;) spin = spin + 1;
+      }
+      if (pid > 0) pids_.push_back(pid);
+    }
+  }
+  ~CpuHogs() {
+    for (const pid_t p : pids_) kill(p, SIGKILL);
+    for (const pid_t p : pids_) waitpid(p, nullptr, 0);
+  }
+  CpuHogs(const CpuHogs&) = delete;
+  CpuHogs& operator=(const CpuHogs&) = delete;
+  std::size_t size() const { return pids_.size(); }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
 inline std::string readFile(const std::string& path) {
   std::ifstream f(path);
   std::stringstream ss;

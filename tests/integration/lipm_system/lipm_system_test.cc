@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -343,10 +344,16 @@ TEST(LipmSystem, RecorderLosesNothingOverSixtySeconds) {
               static_cast<unsigned long long>(plans), static_cast<unsigned long long>(repeats));
 }
 
-TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {
-  const std::string out = outDir("recorder-kill");
+// The recorder killed with SIGKILL during a real-time walk on a loaded machine (two busy loops
+// beside the run): its file reads back to shortly before the kill, and the recorder walk-launch
+// starts again covers the rest of the run with no gap, over shared memory and over UDP alone.
+void recorderKilledMidRun(const std::string& name, bool udp_only) {
+  const std::string out = outDir(name);
+  walk::testing::CpuHogs hogs(2);
+  if (udp_only) setenv("WALK_DDS_NO_SHM", "1", 1);
   auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 6.0), "--out", out, "--realtime"},
                       out + "/launch.txt");
+  unsetenv("WALK_DDS_NO_SHM");
   const int rec = waitForPid(out + "/pids.txt", "walk-recorder", 30);
   ASSERT_GT(rec, 0);
   ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0);
@@ -367,17 +374,30 @@ TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {
   const double lag_ms = (static_cast<double>(kill_ns) - static_cast<double>(last)) / 1e6;
   std::printf("recorder killed: its file ends %.1f ms before the kill\n", lag_ms);
   EXPECT_LT(lag_ms, 100.0 + 20.0);  // 100 ms flush period, plus the scheduling of a loaded machine
-  // The new file goes on to the end of the run.
+  // The new file holds every plant tick from its first to the run's last (6000), none twice.
   const auto second = walk::mcap::readMcap(out + "/run-1.mcap");
   EXPECT_FALSE(second.truncated);
-  std::uint64_t max_tick = 0;
+  std::vector<std::uint64_t> ticks;
   for (const auto& m : second.messages) {
     const auto* ch = second.channel(m.channel_id);
     walk::msg::PlantState s;
-    if (ch && ch->topic == "plant/state" && walk::dds::decodeCdr(m.data, s)) max_tick = std::max<std::uint64_t>(max_tick, s.tick());
+    if (ch && ch->topic == "plant/state" && walk::dds::decodeCdr(m.data, s)) ticks.push_back(s.tick());
   }
-  EXPECT_EQ(max_tick, 6000u);
+  ASSERT_FALSE(ticks.empty()) << walk::testing::readFile(out + "/logs/walk-recorder.log");
+  std::sort(ticks.begin(), ticks.end());
+  std::printf("restarted recorder: plant/state ticks %llu..%llu, %zu samples\n",
+              static_cast<unsigned long long>(ticks.front()), static_cast<unsigned long long>(ticks.back()),
+              ticks.size());
+  EXPECT_EQ(ticks.back(), 6000u) << walk::testing::readFile(out + "/logs/walk-recorder.log");
+  EXPECT_EQ(ticks.size(), ticks.back() - ticks.front() + 1) << "a gap in the restarted recording";
+  EXPECT_LT(ticks.front(), 4000u);  // it started recording while the walk went on
 }
+
+TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {
+  recorderKilledMidRun("recorder-kill", false);
+}
+
+TEST(LipmSystem, RecorderKilledMidRunIsRestartedOverUdpAlone) { recorderKilledMidRun("recorder-kill-udp", true); }
 
 TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
   const std::string out = outDir("realtime");
