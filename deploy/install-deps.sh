@@ -11,6 +11,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libcairo2-dev
+  libglpk-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
   iproute2 openssl procps psmisc util-linux python3

@@ -12,6 +12,28 @@ namespace walk::lipm {
 
 double Push::deltaV(double g) const { return fraction * std::sqrt(2.0 * g * drop_height) * direction; }
 
+std::string Push::directionName() const {
+  return std::string(direction > 0 ? "+" : "-") + (axis == Axis::X ? "x" : "y");
+}
+
+void Push::setDirection(const std::string& name) {
+  if (name == "+y" || name == "1") {
+    axis = Axis::Y;
+    direction = 1;
+  } else if (name == "-y" || name == "-1") {
+    axis = Axis::Y;
+    direction = -1;
+  } else if (name == "+x") {
+    axis = Axis::X;
+    direction = 1;
+  } else if (name == "-x") {
+    axis = Axis::X;
+    direction = -1;
+  } else {
+    throw std::invalid_argument("push direction '" + name + "': expected +y, -y, +x, -x (or 1 / -1 for +y / -y)");
+  }
+}
+
 void Push::validate() const {
   std::ostringstream os;
   if (!std::isfinite(fraction) || fraction < 0.0 || fraction > 2.0)
@@ -20,6 +42,8 @@ void Push::validate() const {
     os << "push.time = " << time << " s must be >= 0";
   else if (direction != 1 && direction != -1)
     os << "push.direction = " << direction << " must be 1 or -1";
+  else if (axis != Axis::X && axis != Axis::Y)
+    os << "push axis = " << static_cast<int>(axis) << " must be x or y";
   else if (!std::isfinite(drop_height) || drop_height < 0.0 || drop_height > 10.0)
     os << "push.drop_height = " << drop_height << " m out of range [0, 10] m";
   if (!os.str().empty()) throw std::invalid_argument(os.str());
@@ -109,7 +133,7 @@ RunResult runLipmWalk(const LipmRunConfig& cfg, const SupportSchedule* schedule_
   res.ticks.reserve(static_cast<std::size_t>(K + 1));
   MpcResult out;
   for (std::int64_t k = 0; k <= K; ++k) {
-    if (k == k_push) y(1) += dv;
+    if (k == k_push) (cfg.push.axis == Axis::X ? x : y)(1) += dv;
     const double t = static_cast<double>(k) * dt;
     TickRecord r;
     r.t = t;

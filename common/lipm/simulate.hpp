@@ -11,15 +11,22 @@
 
 namespace walk::lipm {
 
-/// An instantaneous lateral CoM velocity change: dv = fraction * sqrt(2 g drop_height) * direction
-/// (the momentum M v of the falling mass over the robot mass m = M / fraction, DESIGN.md).
+/// An instantaneous horizontal CoM velocity change along `axis`: dv = fraction * sqrt(2 g
+/// drop_height) * direction (the momentum M v of the falling mass over the robot mass
+/// m = M / fraction, DESIGN.md).
 struct Push {
   double fraction = 0.0;     ///< M / m
   double time = 2.5;         ///< [s]
-  int direction = 1;         ///< +1 pushes toward +y (left), -1 toward -y
+  int direction = 1;         ///< +1 pushes toward +axis (+y: left, +x: forward), -1 toward -axis
+  Axis axis = Axis::Y;       ///< Y: side push (the paper's), X: from the back (+x) or the front (-x)
   double drop_height = 0.5;  ///< [m]
   double deltaV(double g) const;
   void validate() const;     ///< throws std::invalid_argument naming the field
+  /// "+y", "-y", "+x" or "-x".
+  std::string directionName() const;
+  /// Sets axis and direction from "+y", "-y", "+x", "-x", or "1" / "-1" (lateral, as before);
+  /// throws std::invalid_argument listing the accepted names.
+  void setDirection(const std::string& name);
 };
 
 struct LipmRunConfig {

@@ -64,6 +64,7 @@ void Scenario::validate() const {
   mpc.validate();
   walk.validate();
   push.push.validate();
+  limits.checkWalk(walk);
   if (push.model != "impulse" && push.model != "impactor")
     throw std::invalid_argument("push.model = '" + push.model + "': expected impulse or impactor");
   if (!std::isfinite(push.duration) || push.duration < 1e-3 || push.duration > 0.2)
@@ -93,7 +94,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   Scenario s;
   s.source = origin;
   if (!root || root.IsNull()) return s;
-  checkKeys(root, origin, "", {"name", "duration", "mpc", "lipm", "walk", "push", "plant"});
+  checkKeys(root, origin, "", {"name", "duration", "mpc", "lipm", "walk", "push", "plant", "limits"});
   read(root, "name", s.name, origin, "");
   read(root, "duration", s.duration, origin, "");
   std::string acceleration = "auto";
@@ -144,10 +145,32 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     checkKeys(p, origin, "push", {"fraction", "time", "direction", "model", "drop_height", "duration"});
     read(p, "fraction", s.push.push.fraction, origin, "push");
     read(p, "time", s.push.push.time, origin, "push");
-    read(p, "direction", s.push.push.direction, origin, "push");
+    if (p["direction"]) {
+      std::string name;
+      read(p, "direction", name, origin, "push");
+      try {
+        s.push.push.setDirection(name);
+      } catch (const std::invalid_argument& e) {
+        fail(origin, "push.direction", e.what());
+      }
+    }
     read(p, "model", s.push.model, origin, "push");
     read(p, "drop_height", s.push.push.drop_height, origin, "push");
     read(p, "duration", s.push.duration, origin, "push");
+  }
+  if (const auto l = root["limits"]) {
+    checkKeys(l, origin, "limits",
+              {"lateral_min", "lateral_max", "step_forward", "step_backward", "single_support_min",
+               "single_support_max", "single_support_step", "double_support"});
+    auto& k = s.limits;
+    read(l, "lateral_min", k.lateral_min, origin, "limits");
+    read(l, "lateral_max", k.lateral_max, origin, "limits");
+    read(l, "step_forward", k.step_forward, origin, "limits");
+    read(l, "step_backward", k.step_backward, origin, "limits");
+    read(l, "single_support_min", k.single_support_min, origin, "limits");
+    read(l, "single_support_max", k.single_support_max, origin, "limits");
+    read(l, "single_support_step", k.single_support_step, origin, "limits");
+    read(l, "double_support", k.double_support, origin, "limits");
   }
   if (const auto p = root["plant"]) {
     checkKeys(p, origin, "plant", {"type", "mode", "robot_mass"});
@@ -189,8 +212,13 @@ std::string toYaml(const Scenario& s) {
     << ", foot_width: " << w.foot_width << ", first_stance: " << (w.first_stance == lipm::Stance::Left ? "left" : "right")
     << "}\n";
   o << "push: {fraction: " << s.push.push.fraction << ", time: " << s.push.push.time
-    << ", direction: " << s.push.push.direction << ", model: " << s.push.model
+    << ", direction: " << s.push.push.directionName() << ", model: " << s.push.model
     << ", drop_height: " << s.push.push.drop_height << ", duration: " << s.push.duration << "}\n";
+  const auto& k = s.limits;
+  o << "limits: {lateral_min: " << k.lateral_min << ", lateral_max: " << k.lateral_max
+    << ", step_forward: " << k.step_forward << ", step_backward: " << k.step_backward
+    << ", single_support_min: " << k.single_support_min << ", single_support_max: " << k.single_support_max
+    << ", single_support_step: " << k.single_support_step << ", double_support: " << k.double_support << "}\n";
   o << "plant: {type: " << s.plant.type << ", mode: " << s.plant.mode << ", robot_mass: " << s.plant.robot_mass
     << "}\n";
   return o.str();

@@ -9,8 +9,11 @@
 //   walk:  {steps: 6, step_length: 0.2, step_width: 0.2, single_support: 0.7,
 //           double_support: 0.1, start_time: 2.5, end_time: 10.0,
 //           foot_length: 0.24, foot_width: 0.14, first_stance: right}
-//   push:  {fraction: 0.33, time: 2.5, direction: 1, model: impulse, drop_height: 0.5,
-//           duration: 0.01}
+//   push:  {fraction: 0.33, time: 2.5, direction: +y, model: impulse, drop_height: 0.5,
+//           duration: 0.01}       # direction: +y, -y, +x, -x (1 / -1: +y / -y)
+//   limits: {lateral_min: 0.12, lateral_max: 0.40, step_forward: 0.30, step_backward: 0.30,
+//            single_support_min: 0.3, single_support_max: 1.0, single_support_step: 0.05,
+//            double_support: 0.1}  # kinematic limits of footstep and timing adaptation
 //   plant: {type: lipm, mode: lockstep, robot_mass: 58.0}
 //
 // Every key is optional (defaults are the canonical walk of DESIGN.md with the qp scheme and no
@@ -18,6 +21,7 @@
 
 #include <string>
 
+#include "lipm/kinematic_limits.hpp"
 #include "lipm/simulate.hpp"
 
 namespace walk::scenario {
@@ -42,6 +46,7 @@ struct Scenario {
   lipm::WalkParams walk;
   PushSpec push;
   PlantSpec plant;
+  lipm::KinematicLimits limits;  ///< the walk must keep to them (validate)
 
   lipm::LipmRunConfig lipmRun() const;
   /// Throws std::invalid_argument naming the field, the value and the allowed range.

@@ -16,7 +16,8 @@ msg::Perturbation makePerturbation(std::uint32_t id, const scenario::PushSpec& p
   p.time(push.push.time);
   p.body("trunk");
   p.point(vec3(0, 0, 0));
-  p.direction(vec3(0, static_cast<double>(push.push.direction), 0));
+  const double d = static_cast<double>(push.push.direction);
+  p.direction(push.push.axis == lipm::Axis::X ? vec3(d, 0, 0) : vec3(0, d, 0));
   p.model(push.model);
   p.mass_fraction(push.push.fraction);
   p.mass(push.push.fraction * robot_mass);

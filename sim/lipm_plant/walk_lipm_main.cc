@@ -3,11 +3,13 @@
 //   walk-lipm --scheme qp --push-fraction 0.33 --csv qp.csv --plot qp.png
 //   walk-lipm --stability --T 0.005 --N 300 --rq 1e-6
 //   walk-lipm --stability-sweep
+//   walk-lipm --viability [--push-time 2.5] [--json]
 //
 // The last line printed by a walk is one JSON object (the run summary).
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -25,6 +27,7 @@
 #include "lipm/simulate.hpp"
 #include "plot/figure.hpp"
 #include "scenario/scenario.hpp"
+#include "viability/viability.hpp"
 
 namespace walk {
 inline std::string readText(const std::string& path) {
@@ -198,6 +201,191 @@ int pushSweep(const std::string& dir, double tol, double inset) {
   return 0;
 }
 
+/// The capture point xi = c + cdot / omega per axis of a scheme's closed loop on the walk, at the
+/// control tick where walk-lipm applies a push at t0 (no push applied).
+std::pair<double, double> prePushCapturePoint(walk::lipm::Scheme scheme, const walk::scenario::Scenario& sc,
+                                              double t0) {
+  walk::lipm::LipmRunConfig c;
+  c.mpc = walk::lipm::MpcParams::defaults(scheme);
+  c.mpc.lipm = sc.mpc.lipm;
+  c.mpc.inset = 0.04;
+  c.mpc.predict_horizon = false;
+  c.walk = sc.walk;
+  const double dt = c.mpc.control_period;
+  const auto k_push = static_cast<long long>(std::ceil(t0 / dt - 1e-9));
+  if (k_push <= 0) return {0.0, 0.0};  // the walk starts at rest at the origin
+  c.duration = static_cast<double>(k_push) * dt;
+  const auto res = walk::lipm::runLipmWalk(c);
+  const auto& r = res.ticks.back();
+  const double w = std::sqrt(sc.mpc.lipm.gravity / sc.mpc.lipm.com_height);
+  return {r.x(0) + r.x(1) / w, r.y(0) + r.y(1) / w};
+}
+
+const char* classKey(walk::viability::FootstepClass c) {
+  switch (c) {
+    case walk::viability::FootstepClass::Fixed: return "fixed";
+    case walk::viability::FootstepClass::Steps: return "steps";
+    case walk::viability::FootstepClass::StepsAndTiming: return "steps_timing";
+  }
+  return "?";
+}
+
+// walk-lipm --viability: the physical push limit of the LIPM (common/viability) for the walk and
+// a push time, then each scheme's largest push per direction from its own pre-push state.
+int viabilityReport(const walk::scenario::Scenario& sc, double t0, bool json) {
+  using walk::lipm::Axis;
+  using walk::viability::FootstepClass;
+  const auto start = std::chrono::steady_clock::now();
+  const FootstepClass classes[] = {FootstepClass::Fixed, FootstepClass::Steps, FootstepClass::StepsAndTiming};
+  const double insets[] = {0.0, 0.04};
+  walk::viability::Result res[3][2];
+  int lps = 0;
+  walk::viability::Problem prob;
+  prob.lipm = sc.mpc.lipm;
+  prob.walk = sc.walk;
+  prob.limits = sc.limits;
+  prob.push_time = t0;
+  for (int c = 0; c < 3; ++c)
+    for (int m = 0; m < 2; ++m) {
+      prob.inset = insets[m];
+      res[c][m] = walk::viability::computeLimits(prob, classes[c]);
+      lps += res[c][m].lps;
+    }
+  const double w = prob.omega();
+  const double v1 = std::sqrt(2.0 * sc.mpc.lipm.gravity * 0.5);  // dv of a 100% push [m/s]
+  struct SchemeRow {
+    walk::lipm::Scheme scheme;
+    double xi_x, xi_y;
+  };
+  std::vector<SchemeRow> schemes;
+  for (auto s : {walk::lipm::Scheme::Tracking, walk::lipm::Scheme::Preview, walk::lipm::Scheme::Qp}) {
+    const auto [xx, xy] = prePushCapturePoint(s, sc, t0);
+    schemes.push_back({s, xx, xy});
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // dv+ = omega (xi_max - xi), dv- = omega (xi - xi_min), per direction +y, -y, +x, -x.
+  auto dvs = [&](const walk::viability::Result& r, const SchemeRow& s) {
+    return std::array<double, 4>{w * (r.y.xi.max - s.xi_y), w * (s.xi_y - r.y.xi.min), w * (r.x.xi.max - s.xi_x),
+                                 w * (s.xi_x - r.x.xi.min)};
+  };
+  const char* dirs[] = {"+y", "-y", "+x", "-x"};
+  const auto& L = sc.limits;
+  const walk::lipm::Stance stance_at = [&] {
+    const auto sched = walk::lipm::makeWalk(sc.walk);
+    return sched.phases()[static_cast<std::size_t>(sched.phaseAt(t0))].stance;
+  }();
+  if (json) {
+    std::ostringstream o;
+    o << std::setprecision(9);
+    o << "{\"push_time\":" << t0 << ",\"support_at_push\":\"" << walk::lipm::to_string(stance_at) << "\",\"omega\":" << w
+      << ",\"unit_speed\":" << v1
+      << ",\"double_support\":\"per-axis projection of the soles' hull (upper bound on the exact 2D limit)\""
+      << ",\"limits\":{\"lateral_min\":" << L.lateral_min << ",\"lateral_max\":" << L.lateral_max
+      << ",\"step_forward\":" << L.step_forward << ",\"step_backward\":" << L.step_backward
+      << ",\"single_support_min\":" << L.single_support_min << ",\"single_support_max\":" << L.single_support_max
+      << ",\"single_support_step\":" << L.single_support_step << ",\"double_support\":" << L.double_support << "}";
+    o << ",\"intervals\":[";
+    for (int c = 0; c < 3; ++c)
+      for (int m = 0; m < 2; ++m) {
+        const auto& r = res[c][m];
+        auto timing = [&](const walk::viability::Motion& mo) {
+          std::ostringstream t;
+          t << "[";
+          for (std::size_t i = 0; i < mo.single_support.size(); ++i) t << (i ? "," : "") << mo.single_support[i];
+          t << "]";
+          return t.str();
+        };
+        o << (c || m ? "," : "") << "{\"class\":\"" << classKey(classes[c]) << "\",\"cop\":\""
+          << (m ? "inset" : "soles") << "\",\"inset\":" << insets[m] << ",\"y\":{\"min\":" << r.y.xi.min
+          << ",\"max\":" << r.y.xi.max << "},\"x\":{\"min\":" << r.x.xi.min << ",\"max\":" << r.x.xi.max
+          << "},\"single_support\":{\"y_max\":" << timing(r.y.at_max) << ",\"y_min\":" << timing(r.y.at_min)
+          << ",\"x_max\":" << timing(r.x.at_max) << ",\"x_min\":" << timing(r.x.at_min) << "}}";
+      }
+    o << "],\"schemes\":[";
+    for (std::size_t i = 0; i < schemes.size(); ++i) {
+      const auto& s = schemes[i];
+      o << (i ? "," : "") << "{\"scheme\":\"" << walk::lipm::to_string(s.scheme) << "\",\"xi_x\":" << s.xi_x
+        << ",\"xi_y\":" << s.xi_y << ",\"limits\":[";
+      bool first = true;
+      for (int c = 0; c < 3; ++c)
+        for (int m = 0; m < 2; ++m) {
+          const auto dv = dvs(res[c][m], s);
+          for (int d = 0; d < 4; ++d) {
+            o << (first ? "" : ",") << "{\"class\":\"" << classKey(classes[c]) << "\",\"cop\":\""
+              << (m ? "inset" : "soles") << "\",\"direction\":\"" << dirs[d] << "\",\"dv\":" << dv[static_cast<std::size_t>(d)]
+              << ",\"fraction\":" << dv[static_cast<std::size_t>(d)] / v1 << "}";
+            first = false;
+          }
+        }
+      o << "]}";
+    }
+    o << "],\"lps\":" << lps << ",\"wall_s\":" << wall << "}";
+    std::cout << o.str() << std::endl;
+    return 0;
+  }
+  std::printf("## Physical push limit of the LIPM (walk-lipm --viability)\n\n");
+  std::printf("Walk: %d steps of %.2f m, %.2f s single / %.2f s double support, first stance %s; push at t0 = %.3f s "
+              "(support: %s); h = %.2f m, omega = %.4f 1/s.\n",
+              sc.walk.steps, sc.walk.step_length, sc.walk.single_support, sc.walk.double_support,
+              walk::lipm::to_string(sc.walk.first_stance), t0, walk::lipm::to_string(stance_at),
+              sc.mpc.lipm.com_height, w);
+  std::printf("Kinematic limits: feet centres %.2f-%.2f m apart laterally, no crossing; a step within -%.2f/+%.2f m "
+              "of the stance foot; single support %.2f-%.2f s (grid %.2f s), double support %.2f s.\n",
+              L.lateral_min, L.lateral_max, L.step_backward, L.step_forward, L.single_support_min,
+              L.single_support_max, L.single_support_step, L.double_support);
+  std::printf("Double support: per-axis projection of the soles' hull (the box around both feet, as the LIPM "
+              "simulation's support): an upper bound on the exact 2D limit.\n\n");
+  std::printf("Capture-point interval [xi_min, xi_max] [m] from which some admissible motion keeps the LIPM "
+              "viable (any controller):\n\n");
+  std::printf("| class | y, true soles | y, 4 cm inset | x, true soles | x, 4 cm inset |\n|---|---|---|---|---|\n");
+  for (int c = 0; c < 3; ++c) {
+    std::printf("| %s |", walk::viability::to_string(classes[c]));
+    for (Axis a : {Axis::Y, Axis::X})
+      for (int m = 0; m < 2; ++m) {
+        const auto& iv = res[c][m].axis(a).xi;
+        std::printf(" [%.4f, %.4f] |", iv.min, iv.max);
+      }
+    std::printf("\n");
+  }
+  const auto& rt = res[2][0];
+  auto cur2 = [&](const walk::viability::Motion& mo) {
+    // The two durations the timing class chose: those that differ from the walk's, or the walk's.
+    std::string out;
+    int shown = 0;
+    for (std::size_t i = 0; i < mo.single_support.size() && shown < 2; ++i) {
+      const auto& ph = walk::viability::Timeline::nominal(sc.walk).phases;
+      double end = 0;
+      for (const auto& p : ph)
+        if (p.stance == static_cast<int>(i) + 1) end = p.t_end;
+      if (end <= t0 + 1e-9) continue;
+      char b[32];
+      std::snprintf(b, sizeof b, "%s%.2f", shown ? "/" : "", mo.single_support[i]);
+      out += b;
+      ++shown;
+    }
+    return out.empty() ? std::string("-") : out + " s";
+  };
+  std::printf("\nAdaptive timing, true soles: current/next single support at the ends: y_max %s, y_min %s, x_max %s, "
+              "x_min %s.\n\n",
+              cur2(rt.y.at_max).c_str(), cur2(rt.y.at_min).c_str(), cur2(rt.x.at_max).c_str(), cur2(rt.x.at_min).c_str());
+  std::printf("Largest push per scheme and direction from its own pre-push capture point xi (walk-lipm's closed "
+              "loop of the scheme, no push, at t0): %% of the robot's mass, f = dv / %.2f m/s, and dv [m/s] "
+              "(dv+ = omega (xi_max - xi), dv- = omega (xi - xi_min)):\n\n",
+              v1);
+  std::printf("| scheme | xi_y [m] | xi_x [m] | class | CoP in | +y | -y | +x | -x |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& s : schemes)
+    for (int c = 0; c < 3; ++c)
+      for (int m = 0; m < 2; ++m) {
+        const auto dv = dvs(res[c][m], s);
+        std::printf("| %s | %.4f | %.4f | %s | %s |", walk::lipm::to_string(s.scheme), s.xi_y, s.xi_x,
+                    walk::viability::to_string(classes[c]), m ? "4 cm inset" : "true soles");
+        for (double v : dv) std::printf(" %.1f%% (%.3f) |", 100.0 * v / v1, v);
+        std::printf("\n");
+      }
+  std::printf("\nComputed in %.2f s (%d linear programs, GLPK simplex; the schemes' runs to t0 included).\n", wall, lps);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,8 +395,9 @@ int main(int argc, char** argv) {
       "JSON on its last line; or prints the closed-loop eigenvalues of eq. (14)."};
   std::string scheme_name = "qp", scenario_file, csv, png;
   std::optional<double> T, rq, dt, inset, step_length, duration, push_fraction, push_time;
-  std::optional<int> N, push_dir;
-  bool stability = false, sweep = false;
+  std::optional<int> N;
+  std::optional<std::string> push_dir;
+  bool stability = false, sweep = false, viability = false, json = false;
   std::string push_sweep_dir;
   double sweep_tol = 0.01;
   app.add_option("--scheme", scheme_name, "tracking | preview | qp")->check(CLI::IsMember({"tracking", "preview", "qp"}));
@@ -222,7 +411,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "simulated time [s] (default 10)");
   app.add_option("--push-fraction", push_fraction, "push: mass M as a fraction of the robot mass (dv = f sqrt(2 g 0.5))");
   app.add_option("--push-time", push_time, "push time [s] (default 2.5)");
-  app.add_option("--push-dir", push_dir, "push direction: 1 toward +y, -1 toward -y")->check(CLI::IsMember({1, -1}));
+  app.add_option("--push-dir", push_dir, "push direction: +y (left), -y, +x (forward), -x; 1 / -1 mean +y / -y");
   app.add_option("--csv", csv, "write one row per control tick to this CSV file");
   app.add_option("--plot", png, "write a paper-style figure (PNG)");
   app.add_flag("--stability", stability, "print the 3 eigenvalue magnitudes of (14) for --T --N --rq [--dt], then stable/unstable");
@@ -230,6 +419,12 @@ int main(int argc, char** argv) {
   app.add_option("--push-sweep", push_sweep_dir,
                  "find the largest survivable push of each scheme and direction by bisection; write "
                  "lipm-sweep.{md,json,png} into this folder");
+  app.add_flag("--viability", viability,
+               "print the physical push limit of the LIPM by linear programming: the capture-point interval "
+               "per axis for fixed footsteps, adaptive footsteps, adaptive footsteps and timing (true soles and "
+               "4 cm inset), and each scheme's largest push per direction (+y, -y, +x, -x) from its pre-push "
+               "state, at --push-time (default 2.5 s); --scenario gives the walk and its limits: map");
+  app.add_flag("--json", json, "with --viability: print JSON instead of Markdown");
   app.add_option("--sweep-tolerance", sweep_tol, "bisection tolerance of --push-sweep (mass fraction)")
       ->check(CLI::Range(0.001, 0.2));
   CLI11_PARSE(app, argc, argv);
@@ -237,6 +432,11 @@ int main(int argc, char** argv) {
   try {
     if (sweep) return stabilitySweep();
     if (!push_sweep_dir.empty()) return pushSweep(push_sweep_dir, sweep_tol, inset.value_or(0.04));
+    if (viability) {
+      const auto vsc = scenario_file.empty() ? walk::scenario::defaultScenario(walk::lipm::Scheme::Qp)
+                                             : walk::scenario::loadScenarioFile(scenario_file);
+      return viabilityReport(vsc, push_time.value_or(2.5), json);
+    }
     if (stability) {
       walk::lipm::PreviewParams pp{T.value_or(0.005), N.value_or(300), rq.value_or(1e-6)};
       walk::lipm::PreviewGains g(walk::lipm::LipmParams{}, pp);
@@ -270,7 +470,13 @@ int main(int argc, char** argv) {
     if (duration) sc.duration = *duration;
     if (push_fraction) sc.push.push.fraction = *push_fraction;
     if (push_time) sc.push.push.time = *push_time;
-    if (push_dir) sc.push.push.direction = *push_dir;
+    if (push_dir) {
+      try {
+        sc.push.push.setDirection(*push_dir);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--push-dir: ") + e.what());
+      }
+    }
     sc.validate();
     const auto res = walk::lipm::runLipmWalk(sc.lipmRun());
     if (!csv.empty()) walk::lipm::writeCsv(csv, res.ticks);

@@ -19,6 +19,28 @@ LipmRunConfig config(Scheme s, double push = 0.0, int dir = 1) {
   return c;
 }
 
+// A push changes the CoM velocity along its own axis by dv = f sqrt(2 g 0.5) (DESIGN.md) and
+// leaves the other axis alone: tracking plays its trajectory open loop, so the difference from
+// the unpushed run right after the push is the push itself.
+TEST(Mpc, PushActsAlongItsAxisOnly) {
+  const auto base = runLipmWalk(config(Scheme::Tracking));
+  const double dv = 0.02 * std::sqrt(2.0 * 9.81 * 0.5);
+  for (const char* d : {"+y", "-y", "+x", "-x"}) {
+    auto c = config(Scheme::Tracking, 0.02);
+    c.push.setDirection(d);
+    const auto r = runLipmWalk(c);
+    const std::size_t k = static_cast<std::size_t>(std::llround(c.push.time / c.mpc.control_period));
+    const double sign = d[0] == '+' ? 1.0 : -1.0;
+    const bool sagittal = d[1] == 'x';
+    EXPECT_NEAR(r.ticks[k].x(1) - base.ticks[k].x(1), sagittal ? sign * dv : 0.0, 1e-12) << d;
+    EXPECT_NEAR(r.ticks[k].y(1) - base.ticks[k].y(1), sagittal ? 0.0 : sign * dv, 1e-12) << d;
+    EXPECT_DOUBLE_EQ(r.ticks[k - 1].x(1), base.ticks[k - 1].x(1)) << d;
+    EXPECT_EQ(c.push.directionName(), d);
+  }
+  Push p;
+  EXPECT_THROW(p.setDirection("z"), std::invalid_argument);
+}
+
 TEST(Mpc, Fig1PreviewKeepsCopInsideTheFeet) {
   auto c = config(Scheme::Preview);
   c.mpc.inset = 0.0;

@@ -79,6 +79,61 @@ TEST(Scenario, YamlRoundTrip) {
   EXPECT_EQ(b.plant.type, "robot");
 }
 
+TEST(Scenario, PushDirectionTakesFourDirectionsAndTheOldLateralNumbers) {
+  struct Case {
+    const char* text;
+    lipm::Axis axis;
+    int direction;
+  };
+  for (const Case& c : {Case{"+y", lipm::Axis::Y, 1}, Case{"-y", lipm::Axis::Y, -1}, Case{"+x", lipm::Axis::X, 1},
+                        Case{"-x", lipm::Axis::X, -1}, Case{"1", lipm::Axis::Y, 1}, Case{"-1", lipm::Axis::Y, -1}}) {
+    const Scenario s = parseScenario(std::string("push: {fraction: 0.1, direction: ") + c.text + "}\n");
+    EXPECT_EQ(s.push.push.axis, c.axis) << c.text;
+    EXPECT_EQ(s.push.push.direction, c.direction) << c.text;
+    const Scenario b = parseScenario(toYaml(s));
+    EXPECT_EQ(b.push.push.axis, c.axis) << c.text;
+    EXPECT_EQ(b.push.push.direction, c.direction) << c.text;
+  }
+  const std::string e = errorOf("push: {direction: up}");
+  EXPECT_NE(e.find("push.direction"), std::string::npos) << e;
+  EXPECT_NE(e.find("'up'"), std::string::npos) << e;
+  EXPECT_NE(errorOf("push: {direction: 2}").find("push.direction"), std::string::npos);
+}
+
+TEST(Scenario, KinematicLimitsAreReadAndTheWalkMustKeepToThem) {
+  const Scenario s = parseScenario(
+      "limits: {lateral_min: 0.15, lateral_max: 0.35, step_forward: 0.25, step_backward: 0.2, single_support_min: 0.4, "
+      "single_support_max: 0.9, single_support_step: 0.1, double_support: 0.1}\n");
+  EXPECT_DOUBLE_EQ(s.limits.lateral_min, 0.15);
+  EXPECT_DOUBLE_EQ(s.limits.lateral_max, 0.35);
+  EXPECT_DOUBLE_EQ(s.limits.step_forward, 0.25);
+  EXPECT_DOUBLE_EQ(s.limits.step_backward, 0.2);
+  EXPECT_DOUBLE_EQ(s.limits.single_support_min, 0.4);
+  EXPECT_DOUBLE_EQ(s.limits.single_support_max, 0.9);
+  EXPECT_DOUBLE_EQ(s.limits.single_support_step, 0.1);
+  const Scenario b = parseScenario(toYaml(s));
+  EXPECT_DOUBLE_EQ(b.limits.lateral_min, 0.15);
+  EXPECT_DOUBLE_EQ(b.limits.single_support_step, 0.1);
+  // Defaults: DESIGN.md's.
+  const Scenario d = parseScenario("");
+  EXPECT_DOUBLE_EQ(d.limits.lateral_min, 0.12);
+  EXPECT_DOUBLE_EQ(d.limits.lateral_max, 0.40);
+  EXPECT_DOUBLE_EQ(d.limits.step_forward, 0.30);
+  EXPECT_DOUBLE_EQ(d.limits.single_support_max, 1.0);
+  // Limits that contradict each other or that the walk itself breaks name the key.
+  EXPECT_NE(errorOf("limits: {lateral_min: 0.5}").find("t.yaml: limits.lateral_min = 0.5 m is above limits.lateral_max"),
+            std::string::npos)
+      << errorOf("limits: {lateral_min: 0.5}");
+  EXPECT_NE(errorOf("limits: {lateral_max: 0.15}").find("limits.lateral_max = 0.15"), std::string::npos);
+  EXPECT_NE(errorOf("limits: {step_forward: 0.1}").find("limits.step_forward = 0.1"), std::string::npos);
+  EXPECT_NE(errorOf("limits: {single_support_min: 0.8}").find("limits.single_support_min = 0.8"), std::string::npos);
+  EXPECT_NE(errorOf("limits: {double_support: 0.3}").find("limits.double_support = 0.3"), std::string::npos);
+  EXPECT_NE(errorOf("limits: {lateral_min: .nan}").find("limits.lateral_min"), std::string::npos);
+  EXPECT_NE(errorOf("limits: {reach: 1}").find("limits.reach: unknown key"), std::string::npos);
+  EXPECT_NE(errorOf("walk: {step_width: 0.5}").find("limits.lateral_max"), std::string::npos);
+  EXPECT_EQ(errorOf("walk: {step_width: 0.5}\nlimits: {lateral_max: 0.5}"), "");
+}
+
 TEST(Scenario, AccelerationFeedbackAutoIsModelForQpOnTheRobotOnly) {
   EXPECT_TRUE(parseScenario("mpc: {scheme: qp}\nplant: {type: robot}\n").mpc.model_acceleration);
   EXPECT_FALSE(parseScenario("mpc: {scheme: qp}\nplant: {type: lipm}\n").mpc.model_acceleration);
