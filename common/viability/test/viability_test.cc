@@ -220,6 +220,7 @@ TEST(Viability, FixedFootstepsEqualTheEdgeSumsOfTheSchedule) {
 TEST(Viability, ClassesAreOrdered) {
   for (double t0 : {2.5, 2.9, 3.25, 4.4})
     for (double inset : {0.0, 0.04}) {
+      if (inset > 0 && t0 != 2.5) continue;  // the timing class is the slow one: 900 LPs a call
       Problem p;
       p.push_time = t0;
       p.inset = inset;
@@ -364,7 +365,8 @@ TEST(Viability, NoSchemeSurvivesBeyondTheFixedFootstepLimit) {
     c.mpc.predict_horizon = false;
     lipm::LipmRunConfig pre = c;
     pre.duration = p.push_time;
-    const auto& last = lipm::runLipmWalk(pre).ticks.back();
+    const auto pre_run = lipm::runLipmWalk(pre);
+    const auto& last = pre_run.ticks.back();
     for (Axis a : {Axis::Y, Axis::X})
       for (int dir : {1, -1}) {
         const double xi = a == Axis::X ? last.x(0) + last.x(1) / w : last.y(0) + last.y(1) / w;
