@@ -104,7 +104,7 @@ struct PushTerm {
 /// or with `push`, the largest dv. Footholds are variables if `free_steps` and not yet down at t0.
 std::optional<Motion> solveEnd(const Problem& p, const Timeline& tl, Axis axis, bool maximize, bool free_steps,
                                const std::optional<PushTerm>& push, double* dv_out) {
-  const double t0 = p.push_time, w_ = p.omega();
+  const double t0 = p.push_time, om = p.omega();
   const double half = 0.5 * (axis == Axis::X ? p.walk.foot_length : p.walk.foot_width);
   // CoP offset from a foot centre along this axis.
   const double lo = -half + p.inset, hi = half - p.inset;
@@ -127,12 +127,12 @@ std::optional<Motion> solveEnd(const Problem& p, const Timeline& tl, Axis axis, 
       m.slot_end.push_back(sb);
       slot_phase.push_back(static_cast<int>(ph));
       // omega * integral_{sa}^{sb} exp(-omega (s - t0)) ds
-      weight.push_back(-std::exp(-w_ * (sa - t0)) * std::expm1(-w_ * (sb - sa)));
+      weight.push_back(-std::exp(-om * (sa - t0)) * std::expm1(-om * (sb - sa)));
     }
   }
   const Phase& fin = tl.phases.back();
   m.t_final = std::max(fin.t_start, t0);
-  const double w_final = std::exp(-w_ * (m.t_final - t0));
+  const double w_final = std::exp(-om * (m.t_final - t0));
   const int ns = static_cast<int>(weight.size());
 
   std::unique_ptr<glp_prob, GlpDeleter> lp(glp_create_prob());
@@ -219,7 +219,7 @@ std::optional<Motion> solveEnd(const Problem& p, const Timeline& tl, Axis axis, 
     va.push_back(w_final);
     ri.push_back(r);
     ci.push_back(col_dv);
-    va.push_back(-push->direction / w_);
+    va.push_back(-push->direction / om);
     glp_set_obj_coef(P, col_dv, 1.0);
     glp_set_obj_dir(P, GLP_MAX);
   } else {
@@ -259,7 +259,7 @@ std::optional<Motion> solveEnd(const Problem& p, const Timeline& tl, Axis axis, 
   m.single_support = tl.single_support;
   // dv from the optimal CoP itself (exact where the CoP sits on its bounds), not the solver's
   // dv column, which carries the row's feasibility tolerance.
-  if (dv_out) *dv_out = push ? push->direction * w_ * (m.xi - push->xi_pre) : 0.0;
+  if (dv_out) *dv_out = push ? push->direction * om * (m.xi - push->xi_pre) : 0.0;
   return m;
 }
 

@@ -348,22 +348,22 @@ int viabilityReport(const walk::scenario::Scenario& sc, double t0, bool json) {
     std::printf("\n");
   }
   const auto& rt = res[2][0];
-  auto cur2 = [&](const walk::viability::Motion& mo) {
-    // The two durations the timing class chose: those that differ from the walk's, or the walk's.
-    std::string out;
-    int shown = 0;
-    for (std::size_t i = 0; i < mo.single_support.size() && shown < 2; ++i) {
-      const auto& ph = walk::viability::Timeline::nominal(sc.walk).phases;
-      double end = 0;
-      for (const auto& p : ph)
-        if (p.stance == static_cast<int>(i) + 1) end = p.t_end;
-      if (end <= t0 + 1e-9) continue;
-      char b[32];
-      std::snprintf(b, sizeof b, "%s%.2f", shown ? "/" : "", mo.single_support[i]);
-      out += b;
-      ++shown;
+  // The current single support (in force at t0, or the next one) and the one after it.
+  int cur = 0;
+  for (const auto& ph : walk::viability::Timeline::nominal(sc.walk).phases)
+    if (ph.stance >= 0 && ph.t_end > t0 + 1e-9) {
+      cur = ph.stance;
+      break;
     }
-    return out.empty() ? std::string("-") : out + " s";
+  auto cur2 = [&](const walk::viability::Motion& mo) {
+    if (cur == 0) return std::string("-");
+    char b[48];
+    if (cur < static_cast<int>(mo.single_support.size()))
+      std::snprintf(b, sizeof b, "%.2f/%.2f s", mo.single_support[static_cast<std::size_t>(cur - 1)],
+                    mo.single_support[static_cast<std::size_t>(cur)]);
+    else
+      std::snprintf(b, sizeof b, "%.2f s", mo.single_support[static_cast<std::size_t>(cur - 1)]);
+    return std::string(b);
   };
   std::printf("\nAdaptive timing, true soles: current/next single support at the ends: y_max %s, y_min %s, x_max %s, "
               "x_min %s.\n\n",
