@@ -29,7 +29,7 @@ endif()
 
 # Each part of the tree is optional while the system grows; a part that exists must build.
 foreach(dir
-    common/qp common/plot common/lipm common/scenario common/dds common/mcap common/robot
+    common/qp common/plot common/lipm common/reference common/scenario common/dds common/mcap common/robot
     common/service
     idl
     services/mpc services/state_estimator services/footstep_planner services/wbc

@@ -202,6 +202,12 @@ int ReaderBase::matched() const {
   return st.current_count;
 }
 
+int ReaderBase::aliveWriters() const {
+  fdds::LivelinessChangedStatus st;
+  impl_->reader->get_liveliness_changed_status(st);
+  return st.alive_count;
+}
+
 bool ReaderBase::waitForWriters(int n, std::chrono::milliseconds timeout) const {
   return pollUntil([&] { return matched() >= n; }, timeout);
 }

@@ -79,6 +79,8 @@ class ReaderBase {
   ReaderBase& operator=(const ReaderBase&) = delete;
 
   int matched() const;
+  /// Matched writers whose liveliness is not lost (DDS LIVELINESS_CHANGED alive_count).
+  int aliveWriters() const;
   bool waitForWriters(int n, std::chrono::milliseconds timeout) const;
   const std::string& topicName() const { return topic_; }
 

@@ -78,6 +78,9 @@ class Reader : private detail::SampleSink {
 
   /// Number of matched writers now.
   int matched() const { return base_.matched(); }
+  /// Matched writers whose liveliness is not lost: a writer that stopped asserting it for its
+  /// lease (a dead or stopped process) no longer counts. Loop-safe.
+  int aliveWriters() const { return base_.aliveWriters(); }
   /// Waits until at least `n` writers are matched; false on timeout.
   bool waitForWriters(int n, std::chrono::milliseconds timeout) const { return base_.waitForWriters(n, timeout); }
   /// Same as waitForWriters (the spelling of the design notes).

@@ -93,7 +93,11 @@
          The writer keeps its history for late joiners (TRANSIENT_LOCAL, as the state streams):
          a reader's side may report the match before the writer's side has it, and a VOLATILE
          writer sends nothing to a reader it has not matched yet (the recorder lost the first
-         plans of a run so). The controllers' readers stay VOLATILE: no old plan for them. -->
+         plans of a run so). The controllers' readers stay VOLATILE: no old plan for them.
+         LIVELINESS (AUTOMATIC, 5 s lease, asserted every 0.5 s): how a lockstep controller, which
+         waits for each plan without a wall-clock limit, tells a dead MPC from a slow one; longer
+         than a stall worth waiting for (the tests stop the MPC for 3 s), shorter than the plant's
+         10 s lockstep command timeout. -->
     <data_writer profile_name="walk_owned_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
@@ -107,6 +111,11 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>100</value></ownershipStrength>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>5</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="walk_owned_reader">
@@ -118,6 +127,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>5</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 

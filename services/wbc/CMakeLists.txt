@@ -1,7 +1,7 @@
 # walk-wbc: the whole-body controller service (walk::robot::WholeBodyController over DDS).
 add_library(walk_wbc_service wbc_service.cc)
 target_include_directories(walk_wbc_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walk_wbc_service PUBLIC walk_service walk_robot)
+target_link_libraries(walk_wbc_service PUBLIC walk_service walk_robot walk_reference)
 walk_warnings(walk_wbc_service)
 add_executable(walk-wbc main.cc)
 target_link_libraries(walk-wbc PRIVATE walk_wbc_service)

@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--plan-deadline", o.plan_deadline,
                  "seconds (wall) an MPC tick's plan may take once walking; past it the controller plays the rest of "
-                 "the last horizon and brings the robot to rest in double support (status degraded)")
-      ->check(CLI::Range(0.001, 60.0))
+                 "the last horizon and brings the robot to rest in double support (status degraded). 0: no wall-clock "
+                 "limit (lockstep): the plan is waited for until walk-mpc's writer is lost (DDS liveliness)")
+      ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
   app.add_option("--rest-omega", o.rest_omega, "natural frequency [rad/s] of the CoM motion to rest in the fallback")
       ->check(CLI::Range(0.5, 10.0))
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--plan-wait", o.plan_wait,
                  "real time: seconds an MPC tick waits for its plan before its command goes out with the plan in "
                  "force (the late plan is taken as soon as it comes; the fallback only after --plan-deadline); < 0: "
-                 "wait up to --plan-deadline (lockstep)")
+                 "wait for it (lockstep)")
       ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,

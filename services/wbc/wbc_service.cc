@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,38 +42,19 @@ std::string checkPlanForRobot(const msg::ComPlan& p) {
   return "";
 }
 
-void planJerkAt(const msg::ComPlan& p, double t, double& jx, double& jy) {
-  jx = p.jerk().x();
-  jy = p.jerk().y();
-  const auto& h = p.horizon();
-  if (h.size() < 3 || t < h[1].t() - 1e-9) return;
-  std::size_t i = 1;
-  while (i + 2 < h.size() && h[i + 1].t() <= t + 1e-9) ++i;
-  const double span = h[i + 1].t() - h[i].t();
-  if (span <= 1e-9) return;
-  jx = (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span;
-  jy = (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span;
-}
 
-robot::ComReference referenceFromPlan(const msg::ComPlan& p, double t) {
-  const auto& h = p.horizon()[0];
-  robot::ComReference r;
-  const double jx = p.jerk().x(), jy = p.jerk().y();
-  const auto axis = [t](double c, double v, double a, double j, double& pc, double& pv, double& pa) {
-    pc = c + v * t + a * t * t / 2 + j * t * t * t / 6;
-    pv = v + a * t + j * t * t / 2;
-    pa = a + j * t;
-  };
-  axis(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x(), jx, r.position.x(), r.velocity.x(),
-       r.acceleration.x());
-  axis(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y(), jy, r.position.y(), r.velocity.y(),
-       r.acceleration.y());
-  r.position.z() = h.com_position().z();
-  r.velocity.z() = 0.0;
-  r.acceleration.z() = 0.0;
-  return r;
+void toReferencePlan(const msg::ComPlan& p, reference::ComPlan& out) {
+  out.jerk = Eigen::Vector2d(p.jerk().x(), p.jerk().y());
+  out.horizon.resize(p.horizon().size());
+  const auto v3 = [](const msg::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
+  for (std::size_t i = 0; i < p.horizon().size(); ++i) {
+    const auto& h = p.horizon()[i];
+    out.horizon[i].t = h.t();
+    out.horizon[i].position = v3(h.com_position());
+    out.horizon[i].velocity = v3(h.com_velocity());
+    out.horizon[i].acceleration = v3(h.com_acceleration());
+  }
 }
-
 robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p) {
   robot::FootstepPlan out;
   double last[2] = {-1e9, -1e9};
@@ -102,10 +84,44 @@ robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p) {
   return out;
 }
 
+reference::FallbackSupport cutFootstepPlan(const robot::FootstepPlan& plan, double t,
+                                           const Eigen::Vector2d feet_now[2], robot::FootstepPlan& kept) {
+  reference::FallbackSupport s;
+  kept.steps.clear();
+  Eigen::Vector2d rest[2] = {feet_now[0], feet_now[1]};
+  for (const auto& st : plan.steps) {
+    if (st.liftoff_time <= t) {
+      kept.steps.push_back(st);
+      if (st.touchdown_time > t) rest[static_cast<int>(st.side)] = st.position.head<2>();
+    } else {
+      s.first_cancelled_liftoff = std::min(s.first_cancelled_liftoff, st.liftoff_time);
+    }
+  }
+  s.cancels_steps = kept.steps.size() < plan.steps.size();
+  s.rest_goal = (rest[0] + rest[1]) / 2;
+  return s;
+}
+
+namespace {
+
+reference::ReferenceParams referenceParams(const WbcServiceOptions& o) {
+  reference::ReferenceParams p;
+  p.dt = service::kPlantDt;
+  p.blend = o.reference_blend;
+  p.rest_omega = o.rest_omega;
+  return p;
+}
+
+// An infinite wait: while the MPC is alive.
+constexpr double kWhileAlive = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
 WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
     : opt_(std::move(options)),
       period_ticks_(service::ticksPerControl(opt_.scenario.mpc.control_period)),
       wbc_(configFor(opt_.robot_config), opt_.settings),
+      generator_(referenceParams(opt_)),
       state_reader_(participant, dds::topics::kPlantState, 4096),
       plan_reader_(participant, dds::topics::kComPlan, 4096),
       steps_reader_(participant, dds::topics::kFootstepPlan, 16),
@@ -125,7 +141,7 @@ void WbcService::takeFootstepPlans() {
   msg::FootstepPlan p;
   while (steps_reader_.take(p)) {
     if (have_steps_ && p.plan_id() == steps_id_) continue;
-    if (fallback_) {
+    if (inFallback()) {
       status_.publishError(dds::status::kDegraded, "footstep plan " + std::to_string(p.plan_id()) +
                                                        " ignored: no com_plan, the robot is coming to rest");
       continue;
@@ -152,12 +168,18 @@ bool WbcService::waitForPeers(milliseconds timeout) {
   return true;
 }
 
+bool WbcService::mpcAlive() const { return plan_reader_.matched() > 0 && plan_reader_.aliveWriters() > 0; }
+
 bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out, double deadline_s) {
-  const auto deadline = steady_clock::now() + duration<double>(deadline_s);
+  const bool bounded = std::isfinite(deadline_s);
+  const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(
+                                                  duration<double>(bounded ? deadline_s : 0.0));
   for (;;) {
     const auto left = deadline - steady_clock::now();
-    if (left <= nanoseconds(0)) return false;
-    if (plan_reader_.waitForSample(out, std::min(duration_cast<milliseconds>(left) + milliseconds(1), milliseconds(20)))) {
+    if (bounded && left <= nanoseconds(0)) return false;
+    const auto slice = bounded ? std::min(duration_cast<milliseconds>(left) + milliseconds(1), milliseconds(20))
+                               : milliseconds(20);
+    if (plan_reader_.waitForSample(out, slice)) {
       // A later tick's plan (real time only: in lockstep no state after this tick exists yet):
       // the MPC is alive and the controller is late, or this tick's plan was dropped in an
       // ownership hand-over to the standby. It is the plan in force now.
@@ -165,102 +187,137 @@ bool WbcService::waitPlan(std::uint64_t tick, msg::ComPlan& out, double deadline
       continue;  // older ticks (or the MPC's repeats of its last plan)
     }
     if (service::stopRequested()) return false;
+    if (!bounded && !mpcAlive()) return false;
   }
 }
 
-void WbcService::enterFallback(std::uint64_t tick, double t) {
-  fallback_ = true;
-  ++fallbacks_;
-  // Keep the steps already in the air, cancel the others: the feet that were to lift stay down,
-  // so the support only grows and the planned CoP stays inside it until the first cancelled
-  // step would have lifted off.
-  robot::FootstepPlan kept;
-  double first_cancelled = 1e300;
-  for (const auto& st : pending_steps_.steps) {
-    if (st.liftoff_time <= t) {
-      kept.steps.push_back(st);
-    } else {
-      first_cancelled = std::min(first_cancelled, st.liftoff_time);
+void WbcService::start(const msg::PlantState& s) {
+  const int nj = wbc_.model().numJoints();
+  if (static_cast<int>(s.q().size()) != nj)
+    throw std::runtime_error("plant/state has " + std::to_string(s.q().size()) + " joints, the robot model " +
+                             std::to_string(nj));
+  Eigen::VectorXd joints(nj);
+  for (int j = 0; j < nj; ++j) joints(j) = s.q()[static_cast<std::size_t>(j)];
+  wbc_.reset(wbc_.model().standingConfiguration(joints));
+  started_ = true;
+}
+
+WbcService::LateNews WbcService::takeLatePlan() {
+  if (ref_.mode != reference::ReferenceMode::kPlanLate) return LateNews::kNone;
+  bool have = false;
+  while (plan_reader_.take(plan_scratch_))
+    if (plan_scratch_.tick() >= ref_.late_tick) {
+      std::swap(late_plan_, plan_scratch_);
+      have = true;
     }
+  if (have) return LateNews::kArrived;
+  const bool over =
+      opt_.plan_deadline > 0.0 ? steady_clock::now() - late_since_ > duration<double>(opt_.plan_deadline) : !mpcAlive();
+  return over ? LateNews::kGone : LateNews::kNone;
+}
+
+bool WbcService::takeTickPlan(std::uint64_t k, double t, reference::Outcome& outcome) {
+  using M = reference::ReferenceMode;
+  msg::ComPlan& p = plan_in_;
+  bool got = false;
+  const auto t_wait = steady_clock::now();
+  switch (ref_.mode) {
+    case M::kFallback:
+    case M::kResting:
+      // Only a plan already there for this tick (a restarted MPC) ends the fallback.
+      while (!got && plan_reader_.take(p)) got = p.tick() == k;
+      if (!got) return !service::stopRequested();
+      break;
+    case M::kNoPlan:
+      got = waitPlan(k, p, opt_.plan_timeout);
+      if (!got) {
+        if (service::stopRequested()) return false;
+        throw std::runtime_error("no com_plan for tick " + std::to_string(k) + " from walk-mpc within " +
+                                 std::to_string(opt_.plan_timeout) + " s");
+      }
+      break;
+    case M::kTracking:
+    case M::kPlanLate:
+      if (opt_.plan_wait >= 0.0) {
+        // Real time: the plan in force goes on; the next ticks take this one as soon as it comes.
+        got = waitPlan(k, p, opt_.plan_wait);
+        if (!got) {
+          if (service::stopRequested()) return false;
+          outcome = onLate(k);
+          return true;
+        }
+      } else {
+        got = waitPlan(k, p, opt_.plan_deadline > 0.0 ? opt_.plan_deadline : kWhileAlive);
+        if (!got) {
+          if (service::stopRequested()) return false;
+          outcome = onLost(k, t, duration<double>(steady_clock::now() - t_wait).count());
+          return true;
+        }
+      }
+      break;
   }
+  outcome = onPlan(p, k, t);
+  return true;
+}
+
+reference::Outcome WbcService::onPlan(const msg::ComPlan& p, std::uint64_t k, double t) {
+  using reference::Outcome;
+  const std::string err = checkPlanForRobot(p);
+  if (!err.empty()) {
+    ++rejected_;
+    status_.publishError(dds::status::kDegraded,
+                         "com_plan tick " + std::to_string(k) + " rejected: " + err +
+                             (ref_.mode != reference::ReferenceMode::kNoPlan ? "; the last valid plan goes on" : ""));
+    return Outcome::kNone;
+  }
+  toReferencePlan(p, plan_taken_);
+  const Outcome o = generator_.update(ref_, reference::Event::planAt(k, plan_taken_));
+  if (o == Outcome::kPlanIgnored && !told_plans_ignored_) {
+    // The MPC plans for the footstep plan it knows, whose cancelled steps will not be taken:
+    // following it would put the CoP where no foot is.
+    told_plans_ignored_ = true;
+    status_.publishError(dds::status::kDegraded, "com_plan back at tick " + std::to_string(k) + ", ignored: " +
+                                                     std::to_string(cancelled_steps_) +
+                                                     " steps were cancelled, the robot stays at rest");
+    std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, ignored (%zu steps cancelled): staying at rest\n", t,
+                 cancelled_steps_);
+  } else if (o == Outcome::kFallbackEnded) {
+    status_.publishError(dds::status::kDegraded, "com_plan back at tick " + std::to_string(k) +
+                                                     ": fallback ended (cancelled steps stay cancelled)");
+    std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, fallback ended\n", t);
+  }
+  return o;
+}
+
+reference::Outcome WbcService::onLate(std::uint64_t k) {
+  const reference::Outcome o = generator_.update(ref_, reference::Event::lateAt(k));
+  if (o == reference::Outcome::kLateEntered)
+    late_since_ = steady_clock::now() - duration_cast<steady_clock::duration>(duration<double>(opt_.plan_wait));
+  return o;
+}
+
+reference::Outcome WbcService::onLost(std::uint64_t k, double t, double waited) {
+  Eigen::Vector2d feet[2];
+  for (int i = 0; i < 2; ++i) feet[i] = wbc_.target(static_cast<robot::Side>(i), t).position.head<2>();
+  robot::FootstepPlan kept;
+  const reference::FallbackSupport support = cutFootstepPlan(pending_steps_, t, feet, kept);
+  const reference::Outcome o = generator_.update(ref_, reference::Event::lostAt(k, support));
+  if (o != reference::Outcome::kFallbackEntered) return o;
   cancelled_steps_ += pending_steps_.steps.size() - kept.steps.size();
   pending_steps_ = kept;
   wbc_.setPlan(kept);
-  const auto& h = plan_.horizon();
-  const double horizon_end = h.empty() ? t : h.back().t();
-  // The reference's offset from the horizon at the current tick (ref_ holds tick ref_tick_).
-  fallback_t0_ = static_cast<double>(ref_tick_) * service::kPlantDt;
-  fallback_offset_.setZero();
-  if (h.size() >= 2) {
-    std::size_t i = 0;
-    while (i + 2 < h.size() && h[i + 1].t() <= fallback_t0_) ++i;
-    const double span = h[i + 1].t() - h[i].t(), s = fallback_t0_ - h[i].t();
-    for (int a = 0; a < 2; ++a) {
-      const auto pick = [a](const msg::Vec3& v) { return a == 0 ? v.x() : v.y(); };
-      const double a0 = pick(h[i].com_acceleration());
-      const double j = span > 1e-9 ? (pick(h[i + 1].com_acceleration()) - a0) / span : 0.0;
-      const double c = pick(h[i].com_position()) + pick(h[i].com_velocity()) * s + a0 * s * s / 2 + j * s * s * s / 6;
-      const double v = pick(h[i].com_velocity()) + a0 * s + j * s * s / 2;
-      const lipm::State& r = a == 0 ? ref_x_ : ref_y_;
-      fallback_offset_(a, 0) = r(0) - c;
-      fallback_offset_(a, 1) = r(1) - v;
-    }
-  }
-  play_end_ = std::min(horizon_end, first_cancelled);
-  double settle = t;
-  for (const auto& st : kept.steps) settle = std::max(settle, st.touchdown_time);
-  const auto l = wbc_.target(robot::Side::Left, settle + 1.0).position;
-  const auto r = wbc_.target(robot::Side::Right, settle + 1.0).position;
-  rest_goal_ = Eigen::Vector2d((l.x() + r.x()) / 2, (l.y() + r.y()) / 2);
   std::ostringstream os;
   os.precision(3);
-  os << "no com_plan for tick " << tick << " within " << opt_.plan_deadline << " s: playing the last horizon until t = "
-     << play_end_ << " s, then resting in double support over (" << rest_goal_.x() << ", " << rest_goal_.y() << ")";
+  os << "no com_plan for tick " << k << " (";
+  if (opt_.plan_deadline > 0.0)
+    os << "none within " << opt_.plan_deadline << " s";
+  else
+    os << "walk-mpc's writer lost, after " << waited << " s of wall time";
+  os << "): playing the last horizon until t = " << ref_.play_end
+     << " s, then resting in double support over (" << ref_.rest_goal.x() << ", " << ref_.rest_goal.y() << ")";
   status_.publishError(dds::status::kDegraded, os.str());
   std::fprintf(stderr, "walk-wbc: FALLBACK at t = %.3f s: %s\n", t, os.str().c_str());
-}
-
-void WbcService::advanceFallback(double t) {
-  // One plant tick of the reference: the jerk of the horizon interval containing t (constant
-  // jerk between the horizon's samples, recovered from their accelerations), then the rest.
-  const double dt = service::kPlantDt;
-  const auto& h = plan_.horizon();
-  if (t < play_end_ && h.size() >= 2) {
-    std::size_t i = 0;
-    while (i + 2 < h.size() && h[i + 1].t() <= t) ++i;
-    const double span = h[i + 1].t() - h[i].t();
-    const double jx = span > 1e-9 ? (h[i + 1].com_acceleration().x() - h[i].com_acceleration().x()) / span : 0.0;
-    const double jy = span > 1e-9 ? (h[i + 1].com_acceleration().y() - h[i].com_acceleration().y()) / span : 0.0;
-    // The horizon's own state at t + dt (from sample i, constant jerk), plus the controller's
-    // offset from it at the fallback, decaying critically damped over 0.3 s: played open loop,
-    // an offset in velocity or acceleration would otherwise grow for the rest of the horizon.
-    const double s = std::min(t + dt, h.back().t()) - h[i].t();
-    const double tau = t + dt - fallback_t0_, k = 1.0 / 0.3, e = std::exp(-k * tau);
-    for (int a = 0; a < 2; ++a) {
-      const auto& p = h[i].com_position();
-      const auto& v = h[i].com_velocity();
-      const auto& acc = h[i].com_acceleration();
-      const double c0 = a == 0 ? p.x() : p.y(), v0 = a == 0 ? v.x() : v.y(), a0 = a == 0 ? acc.x() : acc.y();
-      const double j = a == 0 ? jx : jy;
-      const double d = fallback_offset_(a, 0), dv = fallback_offset_(a, 1);
-      const double off = (d + (dv + k * d) * tau) * e;
-      const double off_v = (dv - k * (dv + k * d) * tau) * e;
-      const double off_a = (-2.0 * k * dv - k * k * d + k * k * (dv + k * d) * tau) * e;
-      lipm::State& r = a == 0 ? ref_x_ : ref_y_;
-      r(0) = c0 + v0 * s + a0 * s * s / 2 + j * s * s * s / 6 + off;
-      r(1) = v0 + a0 * s + j * s * s / 2 + off_v;
-      r(2) = a0 + j * s + off_a;
-    }
-    return;
-  }
-  const double w = opt_.rest_omega;
-  for (int a = 0; a < 2; ++a) {
-    lipm::State& r = a == 0 ? ref_x_ : ref_y_;
-    const double acc = -w * w * (r(0) - rest_goal_(a)) - 2.0 * w * r(1);
-    r(1) += acc * dt;
-    r(0) += r(1) * dt;
-    r(2) = acc;
-  }
+  return o;
 }
 
 bool WbcService::waitComState(std::uint64_t tick, msg::ComState& out) {
@@ -287,110 +344,43 @@ bool WbcService::step(milliseconds timeout) {
   const auto t0 = steady_clock::now();
   const std::uint64_t k = s.tick();
   const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
-  // A late plan (options.plan_wait): take it as soon as it comes, or fall back once none has come
-  // within plan_deadline.
-  bool have_late = false, overdue_event = false;
-  if (overdue_ && !fallback_) {
-    while (plan_reader_.take(plan_scratch_))
-      if (plan_scratch_.tick() >= overdue_tick_) {
-        std::swap(late_plan_, plan_scratch_);
-        have_late = true;
-      }
-    overdue_event = have_late || steady_clock::now() - overdue_since_ > duration<double>(opt_.plan_deadline);
+  const LateNews late = takeLatePlan();
+  // The command computed ahead for this tick stands if nothing it depends on changed; on an MPC
+  // tick, its plan decides below.
+  const bool ahead = ahead_ && late == LateNews::kNone && k == ahead_tick_ && steps_reader_.pending() == 0;
+  if (ahead_ && !ahead) {
+    wbc_.restore(ahead_wbc_);
+    ++ahead_undone_;
   }
-  bool ahead_mpc = false;  // an MPC tick's command computed ahead: its plan decides below
-  if (ahead_ && overdue_event) undoAhead();
-  if (ahead_) {
-    if (k == ahead_tick_ && steps_reader_.pending() == 0) {
-      ahead_ = false;
-      if (!mpc_tick) {
-        sendAhead(s, t0);  // cmd_ is this tick's command, computed while the plant stepped
-        return true;
-      }
-      ahead_mpc = true;
-    } else {
-      undoAhead();
-    }
-  }
-  takeFootstepPlans();
-  const int nj = wbc_.model().numJoints();
-  if (!started_) {
-    if (static_cast<int>(s.q().size()) != nj)
-      throw std::runtime_error("plant/state has " + std::to_string(s.q().size()) + " joints, the robot model " +
-                               std::to_string(nj));
-    Eigen::VectorXd joints(nj);
-    for (int j = 0; j < nj; ++j) joints(j) = s.q()[static_cast<std::size_t>(j)];
-    wbc_.reset(wbc_.model().standingConfiguration(joints));
-    started_ = true;
-  }
-  // The reference at tick k: integrated tick by tick with the jerk of the plan in force (in the
-  // fallback, with the last horizon, then the rest motion).
-  advanceReference(k);
-  const double z_before = ref_z_;
-  bool accepted = false;  // a valid plan for this tick was applied
-  if (overdue_event) {
-    if (have_late) {
-      applyPlan(late_plan_, k, s.time());
-    } else {
-      overdue_ = false;
-      enterFallback(k, s.time());
-    }
-  }
-  if (mpc_tick || !have_plan_) {
-    msg::ComPlan& p = plan_in_;
-    if (k % static_cast<std::uint64_t>(period_ticks_) == 0) {
-      // In the fallback, only a plan already there for this tick (a restarted MPC) ends it.
-      const bool tolerate_late = opt_.plan_wait >= 0.0 && have_plan_ && !fallback_;
-      const double wait = fallback_ ? 0.0 : (tolerate_late ? opt_.plan_wait : have_plan_ ? opt_.plan_deadline : opt_.plan_timeout);
-      bool got = waitPlan(k, p, wait);
-      if (!got && fallback_) {
-        while (plan_reader_.take(p)) {
-          if (p.tick() == k) {
-            got = true;
-            break;
-          }
-        }
-      }
-      if (!got) {
-        if (service::stopRequested()) return false;
-        if (!have_plan_)
-          throw std::runtime_error("no com_plan for tick " + std::to_string(k) + " from walk-mpc within " +
-                                   std::to_string(opt_.plan_timeout) + " s");
-        if (tolerate_late) {
-          // The plan in force goes on; the next ticks take this one as soon as it comes.
-          if (!overdue_) {
-            overdue_ = true;
-            overdue_tick_ = k;
-            overdue_since_ = steady_clock::now() - duration_cast<steady_clock::duration>(duration<double>(opt_.plan_wait));
-            ++late_plans_;
-          }
-        } else if (!fallback_) {
-          enterFallback(k, s.time());
-        }
-      } else {
-        accepted = applyPlan(p, k, s.time());
-      }
-    }
-  }
-  if (ahead_mpc) {
-    // With reference_blend 0 the command of an MPC tick does not depend on its plan (the plan's
-    // jerk acts from this tick on): the one computed ahead stands once the plan has come, valid,
-    // with the same CoM height, and the controller did not fall back.
-    if (accepted && !fallback_ && ref_z_ == z_before && opt_.reference_blend == 0.0) {
+  ahead_ = false;
+  if (ahead) {
+    std::swap(ref_, ahead_ref_);  // the reference stepped ahead is this tick's
+    if (!mpc_tick) {
       sendAhead(s, t0);
       return true;
     }
-    wbc_.restore(ahead_wbc_);  // the reference is already this tick's: recompute from it
+  }
+  takeFootstepPlans();
+  if (!started_) start(s);
+  generator_.update(ref_, reference::Event::advanceTo(k));
+  const double z_before = ref_.z;
+  if (late == LateNews::kArrived) onPlan(late_plan_, k, s.time());
+  if (late == LateNews::kGone) onLost(k, s.time(), duration<double>(steady_clock::now() - late_since_).count());
+  reference::Outcome outcome = reference::Outcome::kNone;
+  if (mpc_tick && !takeTickPlan(k, s.time(), outcome)) return false;
+  if (ahead) {
+    // With reference_blend 0 the command of an MPC tick does not depend on its plan (the plan's
+    // jerk acts from this tick on): the one computed ahead stands once the plan has come, valid,
+    // with the same CoM height.
+    if (outcome == reference::Outcome::kPlanTaken && ref_.z == z_before && opt_.reference_blend == 0.0) {
+      sendAhead(s, t0);
+      return true;
+    }
+    wbc_.restore(ahead_wbc_);  // the reference is this tick's: recompute from it
     ++ahead_undone_;
   }
-  if (!have_plan_) {
-    // No valid plan yet: servos hold the posture.
-    cmd_.tick(k);
-    cmd_.time(s.time());
-    cmd_.hold(true);
-    if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
-    command_writer_.write(cmd_);
-    ++published_;
+  if (ref_.mode == reference::ReferenceMode::kNoPlan) {
+    holdPosture(k, s.time());
     return true;
   }
   if (opt_.settings.stabilizer) {
@@ -398,11 +388,21 @@ bool WbcService::step(milliseconds timeout) {
     if (!waitComState(k, cs)) return false;
     in_.measured_com = Eigen::Vector3d(cs.com_position().x(), cs.com_position().y(), cs.com_position().z());
   }
-  computeCommand(k, s.time());
+  computeCommand(k, s.time(), ref_);
   applyMeasuredWrenches(s);
   publishCommand(k, s.time(), t0);
   computeAhead(k, s.time());
   return true;
+}
+
+void WbcService::holdPosture(std::uint64_t k, double t) {
+  // No valid plan yet: servos hold the posture.
+  cmd_.tick(k);
+  cmd_.time(t);
+  cmd_.hold(true);
+  if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
+  command_writer_.write(cmd_);
+  ++published_;
 }
 
 void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
@@ -416,70 +416,11 @@ void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
   cmd_.tau_ff(wbc_.feedForwardWithMeasuredWrenches(f, t).tau_ff);
 }
 
-bool WbcService::applyPlan(msg::ComPlan& p, std::uint64_t k, double t) {
-  bool accepted = false;
-  const std::string err = checkPlanForRobot(p);
-  if (err.empty() && fallback_ && cancelled_steps_ > 0) {
-    // The MPC plans for the footstep plan it knows, whose cancelled steps will not be
-    // taken: following it would put the CoP where no foot is. The robot stays at rest.
-    if (!told_plans_ignored_) {
-      told_plans_ignored_ = true;
-      status_.publishError(dds::status::kDegraded,
-                           "com_plan back at tick " + std::to_string(k) + ", ignored: " +
-                               std::to_string(cancelled_steps_) +
-                               " steps were cancelled, the robot stays at rest");
-      std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, ignored (%zu steps cancelled): staying at rest\n",
-                   t, cancelled_steps_);
-    }
-  } else if (err.empty()) {
-    if (fallback_) {
-      fallback_ = false;
-      status_.publishError(dds::status::kDegraded,
-                           "com_plan back at tick " + std::to_string(k) + ": fallback ended (cancelled steps stay cancelled)");
-      std::fprintf(stderr, "walk-wbc: plans back at t = %.3f s, fallback ended\n", t);
-    }
-    const auto& h = p.horizon()[0];
-    const lipm::State hx(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
-    const lipm::State hy(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
-    const double a = have_plan_ ? opt_.reference_blend : 1.0;
-    ref_x_ += a * (hx - ref_x_);
-    ref_y_ += a * (hy - ref_y_);
-    ref_z_ = h.com_position().z();
-    ref_tick_ = k;
-    std::swap(plan_, p);  // p keeps the old plan's buffers for the next take
-    accepted = have_plan_;  // (the first plan also sets the reference: blend 1)
-    have_plan_ = true;
-  } else {
-    ++rejected_;
-    status_.publishError(dds::status::kDegraded, "com_plan tick " + std::to_string(k) + " rejected: " + err +
-                                                     (have_plan_ ? "; the last valid plan goes on" : ""));
-  }
-  if (accepted) overdue_ = false;
-  return accepted;
-}
-
-void WbcService::advanceReference(std::uint64_t k) {
-  if (!have_plan_) return;
-  for (; ref_tick_ < k; ++ref_tick_) {
-    if (fallback_) {
-      advanceFallback(static_cast<double>(ref_tick_) * service::kPlantDt);
-    } else {
-      // The plan's jerk holds over its own control period. Past it (the next plan is late: an
-      // ownership hand-over, a loaded machine in real time) the jerk is the one the plan
-      // predicted for that interval of its horizon, not the first one held on.
-      double jx = 0, jy = 0;
-      planJerkAt(plan_, static_cast<double>(ref_tick_) * service::kPlantDt, jx, jy);
-      ref_x_ = lipm::integrate(ref_x_, jx, service::kPlantDt);
-      ref_y_ = lipm::integrate(ref_y_, jy, service::kPlantDt);
-    }
-  }
-}
-
-void WbcService::computeCommand(std::uint64_t k, double t) {
+void WbcService::computeCommand(std::uint64_t k, double t, const reference::ReferenceState& r) {
   in_.time = t;
-  in_.com.position = Eigen::Vector3d(ref_x_(0), ref_y_(0), ref_z_);
-  in_.com.velocity = Eigen::Vector3d(ref_x_(1), ref_y_(1), 0.0);
-  in_.com.acceleration = Eigen::Vector3d(ref_x_(2), ref_y_(2), 0.0);
+  in_.com.position = Eigen::Vector3d(r.x(0), r.y(0), r.z);
+  in_.com.velocity = Eigen::Vector3d(r.x(1), r.y(1), 0.0);
+  in_.com.acceleration = Eigen::Vector3d(r.x(2), r.y(2), 0.0);
   const auto tc = steady_clock::now();
   const robot::WbcOutput& out = wbc_.step(in_);
   if (compute_us_.size() < compute_us_.capacity())
@@ -503,23 +444,22 @@ void WbcService::publishCommand(std::uint64_t k, double t, steady_clock::time_po
   command_writer_.write(cmd_);
   ++published_;
   if (published_ % 200 == 1) {
-    status_.publish(rejected_ > 0 || fallbacks_ > 0 ? dds::status::kDegraded : dds::status::kRunning, k, t,
+    status_.publish(rejected_ > 0 || ref_.fallbacks > 0 ? dds::status::kDegraded : dds::status::kRunning, k, t,
                     duration<double, std::micro>(steady_clock::now() - t0).count());
   }
 }
 
 void WbcService::computeAhead(std::uint64_t k, double t) {
+  using M = reference::ReferenceMode;
   const std::uint64_t n = k + 1;
-  if (!opt_.pipeline || opt_.settings.stabilizer || !have_plan_ || fallback_ || !started_ ||
+  if (!opt_.pipeline || opt_.settings.stabilizer || (ref_.mode != M::kTracking && ref_.mode != M::kPlanLate) ||
       (n % static_cast<std::uint64_t>(period_ticks_) == 0 && opt_.reference_blend != 0.0) ||
       steps_reader_.pending() > 0)
     return;
   wbc_.save(ahead_wbc_);
-  ahead_ref_x_ = ref_x_;
-  ahead_ref_y_ = ref_y_;
-  ahead_ref_tick_ = ref_tick_;
-  advanceReference(n);
-  computeCommand(n, t + service::kPlantDt);
+  ahead_ref_ = ref_;
+  generator_.update(ahead_ref_, reference::Event::advanceTo(n));
+  computeCommand(n, t + service::kPlantDt, ahead_ref_);
   ahead_ = true;
   ahead_tick_ = n;
 }
@@ -530,15 +470,6 @@ void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0
   applyMeasuredWrenches(s);
   publishCommand(s.tick(), s.time(), t0);
   computeAhead(s.tick(), s.time());
-}
-
-void WbcService::undoAhead() {
-  wbc_.restore(ahead_wbc_);
-  ref_x_ = ahead_ref_x_;
-  ref_y_ = ahead_ref_y_;
-  ref_tick_ = ahead_ref_tick_;
-  ahead_ = false;
-  ++ahead_undone_;
 }
 
 double WbcService::medianComputeUs() const {

@@ -1,11 +1,10 @@
-// walk-wbc's conversions: the CoM reference between MPC ticks against the cart-table model's own
-// integrator, plan validation, footstep plan conversion.
+// walk-wbc's conversions: plan validation, the plan for the reference generator, footstep plan
+// conversion and the fallback's cut of it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "lipm/lipm_model.hpp"
 #include "service/service.hpp"
 #include "services/wbc/wbc_service.hpp"
 
@@ -29,70 +28,61 @@ msg::ComPlan makePlan() {
   return p;
 }
 
-TEST(WbcReference, MatchesCartTableIntegration) {
-  const msg::ComPlan p = makePlan();
-  lipm::State x(0.01, 0.3, -0.5), y(-0.02, 0.1, 1.2);
-  for (int i = 0; i <= 4; ++i) {
-    const robot::ComReference r = referenceFromPlan(p, i * 1e-3);
-    EXPECT_NEAR(r.position.x(), x(0), 1e-12) << i;
-    EXPECT_NEAR(r.velocity.x(), x(1), 1e-12) << i;
-    EXPECT_NEAR(r.acceleration.x(), x(2), 1e-12) << i;
-    EXPECT_NEAR(r.position.y(), y(0), 1e-12) << i;
-    EXPECT_NEAR(r.velocity.y(), y(1), 1e-12) << i;
-    EXPECT_NEAR(r.acceleration.y(), y(2), 1e-12) << i;
-    EXPECT_DOUBLE_EQ(r.position.z(), 0.8);
-    x = lipm::integrate(x, 3.0, 1e-3);
-    y = lipm::integrate(y, -7.0, 1e-3);
-  }
+// The message's plan as the generator's: every field in place; a shorter horizon after a longer
+// one leaves no stale samples.
+TEST(WbcReference, ConvertsPlansForTheGenerator) {
+  msg::ComPlan p = makePlan();
+  msg::HorizonSample h;
+  h.t(0.105);
+  h.com_position(vec3(0.02, -0.01, 0.79));
+  h.com_velocity(vec3(0.31, 0.09, 0.0));
+  h.com_acceleration(vec3(-0.4, 1.1, 0.0));
+  p.horizon().push_back(h);
+  reference::ComPlan r;
+  toReferencePlan(p, r);
+  EXPECT_EQ(r.jerk, Eigen::Vector2d(3.0, -7.0));
+  ASSERT_EQ(r.horizon.size(), 2u);
+  EXPECT_EQ(r.horizon[1].t, 0.105);
+  EXPECT_EQ(r.horizon[1].position, Eigen::Vector3d(0.02, -0.01, 0.79));
+  EXPECT_EQ(r.horizon[1].velocity, Eigen::Vector3d(0.31, 0.09, 0.0));
+  EXPECT_EQ(r.horizon[0].acceleration, Eigen::Vector3d(-0.5, 1.2, 0.0));
+  toReferencePlan(makePlan(), r);
+  EXPECT_EQ(r.horizon.size(), 1u);
 }
 
-// A late plan is played with its horizon's jerks: a horizon made by integrating known jerks over
-// its intervals (the MPC's first interval is its 5 ms control period, the rest 10 ms here) gives
-// back those jerks, and integrating tick by tick with them from horizon[0] lands on every sample.
-TEST(WbcReference, LatePlanFollowsItsHorizon) {
-  const double jerks[][2] = {{3.0, -7.0}, {-2.0, 4.0}, {5.0, 1.5}, {-1.0, -3.0}};
-  const double spans[] = {0.005, 0.010, 0.010, 0.010};
-  msg::ComPlan p = makePlan();  // jerk (3, -7) at t = 0.1
-  lipm::State x(0.01, 0.3, -0.5), y(-0.02, 0.1, 1.2);
-  double t = 0.1;
-  for (int i = 0; i < 4; ++i) {
-    x = lipm::integrate(x, jerks[i][0], spans[i]);
-    y = lipm::integrate(y, jerks[i][1], spans[i]);
-    t += spans[i];
-    msg::HorizonSample h;
-    h.t(t);
-    h.com_position(vec3(x(0), y(0), 0.8));
-    h.com_velocity(vec3(x(1), y(1), 0.0));
-    h.com_acceleration(vec3(x(2), y(2), 0.0));
-    p.horizon().push_back(h);
-  }
-  double jx = 0, jy = 0;
-  // Inside the first interval (and before it): the plan's own jerk, exactly.
-  for (double s : {0.09, 0.1, 0.102, 0.1049}) {
-    planJerkAt(p, s, jx, jy);
-    EXPECT_EQ(jx, 3.0) << s;
-    EXPECT_EQ(jy, -7.0) << s;
-  }
-  // Later intervals, and past the end the last one's.
-  const std::pair<double, int> at[] = {{0.105, 1}, {0.110, 1}, {0.1149, 1}, {0.115, 2}, {0.131, 3}, {0.2, 3}};
-  for (const auto& [s, k] : at) {
-    planJerkAt(p, s, jx, jy);
-    EXPECT_NEAR(jx, jerks[k][0], 1e-6) << s;
-    EXPECT_NEAR(jy, jerks[k][1], 1e-6) << s;
-  }
-  // Played open loop at 1 kHz from horizon[0], the reference passes through every sample.
-  lipm::State rx(0.01, 0.3, -0.5), ry(-0.02, 0.1, 1.2);
-  for (int k = 0; k < 35; ++k) {
-    planJerkAt(p, 0.1 + k * 1e-3, jx, jy);
-    rx = lipm::integrate(rx, jx, 1e-3);
-    ry = lipm::integrate(ry, jy, 1e-3);
-    for (const auto& h : p.horizon())
-      if (std::fabs(h.t() - (0.1 + (k + 1) * 1e-3)) < 1e-9) {
-        EXPECT_NEAR(rx(0), h.com_position().x(), 1e-9) << h.t();
-        EXPECT_NEAR(ry(1), h.com_velocity().y(), 1e-9) << h.t();
-        EXPECT_NEAR(rx(2), h.com_acceleration().x(), 1e-9) << h.t();
-      }
-  }
+// The fallback's cut of the footstep plan: the steps lifted by t stay (the one in the air lands
+// where it was to land), the later ones go; the CoM rests over the middle of the final feet.
+TEST(WbcReference, FallbackKeepsTheStepInTheAir) {
+  robot::FootstepPlan plan;
+  const auto step = [&](robot::Side side, double x, double y, double lift, double land) {
+    robot::Footstep f;
+    f.side = side;
+    f.position = Eigen::Vector3d(x, y, 0);
+    f.liftoff_time = lift;
+    f.touchdown_time = land;
+    plan.steps.push_back(f);
+  };
+  step(robot::Side::Right, 0.2, -0.1, 1.0, 1.7);
+  step(robot::Side::Left, 0.4, 0.1, 1.8, 2.5);
+  step(robot::Side::Right, 0.6, -0.1, 2.6, 3.3);
+  const Eigen::Vector2d feet[2] = {Eigen::Vector2d(0.0, 0.1), Eigen::Vector2d(0.2, -0.1)};  // left on the ground
+  robot::FootstepPlan kept;
+  // At 2.0 s the left foot is in the air (its step is kept), the right one's next step is cancelled.
+  auto s = cutFootstepPlan(plan, 2.0, feet, kept);
+  ASSERT_EQ(kept.steps.size(), 2u);
+  EXPECT_TRUE(s.cancels_steps);
+  EXPECT_DOUBLE_EQ(s.first_cancelled_liftoff, 2.6);
+  EXPECT_NEAR(s.rest_goal.x(), (0.4 + 0.2) / 2, 1e-15);
+  EXPECT_NEAR(s.rest_goal.y(), 0.0, 1e-15);
+  // In double support before the first step: everything is cancelled, the feet stay.
+  s = cutFootstepPlan(plan, 0.5, feet, kept);
+  EXPECT_TRUE(kept.steps.empty());
+  EXPECT_DOUBLE_EQ(s.first_cancelled_liftoff, 1.0);
+  EXPECT_NEAR(s.rest_goal.x(), 0.1, 1e-15);
+  // After the last lift-off nothing is cancelled.
+  s = cutFootstepPlan(plan, 3.0, feet, kept);
+  EXPECT_FALSE(s.cancels_steps);
+  EXPECT_EQ(s.first_cancelled_liftoff, std::numeric_limits<double>::infinity());
 }
 
 TEST(WbcReference, RejectsBadPlans) {

@@ -13,3 +13,8 @@ add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk
   walk-injector walk-recorder walk-robot-eval)
 gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE
   TIMEOUT 400)
+# walk-compare-com A.mcap B.mcap: the largest ground-truth CoM difference of two robot runs.
+add_executable(walk-compare-com compare_com_main.cc)
+walk_warnings(walk-compare-com)
+target_link_libraries(walk-compare-com PRIVATE walk_mcap walk_dds walk_service Eigen3::Eigen)
+set_target_properties(walk-compare-com PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

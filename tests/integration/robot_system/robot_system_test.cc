@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "../common/harness.hpp"
+#include "com_trajectory.hpp"
 #include "dds/topics.hpp"
 #include "dds/types.hpp"
 #include "mcap/mcap.hpp"
@@ -164,7 +165,7 @@ TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
 // second runs walk-wbc without its pipeline (every command computed after its state arrived),
 // which must not change a thing either.
 TEST(RobotSystem, LockstepRunsAreRepeatable) {
-  std::vector<std::map<std::uint64_t, walk::msg::GroundTruth>> runs(2);
+  std::vector<std::map<std::uint64_t, Eigen::Vector3d>> runs(2);
   for (int i = 0; i < 2; ++i) {
     const std::string out = outDir("robot-repeat-" + std::to_string(i));
     const auto r = i == 0 ? launch("robot-canonical-tracking.yaml", out)
@@ -177,35 +178,70 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
       EXPECT_NE(wbc.find("(10000 computed ahead, 0 of those undone;"), std::string::npos) << wbc;
     }
     ASSERT_FALSE(r.timed_out) << r.output;
-    const auto f = walk::mcap::readMcap(out + "/run.mcap");
-    for (const auto& m : f.messages) {
-      const auto* ch = f.channel(m.channel_id);
-      if (!ch || ch->topic != walk::dds::topics::kGroundTruth) continue;
-      walk::msg::GroundTruth g;
-      ASSERT_TRUE(walk::dds::decodeCdr(m.data, g));
-      runs[static_cast<std::size_t>(i)][g.tick()] = g;
-    }
+    runs[static_cast<std::size_t>(i)] = walk::testing::groundTruthCom(out + "/run.mcap");
   }
   ASSERT_EQ(runs[0].size(), 10001u);
-  ASSERT_EQ(runs[1].size(), runs[0].size());
-  double worst = 0;
-  for (const auto& [k, a] : runs[0]) {
-    const auto it = runs[1].find(k);
-    ASSERT_NE(it, runs[1].end()) << "tick " << k;
-    const auto& b = it->second;
-    worst = std::max({worst, std::fabs(a.com_position().x() - b.com_position().x()),
-                      std::fabs(a.com_position().y() - b.com_position().y()),
-                      std::fabs(a.com_position().z() - b.com_position().z())});
+  const auto d = walk::testing::compareCom(runs[0], runs[1]);
+  EXPECT_EQ(d.only_one, 0u);
+  std::printf("largest CoM difference between the two runs: %.3g m\n", d.largest);
+  EXPECT_LE(d.largest, 1e-9);
+}
+
+bool waitForText(const std::string& path, const std::string& text, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (walk::testing::readFile(path).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  std::printf("largest CoM difference between the two runs: %.3g m\n", worst);
-  EXPECT_LE(worst, 1e-9);
+  return false;
+}
+
+// Lockstep ignores the wall clock: the MPC stopped (SIGSTOP) for 3 s in the middle of the walk,
+// then resumed, is waited for (the plant waits too), and the run gives the same CoM trajectory as
+// an undisturbed one. (A dead MPC is told by its writer's lost liveliness: MpcLoss.)
+TEST(RobotSystem, LockstepWaitsForAStoppedMpc) {
+  const std::string scenario = kSrc + "/deploy/scenarios/robot-canonical-tracking.yaml";
+  const std::string base = outDir("robot-mpc-stopped-0");
+  const auto r0 = launch("robot-canonical-tracking.yaml", base);
+  ASSERT_FALSE(r0.timed_out) << r0.output;
+  ASSERT_EQ(r0.exit_code, 0) << r0.output;
+  const std::string out = outDir("robot-mpc-stopped-1");
+  auto proc = walk::testing::start({kSrc + "/deploy/launch.sh", scenario, "--out", out}, out + "/launch.txt");
+  const int mpc = walk::testing::waitForPid(out + "/pids.txt", "walk-mpc", 60);
+  ASSERT_GT(mpc, 0) << walk::testing::readFile(out + "/launch.txt");
+  // Once the walk is under way (the launcher's progress line for 2 s of plant time).
+  ASSERT_TRUE(waitForText(out + "/launch.txt", "t =   2.0 /", 180)) << walk::testing::readFile(out + "/launch.txt");
+  ASSERT_EQ(kill(mpc, SIGSTOP), 0);
+  const auto stopped_at = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the stall itself
+  const std::string stat = walk::testing::readFile("/proc/" + std::to_string(mpc) + "/stat");
+  const std::string during = walk::testing::readFile(out + "/launch.txt");
+  ASSERT_EQ(kill(mpc, SIGCONT), 0);
+  const double stopped_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
+  const auto r = proc.wait(240);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The MPC was stopped ("T"), and the walk did not go on without it: lockstep runs at about 1.3x
+  // real time, so 3 s of wall time would have been 4 s of walk.
+  ASSERT_NE(stat.find(") T "), std::string::npos) << stat;
+  EXPECT_EQ(during.find("t =   4.0 /"), std::string::npos) << during;
+  const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
+  EXPECT_EQ(wbc.find("FALLBACK"), std::string::npos) << wbc;
+  const auto d = walk::testing::compareCom(walk::testing::groundTruthCom(base + "/run.mcap"),
+                                           walk::testing::groundTruthCom(out + "/run.mcap"));
+  std::printf("MPC stopped %.2f s: largest CoM difference to the undisturbed run %.3g m (tick %llu), %zu ticks\n",
+              stopped_s, d.largest, static_cast<unsigned long long>(d.at_tick), d.common);
+  EXPECT_EQ(d.common, 10001u);
+  EXPECT_EQ(d.only_one, 0u);
+  EXPECT_LE(d.largest, 1e-9);
 }
 
 // No standby: the MPC dies mid-walk (walk-launch --mpc-die-at: it SIGKILLs itself at that plant
 // time, so the moment is the same every run), in single support (3.6 s, the second step in the
 // air) and in the last single support (6.55 s). The whole-body controller notices at the next MPC
-// tick, keeps the step in the air, cancels the others, plays what remains of the last horizon and
-// brings the robot to rest in double support; walk-wbc says degraded.
+// tick (in plant time; in wall time once the MPC's writer has lost its liveliness), keeps the step
+// in the air, cancels the others, plays what remains of the last horizon and brings the robot to
+// rest in double support; walk-wbc says degraded.
 class MpcLoss : public ::testing::TestWithParam<double> {};
 
 TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
@@ -219,6 +255,14 @@ TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
   const auto at = wbc_log.find("FALLBACK at t = ");
   ASSERT_NE(at, std::string::npos) << wbc_log;
   const double t_fallback = std::stod(wbc_log.substr(at + 16));
+  // Lockstep: no wall-clock deadline; the dead MPC's writer loses its liveliness after its lease
+  // (deploy/qos/walk_qos.xml: 5 s, asserted every 0.5 s).
+  const auto lost = wbc_log.find("writer lost, after ");
+  ASSERT_NE(lost, std::string::npos) << wbc_log;
+  const double waited = std::stod(wbc_log.substr(lost + 19));
+  std::printf("MPC dead at t = %.3f s: walk-wbc told it after %.2f s of wall time\n", die_at, waited);
+  EXPECT_GT(waited, 4.0);
+  EXPECT_LT(waited, 6.5);
   // The recording: the last plan, and walk-wbc's degraded status with the reason.
   const auto f = walk::mcap::readMcap(out + "/run.mcap");
   double last_plan = -1;
