@@ -35,10 +35,13 @@ struct ComDifference {
   std::uint64_t at_tick = 0;     ///< where
   std::size_t common = 0;        ///< ticks in both
   std::size_t only_one = 0;      ///< ticks in one run only
+  std::uint64_t first_above = 0; ///< the first common tick whose difference exceeds `above`
+  bool any_above = false;
 };
 
+/// Tick by tick over the ticks of both; `above` [m] sets first_above.
 inline ComDifference compareCom(const std::map<std::uint64_t, Eigen::Vector3d>& a,
-                                const std::map<std::uint64_t, Eigen::Vector3d>& b) {
+                                const std::map<std::uint64_t, Eigen::Vector3d>& b, double above = 0.0) {
   ComDifference d;
   for (const auto& [k, ca] : a) {
     const auto it = b.find(k);
@@ -48,6 +51,10 @@ inline ComDifference compareCom(const std::map<std::uint64_t, Eigen::Vector3d>& 
     }
     ++d.common;
     const double e = (ca - it->second).cwiseAbs().maxCoeff();
+    if (e > above && !d.any_above) {
+      d.any_above = true;
+      d.first_above = k;
+    }
     if (e > d.largest) {
       d.largest = e;
       d.at_tick = k;

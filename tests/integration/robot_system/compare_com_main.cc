@@ -18,10 +18,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const auto ca = walk::testing::groundTruthCom(a), cb = walk::testing::groundTruthCom(b);
-    const auto d = walk::testing::compareCom(ca, cb);
+    const auto d = walk::testing::compareCom(ca, cb, tol);
     std::printf("{\"ticks_a\":%zu,\"ticks_b\":%zu,\"common\":%zu,\"only_one\":%zu,\"largest_m\":%.3g,\"at_tick\":%llu,"
-                "\"within_tol\":%s}\n",
+                "\"first_tick_above_tol\":%lld,\"within_tol\":%s}\n",
                 ca.size(), cb.size(), d.common, d.only_one, d.largest, static_cast<unsigned long long>(d.at_tick),
+                d.any_above ? static_cast<long long>(d.first_above) : -1LL,
                 d.largest <= tol && d.only_one == 0 && d.common > 0 ? "true" : "false");
     return d.largest <= tol && d.only_one == 0 && d.common > 0 ? 0 : 1;
   } catch (const std::exception& e) {

@@ -187,10 +187,21 @@ TEST(RobotSystem, LockstepRunsAreRepeatable) {
   EXPECT_LE(d.largest, 1e-9);
 }
 
-bool waitForText(const std::string& path, const std::string& text, double timeout_s) {
+// The largest plant time [s] of walk-launch's progress lines ("walk-launch: t =   2.1 / 10.0 s") in
+// `path`, -1 if none.
+double launchProgress(const std::string& path) {
+  const std::string text = walk::testing::readFile(path);
+  const std::string key = "walk-launch: t = ";
+  double t = -1;
+  for (auto at = text.find(key); at != std::string::npos; at = text.find(key, at + 1))
+    t = std::max(t, std::stod(text.substr(at + key.size())));
+  return t;
+}
+
+bool waitForProgress(const std::string& path, double t, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline) {
-    if (walk::testing::readFile(path).find(text) != std::string::npos) return true;
+    if (launchProgress(path) >= t) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return false;
@@ -210,21 +221,23 @@ TEST(RobotSystem, LockstepWaitsForAStoppedMpc) {
   const int mpc = walk::testing::waitForPid(out + "/pids.txt", "walk-mpc", 60);
   ASSERT_GT(mpc, 0) << walk::testing::readFile(out + "/launch.txt");
   // Once the walk is under way (the launcher's progress line for 2 s of plant time).
-  ASSERT_TRUE(waitForText(out + "/launch.txt", "t =   2.0 /", 180)) << walk::testing::readFile(out + "/launch.txt");
+  ASSERT_TRUE(waitForProgress(out + "/launch.txt", 2.0, 180)) << walk::testing::readFile(out + "/launch.txt");
+  const double at_stop = launchProgress(out + "/launch.txt");
   ASSERT_EQ(kill(mpc, SIGSTOP), 0);
   const auto stopped_at = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the stall itself
   const std::string stat = walk::testing::readFile("/proc/" + std::to_string(mpc) + "/stat");
-  const std::string during = walk::testing::readFile(out + "/launch.txt");
+  const double during = launchProgress(out + "/launch.txt");
   ASSERT_EQ(kill(mpc, SIGCONT), 0);
   const double stopped_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
   const auto r = proc.wait(240);
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  // The MPC was stopped ("T"), and the walk did not go on without it: lockstep runs at about 1.3x
-  // real time, so 3 s of wall time would have been 4 s of walk.
+  // The MPC was stopped ("T"), and the walk did not go on without it (lockstep runs at about 1.3x
+  // real time: 3 s of wall time would have been 4 s of walk; one progress line may have been on
+  // its way).
   ASSERT_NE(stat.find(") T "), std::string::npos) << stat;
-  EXPECT_EQ(during.find("t =   4.0 /"), std::string::npos) << during;
+  EXPECT_LT(during, at_stop + 1.5) << "progress " << at_stop << " s at the stop, " << during << " s 3 s later";
   const std::string wbc = walk::testing::readFile(out + "/logs/walk-wbc.log");
   EXPECT_EQ(wbc.find("FALLBACK"), std::string::npos) << wbc;
   const auto d = walk::testing::compareCom(walk::testing::groundTruthCom(base + "/run.mcap"),
