@@ -345,20 +345,10 @@ bool WbcService::step(milliseconds timeout) {
   const std::uint64_t k = s.tick();
   const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
   const LateNews late = takeLatePlan();
-  // The command computed ahead for this tick stands if nothing it depends on changed; on an MPC
-  // tick, its plan decides below.
-  const bool ahead = ahead_ && late == LateNews::kNone && k == ahead_tick_ && steps_reader_.pending() == 0;
-  if (ahead_ && !ahead) {
-    wbc_.restore(ahead_wbc_);
-    ++ahead_undone_;
-  }
-  ahead_ = false;
-  if (ahead) {
-    std::swap(ref_, ahead_ref_);  // the reference stepped ahead is this tick's
-    if (!mpc_tick) {
-      sendAhead(s, t0);
-      return true;
-    }
+  const bool ahead = keepAhead(k, late);  // on an MPC tick, its plan decides below
+  if (ahead && !mpc_tick) {
+    sendAhead(s, t0);
+    return true;
   }
   takeFootstepPlans();
   if (!started_) start(s);
@@ -376,8 +366,7 @@ bool WbcService::step(milliseconds timeout) {
       sendAhead(s, t0);
       return true;
     }
-    wbc_.restore(ahead_wbc_);  // the reference is this tick's: recompute from it
-    ++ahead_undone_;
+    dropAhead();  // the reference is this tick's: recompute from it
   }
   if (ref_.mode == reference::ReferenceMode::kNoPlan) {
     holdPosture(k, s.time());
@@ -462,6 +451,22 @@ void WbcService::computeAhead(std::uint64_t k, double t) {
   computeCommand(n, t + service::kPlantDt, ahead_ref_);
   ahead_ = true;
   ahead_tick_ = n;
+}
+
+bool WbcService::keepAhead(std::uint64_t k, LateNews late) {
+  if (!ahead_) return false;
+  ahead_ = false;
+  if (late != LateNews::kNone || k != ahead_tick_ || steps_reader_.pending() > 0) {
+    dropAhead();
+    return false;
+  }
+  std::swap(ref_, ahead_ref_);  // the reference stepped ahead is this tick's
+  return true;
+}
+
+void WbcService::dropAhead() {
+  wbc_.restore(ahead_wbc_);
+  ++ahead_undone_;
 }
 
 void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0) {

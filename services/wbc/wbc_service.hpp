@@ -152,6 +152,12 @@ class WbcService {
   void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);
   /// Pipeline: copies the reference, steps the copy to tick k+1 and computes that tick's command.
   void computeAhead(std::uint64_t k, double t);
+  /// The command computed ahead stands for tick k if nothing it depends on changed (a late plan
+  /// taken or missing, a new footstep plan): the reference stepped ahead becomes this tick's.
+  /// Otherwise the copy is dropped (dropAhead). Returns whether it stands.
+  bool keepAhead(std::uint64_t k, LateNews late);
+  /// Drops the command computed ahead: the whole-body controller goes back to its state before.
+  void dropAhead();
   /// Sends cmd_, computed ahead for the state `s`, and computes the next one ahead.
   void sendAhead(const msg::PlantState& s, std::chrono::steady_clock::time_point t0);
 

@@ -13,18 +13,22 @@ namespace {
 
 using service::vec3;
 
+msg::HorizonSample sample(double t, const msg::Vec3& c, const msg::Vec3& v, const msg::Vec3& a) {
+  msg::HorizonSample h;
+  h.t(t);
+  h.com_position(c);
+  h.com_velocity(v);
+  h.com_acceleration(a);
+  return h;
+}
+
 msg::ComPlan makePlan() {
   msg::ComPlan p;
   p.tick(100);
   p.time(0.1);
   p.jerk(vec3(3.0, -7.0, 0.0));
   p.control_period(0.005);
-  msg::HorizonSample h;
-  h.t(0.1);
-  h.com_position(vec3(0.01, -0.02, 0.8));
-  h.com_velocity(vec3(0.3, 0.1, 0.0));
-  h.com_acceleration(vec3(-0.5, 1.2, 0.0));
-  p.horizon().push_back(h);
+  p.horizon().push_back(sample(0.1, vec3(0.01, -0.02, 0.8), vec3(0.3, 0.1, 0.0), vec3(-0.5, 1.2, 0.0)));
   return p;
 }
 
@@ -32,12 +36,7 @@ msg::ComPlan makePlan() {
 // one leaves no stale samples.
 TEST(WbcReference, ConvertsPlansForTheGenerator) {
   msg::ComPlan p = makePlan();
-  msg::HorizonSample h;
-  h.t(0.105);
-  h.com_position(vec3(0.02, -0.01, 0.79));
-  h.com_velocity(vec3(0.31, 0.09, 0.0));
-  h.com_acceleration(vec3(-0.4, 1.1, 0.0));
-  p.horizon().push_back(h);
+  p.horizon().push_back(sample(0.105, vec3(0.02, -0.01, 0.79), vec3(0.31, 0.09, 0.0), vec3(-0.4, 1.1, 0.0)));
   reference::ComPlan r;
   toReferencePlan(p, r);
   EXPECT_EQ(r.jerk, Eigen::Vector2d(3.0, -7.0));
