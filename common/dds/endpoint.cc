@@ -208,6 +208,12 @@ std::uint64_t ReaderBase::rejected() const {
   return static_cast<std::uint64_t>(st.total_count);
 }
 
+int ReaderBase::aliveWriters() const {
+  fdds::LivelinessChangedStatus st;
+  impl_->reader->get_liveliness_changed_status(st);
+  return st.alive_count;
+}
+
 bool ReaderBase::waitForWriters(int n, std::chrono::milliseconds timeout) const {
   return pollUntil([&] { return matched() >= n; }, timeout);
 }
