@@ -34,13 +34,15 @@ std::uint64_t longestWait(const std::map<std::uint64_t, std::uint64_t>& seen, st
 }
 
 struct TickSet {
-  std::map<std::uint64_t, std::uint64_t> seen;  // tick -> log time of its first sample [ns]
+  std::map<std::uint64_t, std::uint64_t> seen;       // tick -> log time of its first sample [ns]
+  std::map<std::uint64_t, std::uint64_t> published;  // tick -> publish time of its first sample [ns]
   std::uint64_t count = 0, dup = 0, back = 0, last = 0;
-  void add(std::uint64_t t, std::uint64_t log_ns) {
+  void add(std::uint64_t t, std::uint64_t log_ns, std::uint64_t publish_ns) {
     if (count > 0 && t < last) ++back;
     last = t;
     ++count;
     if (!seen.emplace(t, log_ns).second) ++dup;
+    published.emplace(t, publish_ns);
   }
   /// Once, at the end: the counts, and the ticks' log times moved into the result.
   TopicCount finish(std::uint64_t period) {
@@ -74,6 +76,10 @@ std::string Evaluation::toJson() const {
      << ",\"min_margin_true_outside_impact\":" << min_margin_true_outside_impact
      << ",\"relaxed_plans\":" << relaxed_plans;
   if (failover_ms >= 0) os << ",\"failover_ms\":" << failover_ms;
+  if (command_latency.count > 0)
+    os << ",\"command_latency\":{\"topic\":\"" << command_latency.topic << "\",\"ticks\":" << command_latency.count
+       << ",\"median_ms\":" << command_latency.median_ms << ",\"p99_ms\":" << command_latency.p99_ms
+       << ",\"max_ms\":" << command_latency.max_ms << ",\"over_1ms\":" << command_latency.over_1ms << "}";
   os << ",\"failed_plans\":" << failed_plans << ",\"lipm_summary\":"
      << summary.toJson() << ",\"messages\":{";
   bool first = true;
@@ -130,7 +136,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
     if (topic == dds::topics::kGroundTruth) {
       msg::GroundTruth gt;
       if (!dds::decodeCdr(m.data, gt)) continue;
-      ticksets[topic].add(gt.tick(), m.log_time);
+      ticksets[topic].add(gt.tick(), m.log_time, m.publish_time);
       lipm::TickRecord r;
       r.t = gt.time();
       r.x = lipm::State(gt.com_position().x(), gt.com_velocity().x(), 0);
@@ -147,14 +153,14 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       e.min_com_height = std::min(e.min_com_height, gt.com_position().z());
     } else if (topic == dds::topics::kPlantState) {
       msg::PlantState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time);
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time, m.publish_time);
     } else if (topic == dds::topics::kComState) {
       msg::ComState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time);
+      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time, m.publish_time);
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
       if (dds::decodeCdr(m.data, p)) {
-        ticksets[topic].add(p.tick(), m.log_time);
+        ticksets[topic].add(p.tick(), m.log_time, m.publish_time);
         period = std::max(1, static_cast<int>(std::lround(p.control_period() / service::kPlantDt)));
         if (p.status() == "relaxed") ++e.relaxed_plans;
         if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
@@ -165,7 +171,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       }
     } else if (topic == dds::topics::kJointCommand) {
       msg::JointCommand c;
-      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick(), m.log_time);
+      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick(), m.log_time, m.publish_time);
     } else if (topic == dds::topics::kFootstepPlan) {
       msg::FootstepPlan p;
       if (dds::decodeCdr(m.data, p)) {
@@ -178,6 +184,32 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
     } else if (topic == dds::topics::kPerturbation) {
       msg::Perturbation p;
       if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+    }
+  }
+  // The command's latency: from the plant's state of a tick to the answer the plant waits for
+  // (the joint command on the robot, the plan on the reduced plant), by the writers' source
+  // timestamps (one clock on one host).
+  {
+    const auto state = ticksets.find(dds::topics::kPlantState);
+    auto answer = ticksets.find(dds::topics::kJointCommand);
+    if (answer == ticksets.end()) answer = ticksets.find(dds::topics::kComPlan);
+    if (state != ticksets.end() && answer != ticksets.end()) {
+      std::vector<double> ms;
+      for (const auto& [tick, pub] : answer->second.published) {
+        const auto it = state->second.published.find(tick);
+        if (it == state->second.published.end() || pub < it->second) continue;
+        ms.push_back(static_cast<double>(pub - it->second) / 1e6);
+      }
+      e.command_latency.topic = answer->first;
+      e.command_latency.count = ms.size();
+      if (!ms.empty()) {
+        std::sort(ms.begin(), ms.end());
+        const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))]; };
+        e.command_latency.median_ms = at(0.5);
+        e.command_latency.p99_ms = at(0.99);
+        e.command_latency.max_ms = ms.back();
+        for (const double v : ms) e.command_latency.over_1ms += v > 1.0 ? 1 : 0;
+      }
     }
   }
   for (auto& [t, ts] : ticksets)

@@ -27,6 +27,15 @@ struct TopicCount {
   std::uint64_t longestWaitNear(std::uint64_t tick, std::uint64_t window) const;
 };
 
+/// From the plant's state of a tick to the answer the plant waits for (wbc/joint_command on the
+/// robot, mpc/com_plan on the reduced plant), by source timestamps [ms].
+struct CommandLatency {
+  std::string topic;
+  std::uint64_t count = 0;  ///< ticks with both samples
+  double median_ms = 0, p99_ms = 0, max_ms = 0;
+  std::uint64_t over_1ms = 0;  ///< answers later than one plant period
+};
+
 struct Evaluation {
   std::string file;
   bool truncated = false;
@@ -43,6 +52,7 @@ struct Evaluation {
   bool survived = false;
   std::string reason;                             ///< why not, if not
   double failover_ms = -1;                        ///< set by walk-launch --standby --mpc-die-at
+  CommandLatency command_latency;
   std::string toJson() const;
 };
 
