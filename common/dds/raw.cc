@@ -73,7 +73,7 @@ std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpo
   return out;
 }
 
-RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity)
+RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity, int history_depth)
     : topic_(topic), mailbox_(capacity) {
   EndpointQosOverride ov;
   ov.set = true;
@@ -81,7 +81,7 @@ RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_
   ov.transient_local = topic.transient_local;
   ov.exclusive_ownership = topic.exclusive_ownership;
   ov.expects_inline_qos = topic.keyed;
-  ov.history_depth = 1000;
+  ov.history_depth = history_depth;
   ov.deadline_s = topic.deadline_s;
   const std::string name = topic.type_name;
   const bool keyed = topic.keyed;

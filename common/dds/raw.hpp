@@ -44,7 +44,9 @@ std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpo
 class RawReader : private detail::SampleSink {
  public:
   /// Setup-only.
-  RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity = 20000);
+  /// `history_depth`: samples the DDS reader holds before the mailbox takes them; a late
+  /// joiner's replay of a longer writer history loses its oldest samples beyond it.
+  RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity = 20000, int history_depth = 1000);
   ~RawReader() override;
 
   /// Pops the oldest sample; false if none. Non-blocking.

@@ -64,7 +64,18 @@ int cmdTopics(int domain, double wait) {
   return 0;
 }
 
-int cmdEcho(int domain, const std::string& topic, int count, double timeout) {
+// Where echo starts. By default from now, as `ros2 topic echo` does: state streams (their writers
+// keep the last 5000 samples for late joiners) are read VOLATILE, so the first sample printed is
+// the next one written; plans, commands and status keep only their latest sample, which is
+// current, so those stay TRANSIENT_LOCAL. With `history`, the writers' durability is matched and
+// everything they keep is replayed first.
+bool echoReadsHistory(const std::string& topic, bool history) {
+  if (history) return true;
+  const auto kind = dds::kindOfTopic(topic);
+  return kind == dds::TopicKind::kPlan || kind == dds::TopicKind::kStatus;
+}
+
+int cmdEcho(int domain, const std::string& topic, int count, double timeout, bool history) {
   if (count < 0) throw std::invalid_argument("--count: expected an integer >= 0 (0: no limit), got " + std::to_string(count));
   checkSeconds("--timeout", timeout);
   dds::Participant p("walkctl", domain);
@@ -80,14 +91,17 @@ int cmdEcho(int domain, const std::string& topic, int count, double timeout) {
     }
   }
   if (g_stop) return 0;
-  const auto rt = dds::rawTopicFor(monitor.endpoints(), topic);
+  auto rt = dds::rawTopicFor(monitor.endpoints(), topic);
   if (!rt) return 3;
+  rt->transient_local = rt->transient_local && echoReadsHistory(topic, history);
   const bool known = dds::isKnownType(rt->type_name);
   if (!known) {
     std::cerr << "walkctl echo: type '" << rt->type_name << "' of '" << topic
               << "' is not one of ours; printing the CDR bytes in hex\n";
   }
-  dds::RawReader reader(p, *rt);
+  // With --history the reader holds a state stream's whole history (5000), so the replay keeps
+  // its oldest samples.
+  dds::RawReader reader(p, *rt, 20000, history ? 5000 : 1000);
   int printed = 0;
   while (!g_stop && (count == 0 || printed < count)) {
     const auto left = remaining();
@@ -209,11 +223,17 @@ int main(int argc, char** argv) {
   std::string echo_topic;
   int echo_count = 0;
   double echo_timeout = 0.0;
-  auto* echo = app.add_subcommand("echo", "print samples of a topic as JSON lines");
+  auto* echo = app.add_subcommand(
+      "echo", "print samples of a topic as JSON lines, from the newest on (the latest plan, command or status, "
+              "the next sample of a state stream)");
   addDomain(echo);
   echo->add_option("topic", echo_topic, "topic name, e.g. plant/state")->required();
   echo->add_option("--count", echo_count, "stop after n samples (0: no limit)")->capture_default_str();
   echo->add_option("--timeout", echo_timeout, "give up after s seconds (0: never)")->capture_default_str();
+  bool echo_history = false;
+  echo->add_flag("--history", echo_history,
+                 "first replay what the writers keep (up to 5000 samples of a state stream); "
+                 "default: start from the newest sample");
 
   auto* status = app.add_subcommand("status", "latest ServiceStatus of every service");
   addDomain(status);
@@ -256,7 +276,7 @@ int main(int argc, char** argv) {
   try {
     if (domain < 0) domain = dds::domainIdFromEnv();
     if (topics->parsed()) return cmdTopics(domain, wait);
-    if (echo->parsed()) return cmdEcho(domain, echo_topic, echo_count, echo_timeout);
+    if (echo->parsed()) return cmdEcho(domain, echo_topic, echo_count, echo_timeout, echo_history);
     if (status->parsed()) return cmdStatus(domain, wait);
     if (walkc->parsed()) {
       const auto c = walk::walkctl::makeWalkCommand(wa, freshId());

@@ -54,4 +54,50 @@ grep -qE "^walk-recorder +(ready|running)" "$WORK/status.txt" || fail "status: $
 timeout 20 "$BIN/walkctl" topics --domain "$DOMAIN" --wait 3 > "$WORK/topics.txt" || fail "topics exit $?"
 grep -qE "^system/status +walk::msg::ServiceStatus +1 " "$WORK/topics.txt" || fail "topics: $(cat "$WORK/topics.txt")"
 kill -INT "$REC"; wait "$REC" || fail "recorder exit $?"
+
+# 5. echo on a running walk (the reduced plant in real time, 1 tick per ms) starts from the newest
+#    sample; --history replays the writer's 5000-sample history first. The live tick is bracketed
+#    by the plant's own status (published every 200 ms) read before and after each echo.
+ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
+"$BIN/walk-launch" "$ROOT/deploy/scenarios/canonical-qp.yaml" --domain "$DOMAIN" --realtime --no-record \
+  --out "$WORK/rt" > "$WORK/rt.log" 2>&1 &
+LAUNCH=$!; PIDS+=("$LAUNCH")
+plant_tick() {
+  timeout 20 "$BIN/walkctl" status --domain "$DOMAIN" --wait 1 | awk '$1 == "walk-lipm-plant" {print $3}'
+}
+# The first status tick seen after now (a status read can miss the plant while discovery is slow).
+next_plant_tick() {
+  local t=""
+  for _ in $(seq 1 10); do
+    t=$(plant_tick)
+    [ -n "$t" ] && [ "$t" -gt 0 ] && break
+  done
+  echo "${t:-0}"
+}
+BEFORE=0
+for _ in $(seq 1 60); do
+  BEFORE=$(plant_tick); BEFORE=${BEFORE:-0}
+  [ "$BEFORE" -ge 3000 ] && break
+  kill -0 "$LAUNCH" 2>/dev/null || fail "the walk ended before tick 3000: $(tail -5 "$WORK/rt.log")"
+done
+[ "$BEFORE" -ge 3000 ] || fail "the walk did not reach tick 3000 (last status tick $BEFORE)"
+timeout 20 "$BIN/walkctl" echo estimator/com_state --domain "$DOMAIN" --count 1 --timeout 10 > "$WORK/now.jsonl" \
+  || fail "echo (newest) exit $?"
+AFTER=$(next_plant_tick)
+timeout 20 "$BIN/walkctl" echo estimator/com_state --domain "$DOMAIN" --count 1 --timeout 10 --history \
+  > "$WORK/hist.jsonl" || fail "echo --history exit $?"
+python3 - "$WORK/now.jsonl" "$WORK/hist.jsonl" "$BEFORE" "${AFTER:-0}" <<'PY' || fail "echo did not start where it should"
+import json, sys
+now = json.loads(open(sys.argv[1]).readline())["tick"]
+hist = json.loads(open(sys.argv[2]).readline())["tick"]
+before, after = int(sys.argv[3]), int(sys.argv[4])
+print(f"status tick before {before}, echoed {now}, status tick after {after}, --history first {hist}")
+# The plant's status lags the live tick by up to 200 ms; echo's first sample is live, so it
+# lies between the tick seen before and the tick seen after (plus that lag).
+assert before <= now <= after + 250, (before, now, after)
+# The history starts at the writer's oldest kept sample (5000 behind, or the walk's start), far
+# behind the live tick.
+assert hist < before - 2000, (hist, before)
+PY
+kill -INT "$LAUNCH"; wait "$LAUNCH"
 echo OK
