@@ -1,10 +1,18 @@
-# cmake -DIN=file.idl -DOUT=header.hpp -P embed_idl.cmake
-# Writes a header with the IDL text as a raw string walk::msg::kIdlText.
-file(READ ${IN} text)
+# cmake -DIN=a.idl[,b.idl...] -DOUT=header.hpp -P embed_idl.cmake
+# Writes a header with the IDL texts, concatenated in order, as a raw string walk::msg::kIdlText.
+string(REPLACE "," ";" inputs "${IN}")
+set(text "")
+set(names "")
+foreach(f IN LISTS inputs)
+  file(READ ${f} part)
+  string(APPEND text "${part}\n")
+  get_filename_component(n ${f} NAME)
+  string(APPEND names " ${n}")
+endforeach()
 string(FIND "${text}" ")walk_idl\"" bad)
 if(NOT bad EQUAL -1)
   message(FATAL_ERROR "${IN} contains the raw string delimiter )walk_idl\"")
 endif()
-file(WRITE ${OUT}.tmp "// Generated from walk_types.idl; do not edit.\n#pragma once\nnamespace walk::msg {\n/// The text of idl/walk_types.idl (self-contained OMG IDL for every topic type).\ninline constexpr const char* kIdlText = R\"walk_idl(${text})walk_idl\";\n}  // namespace walk::msg\n")
+file(WRITE ${OUT}.tmp "// Generated from${names}; do not edit.\n#pragma once\nnamespace walk::msg {\n/// The text of${names} (self-contained OMG IDL for every topic type).\ninline constexpr const char* kIdlText = R\"walk_idl(${text})walk_idl\";\n}  // namespace walk::msg\n")
 file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)
 file(REMOVE ${OUT}.tmp)

@@ -151,6 +151,103 @@ void to_json(json& j, const ServiceStatus& v) {
 
 }  // namespace walk::msg
 
+namespace foxglove {
+
+using nlohmann::json;
+
+void to_json(json& j, const Time& v) { j = json{{"sec", v.sec()}, {"nsec", v.nsec()}}; }
+void to_json(json& j, const Duration& v) { j = json{{"sec", v.sec()}, {"nsec", v.nsec()}}; }
+void to_json(json& j, const Vector3& v) { j = json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
+void to_json(json& j, const Point3& v) { j = json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
+void to_json(json& j, const Quaternion& v) { j = json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}, {"w", v.w()}}; }
+void to_json(json& j, const Color& v) { j = json{{"r", v.r()}, {"g", v.g()}, {"b", v.b()}, {"a", v.a()}}; }
+void to_json(json& j, const Pose& v) { j = json{{"position", v.position()}, {"orientation", v.orientation()}}; }
+void to_json(json& j, const KeyValuePair& v) { j = json{{"key", v.key()}, {"value", v.value()}}; }
+
+void to_json(json& j, const ArrowPrimitive& v) {
+  j = json{{"pose", v.pose()},
+           {"shaft_length", v.shaft_length()},
+           {"shaft_diameter", v.shaft_diameter()},
+           {"head_length", v.head_length()},
+           {"head_diameter", v.head_diameter()},
+           {"color", v.color()}};
+}
+void to_json(json& j, const CubePrimitive& v) { j = json{{"pose", v.pose()}, {"size", v.size()}, {"color", v.color()}}; }
+void to_json(json& j, const SpherePrimitive& v) {
+  j = json{{"pose", v.pose()}, {"size", v.size()}, {"color", v.color()}};
+}
+void to_json(json& j, const CylinderPrimitive& v) {
+  j = json{{"pose", v.pose()},
+           {"size", v.size()},
+           {"bottom_scale", v.bottom_scale()},
+           {"top_scale", v.top_scale()},
+           {"color", v.color()}};
+}
+void to_json(json& j, const LinePrimitive& v) {
+  j = json{{"type", static_cast<int>(v.type())},
+           {"pose", v.pose()},
+           {"thickness", v.thickness()},
+           {"scale_invariant", v.scale_invariant()},
+           {"points", v.points()},
+           {"color", v.color()},
+           {"colors", v.colors()},
+           {"indices", v.indices()}};
+}
+void to_json(json& j, const TriangleListPrimitive& v) {
+  j = json{{"pose", v.pose()},
+           {"points", v.points()},
+           {"color", v.color()},
+           {"colors", v.colors()},
+           {"indices", v.indices()}};
+}
+void to_json(json& j, const TextPrimitive& v) {
+  j = json{{"pose", v.pose()},
+           {"billboard", v.billboard()},
+           {"font_size", v.font_size()},
+           {"scale_invariant", v.scale_invariant()},
+           {"color", v.color()},
+           {"text", v.text()}};
+}
+void to_json(json& j, const ModelPrimitive& v) {
+  j = json{{"pose", v.pose()},
+           {"scale", v.scale()},
+           {"color", v.color()},
+           {"override_color", v.override_color()},
+           {"url", v.url()},
+           {"media_type", v.media_type()},
+           {"data", v.data()}};
+}
+void to_json(json& j, const SceneEntityDeletion& v) {
+  j = json{{"timestamp", v.timestamp()}, {"type", static_cast<int>(v.type())}, {"id", v.id()}};
+}
+void to_json(json& j, const SceneEntity& v) {
+  j = json{{"timestamp", v.timestamp()},
+           {"frame_id", v.frame_id()},
+           {"id", v.id()},
+           {"lifetime", v.lifetime()},
+           {"frame_locked", v.frame_locked()},
+           {"metadata", v.metadata()},
+           {"arrows", v.arrows()},
+           {"cubes", v.cubes()},
+           {"spheres", v.spheres()},
+           {"cylinders", v.cylinders()},
+           {"lines", v.lines()},
+           {"triangles", v.triangles()},
+           {"texts", v.texts()},
+           {"models", v.models()}};
+}
+void to_json(json& j, const SceneUpdate& v) { j = json{{"deletions", v.deletions()}, {"entities", v.entities()}}; }
+void to_json(json& j, const FrameTransform& v) {
+  j = json{{"timestamp", v.timestamp()},
+           {"parent_frame_id", v.parent_frame_id()},
+           {"child_frame_id", v.child_frame_id()},
+           {"translation", v.translation()},
+           {"rotation", v.rotation()}};
+}
+void to_json(json& j, const FrameTransforms& v) { j = json{{"transforms", v.transforms()}}; }
+
+}  // namespace foxglove
+
 namespace walk::dds {
 
 namespace {
@@ -183,6 +280,8 @@ const std::map<std::string, Decoder>& decoders() {
       {MsgType<walk::msg::Footstep>::kName, decoderFor<walk::msg::Footstep>()},
       {MsgType<walk::msg::SupportPhase>::kName, decoderFor<walk::msg::SupportPhase>()},
       {MsgType<walk::msg::HorizonSample>::kName, decoderFor<walk::msg::HorizonSample>()},
+      {MsgType<foxglove::SceneUpdate>::kName, decoderFor<foxglove::SceneUpdate>()},
+      {MsgType<foxglove::FrameTransforms>::kName, decoderFor<foxglove::FrameTransforms>()},
   };
   return m;
 }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <foxglove_types.h>
 #include <walk_types.h>
 
 namespace walk::msg {
@@ -28,6 +29,30 @@ void to_json(nlohmann::json& j, const Perturbation& v);
 void to_json(nlohmann::json& j, const WalkCommand& v);
 void to_json(nlohmann::json& j, const ServiceStatus& v);
 }  // namespace walk::msg
+
+namespace foxglove {
+void to_json(nlohmann::json& j, const Time& v);
+void to_json(nlohmann::json& j, const Duration& v);
+void to_json(nlohmann::json& j, const Vector3& v);
+void to_json(nlohmann::json& j, const Point3& v);
+void to_json(nlohmann::json& j, const Quaternion& v);
+void to_json(nlohmann::json& j, const Color& v);
+void to_json(nlohmann::json& j, const Pose& v);
+void to_json(nlohmann::json& j, const KeyValuePair& v);
+void to_json(nlohmann::json& j, const ArrowPrimitive& v);
+void to_json(nlohmann::json& j, const CubePrimitive& v);
+void to_json(nlohmann::json& j, const SpherePrimitive& v);
+void to_json(nlohmann::json& j, const CylinderPrimitive& v);
+void to_json(nlohmann::json& j, const LinePrimitive& v);
+void to_json(nlohmann::json& j, const TriangleListPrimitive& v);
+void to_json(nlohmann::json& j, const TextPrimitive& v);
+void to_json(nlohmann::json& j, const ModelPrimitive& v);
+void to_json(nlohmann::json& j, const SceneEntityDeletion& v);
+void to_json(nlohmann::json& j, const SceneEntity& v);
+void to_json(nlohmann::json& j, const SceneUpdate& v);
+void to_json(nlohmann::json& j, const FrameTransform& v);
+void to_json(nlohmann::json& j, const FrameTransforms& v);
+}  // namespace foxglove
 
 namespace walk::dds {
 

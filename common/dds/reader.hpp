@@ -34,6 +34,11 @@ class Reader : private detail::SampleSink {
         base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kind, this) {}
   Reader(Participant& participant, const std::string& topic, std::size_t capacity = 1024)
       : Reader(participant, topic, kindOfTopic(topic), capacity) {}
+  /// Setup-only. The profile of kindOfTopic(topic) with `qos` applied on top (e.g. a BEST_EFFORT
+  /// VOLATILE reader that never holds a writer back: its writers do not wait for its acknowledgments).
+  Reader(Participant& participant, const std::string& topic, const EndpointQosOverride& qos, std::size_t capacity)
+      : mailbox_(capacity),
+        base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kindOfTopic(topic), this, qos) {}
   ~Reader() override = default;
 
   /// Pops the oldest queued sample; false if none. Loop-safe, non-blocking.

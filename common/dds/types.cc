@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <foxglove_typesPubSubTypes.h>
 #include <walk_typesPubSubTypes.h>
 
 namespace walk::dds {
@@ -28,6 +29,13 @@ WALK_DDS_DEFINE_MSG(Perturbation)
 WALK_DDS_DEFINE_MSG(WalkCommand)
 WALK_DDS_DEFINE_MSG(ServiceStatus)
 #undef WALK_DDS_DEFINE_MSG
+
+eprosima::fastdds::dds::TopicDataType* MsgType<foxglove::SceneUpdate>::make() {
+  return new foxglove::SceneUpdatePubSubType();
+}
+eprosima::fastdds::dds::TopicDataType* MsgType<foxglove::FrameTransforms>::make() {
+  return new foxglove::FrameTransformsPubSubType();
+}
 
 namespace detail {
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <foxglove_types.h>
 #include <walk_types.h>
 
 namespace eprosima::fastdds::dds {
@@ -41,6 +42,17 @@ WALK_DDS_DECLARE_MSG(Perturbation)
 WALK_DDS_DECLARE_MSG(WalkCommand)
 WALK_DDS_DECLARE_MSG(ServiceStatus)
 #undef WALK_DDS_DECLARE_MSG
+
+// Foxglove's visualization types (idl/foxglove_types.idl), published by walk-viz.
+#define WALK_DDS_DECLARE_FOXGLOVE_MSG(T)                              \
+  template <>                                                         \
+  struct MsgType<foxglove::T> {                                       \
+    static constexpr const char* kName = "foxglove::" #T;             \
+    static eprosima::fastdds::dds::TopicDataType* make();             \
+  };
+WALK_DDS_DECLARE_FOXGLOVE_MSG(SceneUpdate)
+WALK_DDS_DECLARE_FOXGLOVE_MSG(FrameTransforms)
+#undef WALK_DDS_DECLARE_FOXGLOVE_MSG
 
 namespace detail {
 using MakeType = eprosima::fastdds::dds::TopicDataType* (*)();

@@ -27,6 +27,11 @@ class Writer {
       : base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kindOfTopic(topic),
               strengthOverride(strength)) {}
 
+  /// Setup-only. The profile of kindOfTopic(topic) with `qos` applied on top (e.g. a shorter
+  /// history for large samples).
+  Writer(Participant& participant, const std::string& topic, const EndpointQosOverride& qos)
+      : base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kindOfTopic(topic), qos) {}
+
   /// Publishes one sample. Loop-safe (may block briefly on a full reliable history).
   bool write(const T& sample) { return base_.write(&sample); }
 

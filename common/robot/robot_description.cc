@@ -128,6 +128,31 @@ RobotDescription parseUrdf(const std::string& xml, const std::string& source) {
           d.boxes.push_back({link.name, body, x_body_link * toIsometry(c->origin),
                              Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z)});
         }
+        const auto addShapes = [&](const auto& elements) {
+          bool any = false;
+          for (const auto& e : elements) {
+            if (!e || !e->geometry) continue;
+            VisualShape v;
+            v.link = link.name;
+            v.link_to_shape = toIsometry(e->origin);
+            if (const auto* b = dynamic_cast<const urdf::Box*>(e->geometry.get())) {
+              v.kind = VisualShape::Kind::Box;
+              v.size = Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
+            } else if (const auto* c = dynamic_cast<const urdf::Cylinder*>(e->geometry.get())) {
+              v.kind = VisualShape::Kind::Cylinder;
+              v.size = Eigen::Vector3d(2.0 * c->radius, 2.0 * c->radius, c->length);
+            } else if (const auto* sp = dynamic_cast<const urdf::Sphere*>(e->geometry.get())) {
+              v.kind = VisualShape::Kind::Sphere;
+              v.size = Eigen::Vector3d::Constant(2.0 * sp->radius);
+            } else {
+              continue;
+            }
+            d.visuals.push_back(v);
+            any = true;
+          }
+          return any;
+        };
+        if (!addShapes(link.visual_array)) addShapes(link.collision_array);
         for (const auto& joint : link.child_joints) {
           const urdf::LinkConstSharedPtr child = model->getLink(joint->child_link_name);
           const Eigen::Isometry3d x_link_child = toIsometry(joint->parent_to_joint_origin_transform);

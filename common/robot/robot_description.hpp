@@ -57,11 +57,23 @@ struct CollisionBox {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();                 ///< [m] full edge lengths
 };
 
+/// A URDF <visual> geometry (or the link's <collision> geometry where it has no visual), placed
+/// on a link: for drawing the robot. Sizes are full extents, in the shape's frame: a box's edge
+/// lengths; a cylinder's (2 r, 2 r, length) along its z axis; a sphere's (2 r, 2 r, 2 r).
+struct VisualShape {
+  enum class Kind { Box, Cylinder, Sphere };
+  Kind kind = Kind::Box;
+  std::string link;
+  Eigen::Isometry3d link_to_shape = Eigen::Isometry3d::Identity();  ///< shape centre pose in the link frame
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();                   ///< [m]
+};
+
 struct RobotDescription {
   std::string name;
   std::vector<BodyDescription> bodies;
   std::vector<FrameDescription> frames;
   std::vector<CollisionBox> boxes;
+  std::vector<VisualShape> visuals;  ///< boxes, cylinders and spheres; meshes are left out
 
   int numJoints() const { return static_cast<int>(bodies.size()) - 1; }
   double totalMass() const;

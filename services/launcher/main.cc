@@ -161,6 +161,11 @@ int main(int argc, char** argv) {
                "start nothing: print the scenario's run as shell words (plant=EXE push=0|1 duration=S ticks=N "
                "require=LIST expect=LIST: the plant's --require and the recorder's --expect)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
+  std::string viz = "auto";
+  app.add_option("--viz", viz,
+                 "walk-viz, the 3D scene for Foxglove (viz/scene, viz/tf): on, off, or auto (on for robot runs)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
   CLI11_PARSE(app, argc, argv);
@@ -270,6 +275,12 @@ int main(int argc, char** argv) {
                                  {"--plan-deadline", standby ? "0.15" : "0.05", "--plan-wait", "0.0005"});
       specs.back().argv.insert(specs.back().argv.end(), wbc_args.begin(), wbc_args.end());
       require += ",walk-wbc";
+    }
+    // walk-viz only reads (BEST_EFFORT, so no writer waits for it) and writes viz/* topics no
+    // controller reads; it is required so that the scene covers the run from tick 0.
+    if (viz == "on" || (viz == "auto" && robot)) {
+      specs.push_back({"walk-viz", {exe("walk-viz"), "--domain", dom, "--scenario", scen}, false});
+      require += ",walk-viz";
     }
     launcher::ProcessSpec plant{robot ? "walk-plant" : "walk-lipm-plant",
                                 {exe(robot ? "walk-plant" : "walk-lipm-plant"), "--domain", dom, "--scenario", scen,
