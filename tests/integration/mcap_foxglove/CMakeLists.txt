@@ -12,3 +12,11 @@ add_test(NAME mcap_foxglove_decode
 set_tests_properties(mcap_foxglove_decode PROPERTIES
   TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "integration;mcap"
   ENVIRONMENT "PATH=${CMAKE_BINARY_DIR}/tests:$ENV{PATH}")
+
+# walk-viz's scene in a fresh robot recording, decoded by Foxglove's libraries; the Foxglove
+# layout's paths against that recording; the same walk with and without walk-viz.
+add_test(NAME mcap_foxglove_viz_scene
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viz_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/work-viz
+          ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(mcap_foxglove_viz_scene PROPERTIES
+  TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS "integration;mcap;viz;robot")

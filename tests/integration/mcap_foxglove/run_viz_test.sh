@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A pushed robot walk launched twice (lockstep), with walk-viz and without; Foxglove's decoders
+# read the scene, the layout deploy/foxglove/walk-layout.json is checked against the recording, and
+# the two walks must be the same.
+# usage: run_viz_test.sh BIN_DIR WORK_DIR SCRIPT_DIR SOURCE_DIR
+# Exit 77 (skipped) only if npm/node are missing.
+set -u
+BIN=$1
+WORK=$2
+SRC=$3
+ROOT=$4
+if ! command -v npm >/dev/null || ! command -v node >/dev/null; then
+  echo "SKIP: npm or node not installed; cannot run Foxglove's MCAP decoders"
+  exit 77
+fi
+mkdir -p "$WORK"
+NPM_DIR="$WORK/npm"
+if [ ! -d "$NPM_DIR/node_modules/@foxglove/omgidl-serialization" ]; then
+  mkdir -p "$NPM_DIR"
+  cp "$SRC/package.json" "$NPM_DIR/package.json"
+  (cd "$NPM_DIR" && timeout 300 npm install --no-audit --no-fund --prefix "$NPM_DIR") || {
+    echo "FAIL: npm install of @mcap/core / @foxglove/omgidl-serialization failed"; exit 1; }
+fi
+# The main scenario's push (2%, 2.5 s, 10 ms) on a short walk: one step, 4 s.
+cat > "$WORK/viz-walk.yaml" <<'YAML'
+name: viz-walk
+duration: 4.0
+mpc: {scheme: qp}
+walk: {steps: 1, step_length: 0.2, step_width: 0.2, single_support: 0.7, double_support: 0.1,
+       start_time: 2.5, end_time: 4.0}
+push: {fraction: 0.02, time: 2.5, direction: 1, model: impulse, drop_height: 0.5, duration: 0.01}
+plant: {type: robot, mode: lockstep, robot_mass: 58.0}
+YAML
+rm -rf "$WORK/with" "$WORK/without"
+"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/with" --viz on > "$WORK/with.log" 2>&1
+RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch with walk-viz exited $RC"; tail -20 "$WORK/with.log"; exit 1; }
+"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/without" --viz off > "$WORK/without.log" 2>&1
+RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch without walk-viz exited $RC"; tail -20 "$WORK/without.log"; exit 1; }
+NODE_PATH="$NPM_DIR/node_modules" timeout 120 node "$SRC/viz_check.js" "$WORK/with/run.mcap" "$WORK/without/run.mcap" \
+  "$ROOT/deploy/foxglove/walk-layout.json" "$ROOT/sim/models/hrp2like.urdf"
