@@ -48,6 +48,9 @@ esac
 if [ -f "$OUT/system/run.mcap" ]; then
   "$BIN/walk-report" "$OUT/system/run.mcap" --json "$OUT/system/report.json" > "$OUT/system/report.txt" 2>&1 || true
   echo "  pipeline report            $OUT/system/report.txt"
+  if "$BIN/walk-viz-render" "$OUT/system/run.mcap" --png "$OUT/system/scene-top.png" > /dev/null 2>&1; then
+    echo "  3D scene, top views        $OUT/system/scene-top.png (open run.mcap in Foxglove with deploy/foxglove/walk-layout.json)"
+  fi
 fi
 echo "== The paper's pushes on the robot, side by side with the LIPM (deploy/figures.sh)"
 "$ROOT/deploy/figures.sh" --out "$OUT/figures" --bin "$BIN" || echo "  figures.sh failed (see above)"

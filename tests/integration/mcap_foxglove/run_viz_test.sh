@@ -37,4 +37,9 @@ RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch with walk-viz exited $RC"; tai
 "$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/without" --viz off > "$WORK/without.log" 2>&1
 RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch without walk-viz exited $RC"; tail -20 "$WORK/without.log"; exit 1; }
 NODE_PATH="$NPM_DIR/node_modules" timeout 120 node "$SRC/viz_check.js" "$WORK/with/run.mcap" "$WORK/without/run.mcap" \
-  "$ROOT/deploy/foxglove/walk-layout.json" "$ROOT/sim/models/hrp2like.urdf"
+  "$ROOT/deploy/foxglove/walk-layout.json" "$ROOT/sim/models/hrp2like.urdf" || exit 1
+# The recorded scene drawn from above (a picture without Foxglove).
+"$BIN/walk-viz-render" "$WORK/with/run.mcap" --png "$WORK/scene-top.png" --time 2.0 2.5 3.0 || {
+  echo "FAIL: walk-viz-render exited $?"; exit 1; }
+[ -s "$WORK/scene-top.png" ] || { echo "FAIL: walk-viz-render wrote no PNG"; exit 1; }
+echo "top views: $WORK/scene-top.png"
