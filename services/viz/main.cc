@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include <sys/resource.h>
+
 #include "dds/participant.hpp"
 #include "robot/robot_config.hpp"
 #include "service/service.hpp"
@@ -31,7 +33,15 @@ int main(int argc, char** argv) {
   app.add_option("--arrow-scale", vs.scene.arrow_per_impulse, "push arrow length per impulse [m/(N s)]")
       ->check(CLI::Range(0.001, 1.0))
       ->capture_default_str();
+  int nice = 19;
+  app.add_option("--nice", nice,
+                 "CPU priority (nice value) of walk-viz and its DDS threads: 19, the lowest, lets the control loop's "
+                 "processes have the cores first; samples walk-viz misses meanwhile are dropped (BEST_EFFORT)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // Before any thread exists, so the DDS threads inherit it.
+  if (setpriority(PRIO_PROCESS, 0, nice) != 0) std::perror("walk-viz: setpriority");
   return walk::service::runMain("walk-viz", [&] {
     walk::service::installStopHandlers();
     const auto sc = walk::service::loadScenario(common);
@@ -45,7 +55,12 @@ int main(int argc, char** argv) {
     viz.status().publish(walk::dds::status::kReady);
     while (!walk::service::stopRequested()) viz.step(std::chrono::milliseconds(100));
     viz.status().publish(walk::dds::status::kDone);
-    std::fprintf(stderr, "walk-viz: published %llu scenes\n", static_cast<unsigned long long>(viz.published()));
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    std::fprintf(stderr, "walk-viz: published %llu scenes, %.2f CPU s (all threads)\n",
+                 static_cast<unsigned long long>(viz.published()), cpu);
     viz.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;
   });

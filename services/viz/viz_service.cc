@@ -12,17 +12,32 @@ namespace walk::viz {
 
 namespace {
 
-/// A reader that never holds a writer back: BEST_EFFORT, VOLATILE (the latest samples are all a
-/// 50 Hz scene needs). `exclusive` must match the writers' ownership kind (mpc/com_plan).
-dds::EndpointQosOverride bestEffort(bool exclusive = false, double deadline_s = 0.0) {
-  dds::EndpointQosOverride ov;
-  ov.set = true;
-  ov.reliable = false;
-  ov.transient_local = false;
-  ov.exclusive_ownership = exclusive;
-  ov.deadline_s = deadline_s;
-  ov.history_depth = 100;
-  return ov;
+/// A raw reader that never holds a writer back: BEST_EFFORT, VOLATILE (the latest samples are
+/// all a 50 Hz scene needs). `exclusive` must match the writers' ownership kind (mpc/com_plan);
+/// its deadline (the writers' 50 ms) lets a standby's plans through once the primary stops.
+dds::RawTopic bestEffort(const char* topic, const char* type_name, bool exclusive = false, double deadline_s = 0.0) {
+  dds::RawTopic t;
+  t.topic = topic;
+  t.type_name = type_name;
+  t.keyed = false;
+  t.exclusive_ownership = exclusive;
+  t.reliable = false;
+  t.transient_local = false;
+  t.deadline_s = deadline_s;
+  return t;
+}
+
+/// The tick of a serialized PlantState, GroundTruth, ComState or ComPlan: their first member, a
+/// little- or big-endian uint64 right after the 4-byte encapsulation header. false if too short.
+bool peekTick(const std::vector<std::uint8_t>& b, std::uint64_t& tick) {
+  if (b.size() < 12) return false;
+  const bool little = b[1] == 1;
+  tick = 0;
+  for (int i = 0; i < 8; ++i) {
+    const std::uint64_t byte = b[static_cast<std::size_t>(little ? 4 + i : 11 - i)];
+    tick |= byte << (8 * i);
+  }
+  return true;
 }
 
 /// Scenes are large (a few kB to tens of kB): the writers keep 2 s of them, not 5000 samples.
@@ -51,12 +66,12 @@ VizService::VizService(dds::Participant& participant, const VizSettings& setting
                        const std::optional<robot::RobotConfig>& robot)
     : settings_(settings),
       builder_(robot ? SceneBuilder(settings.scene, *robot) : SceneBuilder(settings.scene)),
-      state_reader_(participant, dds::topics::kPlantState, bestEffort(), 4096),
-      truth_reader_(participant, dds::topics::kGroundTruth, bestEffort(), 4096),
-      com_reader_(participant, dds::topics::kComState, bestEffort(), 4096),
-      // mpc/com_plan is an exclusive-ownership stream: the reader must say so to match, and its
-      // deadline (the writers' 50 ms) lets a standby's plans through once the primary stops.
-      plan_reader_(participant, dds::topics::kComPlan, bestEffort(true, 0.05), 1024),
+      state_reader_(participant, bestEffort(dds::topics::kPlantState, dds::MsgType<msg::PlantState>::kName), 4096, 100),
+      truth_reader_(participant, bestEffort(dds::topics::kGroundTruth, dds::MsgType<msg::GroundTruth>::kName), 4096,
+                    100),
+      com_reader_(participant, bestEffort(dds::topics::kComState, dds::MsgType<msg::ComState>::kName), 4096, 100),
+      plan_reader_(participant, bestEffort(dds::topics::kComPlan, dds::MsgType<msg::ComPlan>::kName, true, 0.05), 1024,
+                   100),
       steps_reader_(participant, dds::topics::kFootstepPlan),
       push_reader_(participant, dds::topics::kPerturbation),
       scene_writer_(participant, topics::kScene, sceneWriter()),
@@ -75,27 +90,27 @@ int VizService::step(std::chrono::milliseconds timeout) {
     // A request for "now" (time <= the plant time) hits at the next tick.
     in_.push_time = std::max(push.time(), last_time_);
   }
-  msg::ComState com;
-  while (com_reader_.take(com)) in_.com = com;
-  msg::ComPlan cp;
-  while (plan_reader_.take(cp)) in_.plan = cp;
-  msg::PlantState s;
-  while (state_reader_.take(s)) {
-    const std::size_t i = static_cast<std::size_t>(s.tick() % states_.size());
-    states_[i] = std::move(s);
+  dds::RawSample raw;
+  while (com_reader_.take(raw)) com_raw_ = std::move(raw);
+  while (plan_reader_.take(raw)) plan_raw_ = std::move(raw);
+  std::uint64_t tick = 0;
+  while (state_reader_.take(raw)) {
+    if (peekTick(raw.payload, tick)) states_[static_cast<std::size_t>(tick % states_.size())] = std::move(raw);
   }
   int scenes = 0;
-  msg::GroundTruth g;
-  bool any = truth_reader_.waitForSample(g, timeout);
+  bool any = truth_reader_.waitForSample(raw, timeout);
   while (any) {
-    last_time_ = g.time();
-    const std::uint64_t slot = g.tick() / settings_.period_ticks;
-    if (!last_slot_ || slot > *last_slot_) {
-      last_slot_ = slot;
-      publish(g);
-      ++scenes;
+    if (peekTick(raw.payload, tick)) {
+      const std::uint64_t slot = tick / settings_.period_ticks;
+      msg::GroundTruth g;
+      if ((!last_slot_ || slot > *last_slot_) && dds::decodeCdr(raw.payload, g)) {
+        last_slot_ = slot;
+        last_time_ = g.time();
+        publish(g);
+        ++scenes;
+      }
     }
-    any = truth_reader_.take(g);
+    any = truth_reader_.take(raw);
   }
   return scenes;
 }
@@ -104,12 +119,24 @@ void VizService::publish(const msg::GroundTruth& truth) {
   in_.truth = truth;
   // The encoders of the same tick if they are here, else the newest earlier ones held.
   in_.state.reset();
+  std::uint64_t tick = 0;
   for (std::size_t back = 0; back < states_.size() && back <= truth.tick(); ++back) {
     const auto& s = states_[static_cast<std::size_t>((truth.tick() - back) % states_.size())];
-    if (s && s->tick() == truth.tick() - back) {
-      in_.state = s;
+    msg::PlantState decoded;
+    if (peekTick(s.payload, tick) && tick == truth.tick() - back && dds::decodeCdr(s.payload, decoded)) {
+      in_.state = std::move(decoded);
       break;
     }
+  }
+  if (!com_raw_.payload.empty()) {
+    msg::ComState c;
+    if (dds::decodeCdr(com_raw_.payload, c)) in_.com = std::move(c);
+    com_raw_.payload.clear();
+  }
+  if (!plan_raw_.payload.empty()) {
+    msg::ComPlan p;
+    if (dds::decodeCdr(plan_raw_.payload, p)) in_.plan = std::move(p);
+    plan_raw_.payload.clear();
   }
   const auto stamp = wallNow();
   scene_writer_.write(builder_.scene(in_, stamp));

@@ -2,7 +2,9 @@
 // walk-viz: the walk as a 3D scene for Foxglove, every 20 ms of plant time (50 Hz), from what the
 // system already publishes. A pure reader beside the control loop: the 1 kHz streams are read
 // BEST_EFFORT and VOLATILE, so no writer ever waits for walk-viz (lockstep flow control waits
-// for reliable readers only) and a lockstep run's result does not depend on it.
+// for reliable readers only) and a lockstep run's result does not depend on it. They are read
+// raw and decoded only when a scene needs them (the tick is peeked from the CDR bytes), so
+// walk-viz spends little CPU beside the loop's processes.
 //
 // Topics
 //   reads   plant/state            PlantState     BEST_EFFORT  encoders (robot)
@@ -22,6 +24,7 @@
 #include <optional>
 
 #include "dds/participant.hpp"
+#include "dds/raw.hpp"
 #include "dds/reader.hpp"
 #include "dds/status_publisher.hpp"
 #include "dds/writer.hpp"
@@ -57,10 +60,10 @@ class VizService {
 
   VizSettings settings_;
   SceneBuilder builder_;
-  dds::Reader<msg::PlantState> state_reader_;
-  dds::Reader<msg::GroundTruth> truth_reader_;
-  dds::Reader<msg::ComState> com_reader_;
-  dds::Reader<msg::ComPlan> plan_reader_;
+  dds::RawReader state_reader_;
+  dds::RawReader truth_reader_;
+  dds::RawReader com_reader_;
+  dds::RawReader plan_reader_;
   dds::Reader<msg::FootstepPlan> steps_reader_;
   dds::Reader<msg::Perturbation> push_reader_;
   dds::Writer<foxglove::SceneUpdate> scene_writer_;
@@ -69,9 +72,10 @@ class VizService {
   dds::StatusPublisher status_;
 
   SceneInputs in_;
-  /// The last states by tick modulo the ring size, so a scene poses the robot with the encoders
-  /// of its own ground-truth tick even when the state stream is read ahead.
-  std::array<std::optional<msg::PlantState>, 64> states_;
+  /// Serialized states of the last ticks, by tick modulo the ring size, so a scene poses the
+  /// robot with the encoders of its own ground-truth tick even when the state stream is read ahead.
+  std::array<dds::RawSample, 64> states_;
+  dds::RawSample com_raw_, plan_raw_;  ///< the newest of each, decoded at the next scene
   std::optional<std::uint64_t> last_slot_;
   std::uint64_t published_ = 0;
   double last_time_ = 0.0;

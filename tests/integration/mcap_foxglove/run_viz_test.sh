@@ -31,10 +31,14 @@ walk: {steps: 1, step_length: 0.2, step_width: 0.2, single_support: 0.7, double_
 push: {fraction: 0.02, time: 2.5, direction: 1, model: impulse, drop_height: 0.5, duration: 0.01}
 plant: {type: robot, mode: lockstep, robot_mass: 58.0}
 YAML
+# A domain no other test holds (the launcher's own default, from its pid, can meet another run).
+source "$(dirname "$0")/../lib/domain.sh"
+walk_reserve_domain || exit 1
 rm -rf "$WORK/with" "$WORK/without"
-"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/with" --viz on > "$WORK/with.log" 2>&1
+"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/with" --viz on --domain "$DOMAIN" > "$WORK/with.log" 2>&1
 RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch with walk-viz exited $RC"; tail -20 "$WORK/with.log"; exit 1; }
-"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/without" --viz off > "$WORK/without.log" 2>&1
+"$BIN/walk-launch" "$WORK/viz-walk.yaml" --out "$WORK/without" --viz off --domain "$DOMAIN" > "$WORK/without.log" \
+  2>&1
 RC=$?; [ $RC -eq 0 ] || { echo "FAIL: walk-launch without walk-viz exited $RC"; tail -20 "$WORK/without.log"; exit 1; }
 NODE_PATH="$NPM_DIR/node_modules" timeout 120 node "$SRC/viz_check.js" "$WORK/with/run.mcap" "$WORK/without/run.mcap" \
   "$ROOT/deploy/foxglove/walk-layout.json" "$ROOT/sim/models/hrp2like.urdf" || exit 1
