@@ -1,5 +1,7 @@
 #include "dds/endpoint.hpp"
 
+#include "dds/naming.hpp"
+
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -89,6 +91,8 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
   if (ov.strength >= 0) qos.ownership_strength().value = static_cast<uint32_t>(ov.strength);
   if (kind == TopicKind::kOwnedState && !ov.set)
     if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
+  // ROS 2 readers are SHARED: a writer they must match cannot be EXCLUSIVE (no hot standby then).
+  if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
   impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");
@@ -183,6 +187,7 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const
   }
   if (kind == TopicKind::kOwnedState && !ov.set)
     if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
+  if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
   impl_->reader = sub->create_datareader(t, qos, impl_.get(), fdds::StatusMask::data_available());
   if (impl_->reader == nullptr) {
     throw std::runtime_error("walk_dds: cannot create reader on '" + topic + "' (type '" + type_name + "')");

@@ -1,5 +1,7 @@
 #include "dds/participant.hpp"
 
+#include "dds/naming.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -216,8 +218,8 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
       DiscoveredEndpoint e;
       e.guid = guid;
       e.participant_guid = toString(data.guid().guidPrefix);
-      e.topic = data.topicName().to_string();
-      e.type_name = data.typeName().to_string();
+      e.topic = plainTopic(data.topicName().to_string(), data.typeName().to_string());
+      e.type_name = plainType(data.typeName().to_string());
       e.is_writer = is_writer;
       e.keyed = data.topicKind() == frtps::WITH_KEY;
       e.exclusive_ownership = data.m_qos.m_ownership.kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
@@ -497,7 +499,7 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
                                 const std::function<fdds::TopicDataType*()>& make, bool raw) {
   std::lock_guard<std::mutex> lock(impl_->entities_mutex);
   if (auto it = impl_->topics.find(name); it != impl_->topics.end()) {
-    if (it->second->get_type_name() != type_name) {
+    if (it->second->get_type_name() != wireType(type_name)) {
       throw std::runtime_error("walk_dds: topic '" + name + "' already has type '" +
                                it->second->get_type_name() + "', asked for '" + type_name + "'");
     }
@@ -518,12 +520,14 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
       throw std::runtime_error("walk_dds: type support names '" + ts.get_type_name() +
                                "', expected '" + type_name + "'");
     }
+    ts->setName(wireType(type_name).c_str());
     if (ts.register_type(impl_->participant) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("walk_dds: cannot register type '" + type_name + "'");
     }
     impl_->raw_types[type_name] = raw;
   }
-  fdds::Topic* t = impl_->participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* t =
+      impl_->participant->create_topic(wireTopic(name, type_name), wireType(type_name), fdds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) {
     throw std::runtime_error("walk_dds: cannot create topic '" + name + "' of type '" + type_name + "'");
   }

@@ -1,5 +1,7 @@
 #include "service/service.hpp"
 
+#include "dds/naming.hpp"
+
 #include "dds/status_publisher.hpp"
 
 #include <CLI/CLI.hpp>
@@ -49,6 +51,10 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
   app.add_flag("--verbose,-v", o.verbose, "print progress to stderr");
   app.add_option("--startup-timeout", o.startup_timeout, "seconds to wait for peers before failing")
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_flag_callback(
+      "--ros2", [] { dds::setNaming(dds::Naming::kRos2); },
+      "ROS 2 names on the wire: topics rt/walk/..., types walk_msgs::msg::dds_::..._, shared ownership (no hot "
+      "standby); also WALK_DDS_NAMING=ros2");
 }
 
 scenario::Scenario loadScenario(const CommonOptions& o) {

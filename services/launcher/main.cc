@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "dds/naming.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
 #include "dds/topics.hpp"
@@ -168,9 +169,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
+  bool ros2 = false;
+  app.add_flag("--ros2", ros2,
+               "ROS 2 names on the wire for every process (WALK_DDS_NAMING=ros2): topics rt/walk/..., types "
+               "walk_msgs::msg::dds_::..._; not with --standby (ROS 2 readers need shared ownership)");
   CLI11_PARSE(app, argc, argv);
 
   return service::runMain("walk-launch", [&]() -> int {
+    if (ros2 && standby) throw std::invalid_argument("--ros2 and --standby: a hot standby needs exclusive ownership, "
+                                                     "which ROS 2 readers cannot match");
+    if (ros2) {
+      // Children inherit it; this process's own participant (status) uses it too.
+      setenv("WALK_DDS_NAMING", "ros2", 1);
+      dds::setNaming(dds::Naming::kRos2);
+    }
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
     if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();

@@ -13,6 +13,7 @@
 
 #include "dds/discovery_monitor.hpp"
 #include "dds/msg_json.hpp"
+#include "dds/naming.hpp"
 #include "dds/participant.hpp"
 #include "dds/raw.hpp"
 #include "dds/reader.hpp"
@@ -269,11 +270,14 @@ int main(int argc, char** argv) {
   push->add_option("--duration", pa.duration, "contact time of the impulse model [s]")->capture_default_str();
   push->add_option("--wait", cmd_wait, "wait this long for a reader [s]")->capture_default_str();
 
+  bool ros2 = false;
+  app.add_flag("--ros2", ros2, "ROS 2 names on the wire (rt/walk/..., walk_msgs::msg::dds_::..._); also WALK_DDS_NAMING=ros2");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
   try {
+    if (ros2) dds::setNaming(dds::Naming::kRos2);
     if (domain < 0) domain = dds::domainIdFromEnv();
     if (topics->parsed()) return cmdTopics(domain, wait);
     if (echo->parsed()) return cmdEcho(domain, echo_topic, echo_count, echo_timeout, echo_history);
