@@ -10,6 +10,7 @@
 
 #include "dds/discovery_monitor.hpp"
 #include "dds/mailbox.hpp"
+#include "dds/naming.hpp"
 #include "dds/msg_json.hpp"
 #include "dds/participant.hpp"
 #include "dds/raw.hpp"
@@ -412,6 +413,22 @@ TEST(Json, DecodeToJsonHasAllFields) {
   bool found = false;
   for (const auto& [k, v] : flat) found = found || (k == "ankle_left.force.z" && v.get<double>() == 103.0);
   EXPECT_TRUE(found);
+}
+
+// The names ROS 2's rmw layer gives a topic /walk/plant/state of type walk_msgs/msg/PlantState
+// (written out by hand from the convention), and back; other types are left alone.
+TEST(Naming, Ros2NamesFollowTheRmwConventionAndMapBack) {
+  setNaming(Naming::kRos2);
+  EXPECT_EQ(wireTopic("plant/state", "walk::msg::PlantState"), "rt/walk/plant/state");
+  EXPECT_EQ(wireType("walk::msg::PlantState"), "walk_msgs::msg::dds_::PlantState_");
+  EXPECT_EQ(plainTopic("rt/walk/plant/state", "walk_msgs::msg::dds_::PlantState_"), "plant/state");
+  EXPECT_EQ(plainType("walk_msgs::msg::dds_::PlantState_"), "walk::msg::PlantState");
+  EXPECT_EQ(wireTopic("viz/scene", "foxglove::SceneUpdate"), "viz/scene");
+  EXPECT_EQ(wireType("foxglove::SceneUpdate"), "foxglove::SceneUpdate");
+  EXPECT_EQ(plainTopic("rt/chatter", "std_msgs::msg::dds_::String_"), "rt/chatter");
+  setNaming(Naming::kDds);
+  EXPECT_EQ(wireTopic("plant/state", "walk::msg::PlantState"), "plant/state");
+  EXPECT_EQ(plainType("walk_msgs::msg::dds_::PlantState_"), "walk_msgs::msg::dds_::PlantState_");
 }
 
 }  // namespace
