@@ -1,5 +1,7 @@
 #include "service/service.hpp"
 
+#include "dds/naming.hpp"
+
 #include "dds/status_publisher.hpp"
 
 #include <CLI/CLI.hpp>
@@ -55,6 +57,10 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", o.realtime.cpu, "pin the process to this CPU (default -1: no pinning)")
       ->check(CLI::Range(-1, 1023));
+  app.add_flag_callback(
+      "--ros2", [] { dds::setNaming(dds::Naming::kRos2); },
+      "ROS 2 names on the wire: topics rt/walk/..., types walk_msgs::msg::dds_::..._, shared ownership (no hot "
+      "standby); also WALK_DDS_NAMING=ros2");
 }
 
 void applyRealtimeOptions(const std::string& who, const CommonOptions& o) {

@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "dds/naming.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
 #include "dds/topics.hpp"
@@ -168,11 +169,27 @@ int main(int argc, char** argv) {
                "start nothing: print the scenario's run as shell words (plant=EXE push=0|1 duration=S ticks=N "
                "require=LIST expect=LIST: the plant's --require and the recorder's --expect)");
   app.add_flag("--no-record", no_record, "do not start the recorder (no evaluation)");
+  std::string viz = "auto";
+  app.add_option("--viz", viz,
+                 "walk-viz, the 3D scene for Foxglove (viz/scene, viz/tf): on, off, or auto (on for robot runs)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   app.add_flag("--standby", standby, "also run a hot-standby MPC (walk-mpc-standby, lower ownership strength)");
   app.add_option("--timeout", timeout, "abort the run after this many wall seconds (default: 60 + 20 x duration)");
+  bool ros2 = false;
+  app.add_flag("--ros2", ros2,
+               "ROS 2 names on the wire for every process (WALK_DDS_NAMING=ros2): topics rt/walk/..., types "
+               "walk_msgs::msg::dds_::..._; not with --standby (ROS 2 readers need shared ownership)");
   CLI11_PARSE(app, argc, argv);
 
   return service::runMain("walk-launch", [&]() -> int {
+    if (ros2 && standby) throw std::invalid_argument("--ros2 and --standby: a hot standby needs exclusive ownership, "
+                                                     "which ROS 2 readers cannot match");
+    if (ros2) {
+      // Children inherit it; this process's own participant (status) uses it too.
+      setenv("WALK_DDS_NAMING", "ros2", 1);
+      dds::setNaming(dds::Naming::kRos2);
+    }
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
     if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();
@@ -296,6 +313,12 @@ int main(int argc, char** argv) {
       rtArgs(specs.back(), 1);
       specs.back().argv.insert(specs.back().argv.end(), wbc_args.begin(), wbc_args.end());
       require += ",walk-wbc";
+    }
+    // walk-viz only reads (BEST_EFFORT, so no writer waits for it) and writes viz/* topics no
+    // controller reads; it is required so that the scene covers the run from tick 0.
+    if (viz == "on" || (viz == "auto" && robot)) {
+      specs.push_back({"walk-viz", {exe("walk-viz"), "--domain", dom, "--scenario", scen}, false});
+      require += ",walk-viz";
     }
     launcher::ProcessSpec plant{robot ? "walk-plant" : "walk-lipm-plant",
                                 {exe(robot ? "walk-plant" : "walk-lipm-plant"), "--domain", dom, "--scenario", scen,
