@@ -27,3 +27,7 @@ target_link_libraries(walk_robot_eval PUBLIC walk_robot walk_service walk_mcap w
 add_executable(walk-robot-eval robot_eval_main.cc)
 target_link_libraries(walk-robot-eval PRIVATE walk_robot_eval CLI11::CLI11)
 walk_warnings(walk-robot-eval)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(walk_robot_eval_test SOURCES test/robot_eval_test.cc LIBS walk_robot_eval LABELS sim)
+endif()

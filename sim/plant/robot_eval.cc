@@ -71,13 +71,19 @@ std::string RobotEvaluation::toJson() const {
      << ",\"final_com_speed\":" << final_com_speed << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
      << final_feet[0].x() << "," << final_feet[0].y() << "],\"final_right\":[" << final_feet[1].x() << ","
      << final_feet[1].y() << "],\"planned_left\":[" << planned_feet[0].x() << "," << planned_feet[0].y()
-     << "],\"planned_right\":[" << planned_feet[1].x() << "," << planned_feet[1].y() << "]}";
+     << "],\"planned_right\":[" << planned_feet[1].x() << "," << planned_feet[1].y()
+     << "],\"truncated\":" << (truncated ? "true" : "false") << "}";
   return os.str();
 }
 
 RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
                                        double start_transient, double edge_tolerance, bool cut_short) {
-  const mcap::McapFile f = mcap::readMcap(path);
+  mcap::McapFile f;
+  try {
+    f = mcap::readMcap(path);
+  } catch (const mcap::McapError& err) {
+    throw std::runtime_error(path + ": not a readable MCAP recording: " + err.what());
+  }
   const robot::RobotConfig cfg =
       robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
   robot::RobotModel model(cfg);
@@ -143,6 +149,8 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   }
   if (truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
   RobotEvaluation e;
+  e.truncated = f.truncated;
+  e.truncation = f.truncation;
   double sp = 0, sv = 0, sc = 0, sm = 0;
   int np = 0, nc = 0;
   const msg::ComPlan* plan = nullptr;
@@ -289,6 +297,8 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
                       truth.rbegin()->second.com_velocity().y() * truth.rbegin()->second.com_velocity().y();
   e.final_com_speed = std::sqrt(e.final_com_speed);
   std::ostringstream why;
+  if (e.truncated)
+    why << "recording truncated (" << e.truncation << "), judged up to t = " << truth.rbegin()->second.time() << " s; ";
   if (e.fell) why << "fall flag raised; ";
   if (e.max_tilt_deg >= 20.0) why << "trunk tilt " << e.max_tilt_deg << " deg >= 20; ";
   if (e.min_com_height <= 0.6) why << "CoM height " << e.min_com_height << " m <= 0.6; ";

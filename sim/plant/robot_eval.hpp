@@ -84,10 +84,15 @@ struct RobotEvaluation {
   /// short instead: at rest at the end, final_com_speed < 0.05 m/s).
   bool survived = false;
   std::string reason;  ///< why not
+  /// The recording ends inside a record or before its footer (a killed recorder): it is judged
+  /// up to its last complete record and does not survive (the rest of the run was not seen).
+  bool truncated = false;
+  std::string truncation;  ///< the reader's reason, with the file offset
   std::string toJson() const;
 };
 
-/// Reads the MCAP; throws std::runtime_error when the file cannot be read or has no ground truth.
+/// Reads the MCAP; throws std::runtime_error when the file cannot be read, is not MCAP or has no
+/// ground truth (the message names the file).
 /// `robot_config` "" = the default robot. The LIPM CoP of a tick comes from the last plan at most
 /// 0.1 s old (none after the MPC stopped). `cut_short`: the walk was stopped on purpose (the MPC
 /// died and the controller brought the robot to rest): the planned steps are not required.

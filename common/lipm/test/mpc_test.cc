@@ -65,16 +65,12 @@ TEST(Mpc, QpWithPaperPushIsInfeasibleOnTheLipmAndHandled) {
   for (const auto& t : r.ticks) ASSERT_TRUE(std::isfinite(t.jerk_y));
 }
 
-TEST(Mpc, MovingGridLeaksBetweenSamplesFixedGridDoesNot) {
-  // Independent check of the sampling design: evaluate, for each executed tick, the CoP at every
-  // 5 ms instant of the first interval; with only grid samples constrained (what a moving grid
-  // constrains) the CoP would lie outside between samples. Our qp constrains the executed ticks,
-  // so the closed loop never leaves the inset bounds; we verify on the finest grid available,
-  // the LIPM integrated at 1 ms.
+TEST(Mpc, FixedGridKeepsTheCopInsideBetweenControlTicks) {
+  // Between two 5 ms ticks the jerk is constant and the CoP z(t) = x - h/g xdd is cubic: checked at
+  // every 1 ms of the closed loop. (A moving grid, run against it: independent_test.cc.)
   auto c = config(Scheme::Qp, 0.01);
   const auto coarse = runLipmWalk(c);
   ASSERT_GE(coarse.summary.min_margin_inset, -1e-9);
-  // Between two 5 ms ticks the jerk is constant; the CoP z(t) = x - h/g xdd is cubic. Check at 1 ms.
   const LipmParams lp;
   double worst = 1e9;
   for (std::size_t k = 0; k + 1 < coarse.ticks.size(); ++k) {
@@ -87,8 +83,8 @@ TEST(Mpc, MovingGridLeaksBetweenSamplesFixedGridDoesNot) {
       worst = std::min(worst, std::min(z - lo, hi - z));
     }
   }
-  // Within a tick the CoP is nearly linear: it cannot overshoot the end points by more than 0.5 mm.
-  EXPECT_GT(worst, -5e-4);
+  // The plant ticks of the first interval are constrained: inside to rounding.
+  EXPECT_GT(worst, -1e-9);
 }
 
 TEST(Mpc, EveryQpOfTheWalkSatisfiesKkt) {

@@ -1,4 +1,4 @@
-// Preview control: closed form (11) against a direct solve of (10); eigenvalues of (14) against the
+// Preview control: closed form (11) against a direct solve of (10) built from the recursion (3)-(4); eigenvalues of (14) against the
 // decay of a simulated closed loop.
 #include <gtest/gtest.h>
 
@@ -6,6 +6,7 @@
 #include <random>
 
 #include "lipm/preview.hpp"
+#include "recursion_reference.hpp"
 
 namespace walk::lipm {
 namespace {
@@ -20,14 +21,9 @@ TEST(Preview, ClosedFormMatchesDirectLeastSquares) {
     State x0(u(rng), u(rng), u(rng));
     Eigen::VectorXd zref(N);
     for (int i = 0; i < N; ++i) zref(i) = u(rng);
-    // Independent: (10) as a stacked least-squares problem [sqrt(Q) Pu; sqrt(R) I] X ~ [zref - Px x; 0],
-    // solved by column-pivoting QR on the stacked system (no normal equations).
-    const double rq = pp.r_over_q;
-    Eigen::MatrixXd A(2 * N, N);
-    A << g.Pu(), std::sqrt(rq) * Eigen::MatrixXd::Identity(N, N);
-    Eigen::VectorXd b(2 * N);
-    b << zref - g.Px() * x0, Eigen::VectorXd::Zero(N);
-    const Eigen::VectorXd X = A.colPivHouseholderQr().solve(b);
+    // Independent: (10) as a stacked least-squares problem whose prediction rows come from the
+    // recursion (3)-(4) simulated step by step (not the code's Px, Pu), solved by QR.
+    const Eigen::VectorXd X = reference::PreviewLeastSquares(lp, pp.T, N, pp.r_over_q).solve(x0, zref);
     const Eigen::VectorXd X11 = g.jerkSequence(x0, zref);
     EXPECT_LT((X - X11).cwiseAbs().maxCoeff(), 1e-6 * (1 + X.cwiseAbs().maxCoeff())) << "N=" << N;
     EXPECT_NEAR(g.jerk(x0, zref), X(0), 1e-6 * (1 + std::abs(X(0))));
