@@ -22,21 +22,22 @@ bool fin(double v) { return std::isfinite(v); }
 bool fin(const msg::Vec3& v) { return fin(v.x()) && fin(v.y()) && fin(v.z()); }
 }  // namespace
 
-void installStopHandlers() {
+void installStopHandlers(double exit_watchdog_s, int watchdog_exit_code) {
   struct sigaction sa {};
   sa.sa_handler = onStopSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
-  // Once a stop is requested the process has 3 s to shut down: tearing down DDS entities whose
-  // peers were SIGKILLed can hang in Fast DDS 2.9, and a stop must not.
-  std::thread([] {
+  // Once a stop is requested the process has exit_watchdog_s to shut down: tearing down DDS
+  // entities whose peers were SIGKILLed can hang in Fast DDS 2.9, and a stop must not.
+  std::thread([exit_watchdog_s, watchdog_exit_code] {
     while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::this_thread::sleep_for(std::chrono::seconds(3));
-    std::fprintf(stderr, "exit watchdog: shutdown after the stop request took longer than 3 s, exiting\n");
+    std::this_thread::sleep_for(std::chrono::duration<double>(exit_watchdog_s));
+    std::fprintf(stderr, "exit watchdog: shutdown after the stop request took longer than %.0f s, exiting\n",
+                 exit_watchdog_s);
     std::fflush(stderr);
-    _exit(0);
+    _exit(watchdog_exit_code);
   }).detach();
 }
 bool stopRequested() { return g_stop.load(std::memory_order_relaxed); }

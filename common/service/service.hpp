@@ -21,8 +21,11 @@ class App;
 
 namespace walk::service {
 
-/// Installs SIGINT/SIGTERM handlers that set the stop flag (setup-only).
-void installStopHandlers();
+/// Installs SIGINT/SIGTERM handlers that set the stop flag (setup-only). Once a stop is requested
+/// the process has `exit_watchdog_s` seconds to shut down, then exits with `watchdog_exit_code`
+/// (Fast DDS 2.9 can hang tearing down entities whose peers were SIGKILLed). A process that
+/// stops others first (walk-launch: SIGTERM, SIGKILL 5 s later) needs more than the default.
+void installStopHandlers(double exit_watchdog_s = 3.0, int watchdog_exit_code = 0);
 /// True once SIGINT or SIGTERM arrived. Loop-safe.
 bool stopRequested();
 /// Sets the stop flag from code (tests, fatal errors).

@@ -1,5 +1,6 @@
 #include "services/launcher/launcher.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
@@ -99,7 +100,27 @@ void stopChildren(std::vector<Child>& children, double grace_s) {
   }
 }
 
-void cleanSharedMemory() {
+namespace {
+
+// fastrtps_port<P>, fastrtps_port<P>_el or sem.fastrtps_port<P>_mutex with P one of the domain's
+// ports (RTPS: port base 7400, domain gain 250).
+bool isPortSegmentOf(const std::string& name, int domain) {
+  for (const char* prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+    const std::string pre(prefix);
+    if (name.rfind(pre, 0) != 0) continue;
+    std::size_t end = pre.size();
+    while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
+    if (end == pre.size() || end - pre.size() > 6) return false;
+    const long port = std::stol(name.substr(pre.size(), end - pre.size()));
+    const long first = 7400 + 250L * domain;
+    return port >= first && port < first + 250;
+  }
+  return false;
+}
+
+}  // namespace
+
+void cleanSharedMemory(int domain) {
   // Fast DDS's own tool removes the transport segments whose owner processes are gone.
   if (std::system("command -v fastdds >/dev/null 2>&1 && fastdds shm clean >/dev/null 2>&1") != 0) {
     // Nothing to clean or the tool is missing: both are fine.
@@ -129,6 +150,10 @@ void cleanSharedMemory() {
     const bool ours = name.rfind("fast_datasharing_", 0) == 0 || name.rfind("fastrtps_", 0) == 0 ||
                       name.rfind("sem.fastrtps_", 0) == 0;
     if (!ours || mapped.count(name)) continue;
+    if (domain >= 0 && isPortSegmentOf(name, domain)) {
+      fs::remove(e.path(), ec);
+      continue;
+    }
     const auto age = now - fs::last_write_time(e.path(), ec);
     if (!ec && age > std::chrono::seconds(10)) fs::remove(e.path(), ec);
   }

@@ -35,7 +35,11 @@ void stopChildren(std::vector<Child>& children, double grace_s);
 /// Reaps children that exited (non-blocking). Returns the index of one that exited, or -1.
 int reapOne(std::vector<Child>& children);
 
-/// Removes Fast DDS shared-memory segments whose owners are gone (`fastdds shm clean`).
-void cleanSharedMemory();
+/// Removes Fast DDS shared-memory segments whose owners are gone (`fastdds shm clean`), then every
+/// Fast DDS file in /dev/shm that no live process maps or holds open and that is older than 10 s.
+/// With `domain` >= 0 (a run's domain, once its processes are gone), that domain's port segments
+/// (fastrtps_port<P>, P in [7400 + 250 domain, 7400 + 250 domain + 249], RTPS's port mapping)
+/// that no live process maps or holds open go whatever their age.
+void cleanSharedMemory(int domain = -1);
 
 }  // namespace walk::launcher

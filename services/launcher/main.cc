@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -320,10 +321,13 @@ int main(int argc, char** argv) {
     else
       unsetenv("WALK_OWNED_DEADLINE_MS");
 
-    service::installStopHandlers();
+    // Interrupted, the launcher stops the services and then the recorder, each group SIGTERM then
+    // SIGKILL after 5 s, and cleans shared memory: up to ~11 s before it can exit 130.
+    service::installStopHandlers(20.0, 130);
     // The launcher's own view of the run: statuses, for progress and failures.
-    dds::Participant participant("walk-launch", domain);
-    dds::Reader<msg::ServiceStatus> status(participant, dds::topics::kStatus, 1024);
+    // Destroyed before the last shared-memory cleanup, so that its own segments go too.
+    std::optional<dds::Participant> participant(std::in_place, "walk-launch", domain);
+    std::optional<dds::Reader<msg::ServiceStatus>> status(std::in_place, *participant, dds::topics::kStatus, 1024);
     std::vector<std::string> recordings{mcap};
     // One attempt: start everything, run to the end, stop everything. Returns the exit code and
     // sets `early` when the run failed before the plant reached 3 s of walk time.
@@ -337,7 +341,7 @@ int main(int argc, char** argv) {
         pids << s.name << ' ' << children.back().pid << std::endl;
         std::fprintf(stderr, "walk-launch: started %-16s pid %d\n", s.name.c_str(), children.back().pid);
         if (s.name == "walk-recorder") std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        if (secure) awaitAuthenticated(participant, s.name, children.back().pid);
+        if (secure) awaitAuthenticated(*participant, s.name, children.back().pid);
       }
     } catch (...) {
       launcher::stopChildren(children, 3.0);
@@ -357,7 +361,7 @@ int main(int argc, char** argv) {
     bool broken = false;  // a service reported a secure channel that never delivers
     for (;;) {
       msg::ServiceStatus st;
-      while (status.take(st)) {
+      while (status->take(st)) {
         if (st.state() == "failed" && failure.empty()) failure = st.who() + " failed: " + st.last_error();
         if (st.state() == "failed" && st.last_error().rfind("secure matching incomplete", 0) == 0) broken = true;
         if (st.who() == children[plant_index].spec.name && st.state() == "running") plant_time = std::max(plant_time, st.time());
@@ -434,7 +438,7 @@ int main(int argc, char** argv) {
         rc = 3;
         break;
       }
-      status.waitFor(std::chrono::milliseconds(20));
+      status->waitFor(std::chrono::milliseconds(20));
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Let the recorder take the last samples, stop the services, the recorder last.
@@ -483,6 +487,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "walk-launch: RESTART: secure start-up did not complete (attempt %d of %d, logs kept in %s); "
                    "starting again\n", n, attempts, keep.c_str());
     }
+    status.reset();
+    participant.reset();
+    launcher::cleanSharedMemory(domain);
     if (rc != 0) return rc;
     if (no_record) return 0;
     return evaluate(recordings);

@@ -301,7 +301,8 @@ TEST(WalkInProcess, MeasuredWrenchesGiveThePlannedTorquesWhenStanding) {
   }
   std::printf("standing 1.5 s: largest joint torque %.2f N m, largest planned - measured %.3f N m\n", largest, worst);
   EXPECT_GT(largest, 5.0);
-  EXPECT_LT(worst, 0.05 * largest);
+  // README: 0.011 N m of 29 N m (the plant is deterministic: this is that number with a margin of 3).
+  EXPECT_LT(worst, 0.03);
 }
 
 TEST(WalkInProcess, StepsInPlace) { checkWalk(0.0, false); }

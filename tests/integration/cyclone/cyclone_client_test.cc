@@ -147,11 +147,10 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
   const auto c = client.wait(90);
   const auto r = launch.wait(90);
   ASSERT_FALSE(r.timed_out) << r.output;
-  // 0 survived, 4 did not: on a loaded machine the real-time pipeline can miss deadlines and fail;
-  // what this test checks of the client holds either way, the walk's end only if it survived.
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
-  const bool survived = r.exit_code == 0;
-  if (!survived) std::printf("note: the run did not survive (%s)\n", r.output.substr(r.output.rfind("walk-launch:")).c_str());
+  // The client's 5 N s push (0.086 m/s, a 2.8% push in the README's mass-fraction terms, while
+  // standing in double support) and its 3 steps are well within what the qp walk survives on
+  // the reduced plant: the run must survive.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_FALSE(c.timed_out) << c.output;
   ASSERT_EQ(c.exit_code, 0) << c.output;
 
@@ -254,7 +253,8 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
   ASSERT_EQ(perts.size(), 1u);
   EXPECT_EQ(json(perts[0]), sent_push);
   const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
-  EXPECT_NE(plant_log.find("1 perturbations applied"), std::string::npos) << plant_log;
+  ASSERT_NE(plant_log.find(" perturbations applied"), std::string::npos) << plant_log;
+  EXPECT_EQ(walk::testing::numberAfter(plant_log, "perturbations applied"), 1u) << plant_log;
   {
     std::map<std::uint64_t, double> vy;
     for (const auto& g : recorded<walk::msg::GroundTruth>(rec, "plant/ground_truth")) vy[g.tick()] = g.com_velocity().y();
@@ -268,9 +268,7 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
     double other = 0;
     for (auto it = std::next(vy.begin()); it != vy.end(); ++it)
       if (it->first != k) other = std::max(other, std::fabs(it->second - std::prev(it)->second));
-    if (survived) {
-      EXPECT_LT(other, 0.2 * dv) << "a jump in the CoM velocity elsewhere";
-    }
+    EXPECT_LT(other, 0.2 * dv) << "a jump in the CoM velocity elsewhere";
     std::printf("perturbation: CoM velocity jump %.6f m/s at tick %llu (impulse / mass = %.6f)\n", jump,
                 static_cast<unsigned long long>(k), dv);
   }
@@ -310,12 +308,10 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
   double x_at_start = NAN;
   for (const auto& g : truth)
     if (std::fabs(g.time() - start) < 5e-4) x_at_start = g.com_position().x();
-  if (survived) {
-    EXPECT_GT(final_x, feet_x - half_foot);
-    EXPECT_LT(final_x, feet_x + half_foot);
-    EXPECT_LT(x_at_start, ox + half_foot) << "the CoM was above the old support when the new walk began";
-    EXPECT_GT(final_x - x_at_start, kStepLength) << "the CoM moved forward with the steps";
-  }
+  EXPECT_GT(final_x, feet_x - half_foot);
+  EXPECT_LT(final_x, feet_x + half_foot);
+  EXPECT_LT(x_at_start, ox + half_foot) << "the CoM was above the old support when the new walk began";
+  EXPECT_GT(final_x - x_at_start, kStepLength) << "the CoM moved forward with the steps";
   std::printf("walk command: plan %u with %d new steps from t = %.1f s, CoM x %.4f -> %.4f m (feet at %.2f m)\n",
               plan.plan_id(), kSteps, start, x_at_start, final_x, feet_x);
 }

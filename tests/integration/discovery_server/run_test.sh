@@ -37,4 +37,14 @@ for t in ['plant/state', 'mpc/com_plan', 'foreign/blob']:
     assert r['topics'][t]['count'] == 5, (t, r['topics'].get(t))
 " || fail "recording through the discovery server: $(cat "$WORK/ds.json")"
 kill -INT "$DS"; wait "$DS"
+# The control: with the server stopped, the same setting must leave a new recorder and publisher
+# unmatched (were WALK_DISCOVERY_SERVER ignored, the default discovery would match them).
+"$BIN/walk-recorder" --domain "$DOMAIN" --out "$WORK/none.mcap" > "$WORK/none-recorder.log" 2>&1 &
+REC=$!; PIDS+=("$REC")
+timeout 30 "$TBIN/walk-mcap-test-publisher" --domain "$DOMAIN" --count 5 --json "$WORK/none.jsonl" --wait 5 \
+  > "$WORK/none-publisher.log" 2>&1
+RC=$?
+kill -INT "$REC"; wait "$REC"
+[ $RC = 2 ] && grep -q "no reader matched" "$WORK/none-publisher.log" \
+  || fail "with the discovery server stopped the publisher exited $RC (expected 2, no reader matched): $(cat "$WORK/none-publisher.log")"
 echo OK

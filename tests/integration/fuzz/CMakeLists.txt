@@ -1,5 +1,7 @@
 # libFuzzer targets for the scenario loader and the MCAP reader, built by clang in a separate
-# sub-build (project/) and run by ctest for a bounded time (WALK_FUZZ_SECONDS each, default 20).
+# sub-build (project/) and run by ctest: every input of regressions/ (inputs that crashed a target
+# once) and WALK_FUZZ_RUNS inputs from libFuzzer seed 1 grown from the committed corpus seeds/
+# (the same inputs every run), then optionally WALK_FUZZ_SECONDS from a random seed.
 # Without clang++ or its libFuzzer runtime (Debian libclang-rt-14-dev) the tests are skipped.
 if(NOT WALK_BUILD_TESTS)
   return()
@@ -8,7 +10,8 @@ option(WALK_FUZZ "build the fuzz targets (clang sub-build) and run them in ctest
 if(NOT WALK_FUZZ)
   return()
 endif()
-set(WALK_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz target runs in ctest")
+set(WALK_FUZZ_RUNS 20000 CACHE STRING "inputs each fuzz target runs in ctest, from libFuzzer seed 1 (the same every run)")
+set(WALK_FUZZ_SECONDS 0 CACHE STRING "seconds of extra fuzzing from a random seed after the fixed runs (0: none)")
 
 find_program(WALK_FUZZ_CLANGXX NAMES clang++ clang++-14 clang++-15 clang++-16)
 set(_fuzz_ok FALSE)
@@ -60,12 +63,14 @@ add_custom_target(walk_fuzz ALL DEPENDS walk_fuzz_targets walk-mcap-fuzz-seed)
 set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh)
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME fuzz_scenario
-  COMMAND ${_run} ${_fuzz_bin}/scenario_fuzz ${_work}/scenario ${WALK_FUZZ_SECONDS}
+  COMMAND ${_run} ${_fuzz_bin}/scenario_fuzz ${_work}/scenario ${WALK_FUZZ_RUNS}
           --seeds ${PROJECT_SOURCE_DIR}/deploy/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scenario
-          --dict ${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict)
+          --regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/scenario
+          --dict ${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict --seconds ${WALK_FUZZ_SECONDS})
 add_test(NAME fuzz_mcap
-  COMMAND ${_run} ${_fuzz_bin}/mcap_fuzz ${_work}/mcap ${WALK_FUZZ_SECONDS}
-          --make-seeds ${CMAKE_BINARY_DIR}/tests/walk-mcap-fuzz-seed ${PROJECT_SOURCE_DIR}/idl/walk_types.idl
-          --dict ${CMAKE_CURRENT_SOURCE_DIR}/mcap.dict)
-math(EXPR _timeout "${WALK_FUZZ_SECONDS} + 120")
+  COMMAND ${_run} ${_fuzz_bin}/mcap_fuzz ${_work}/mcap ${WALK_FUZZ_RUNS}
+          --seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds/mcap
+          --make-regression ${CMAKE_BINARY_DIR}/tests/walk-mcap-fuzz-seed --nested
+          --dict ${CMAKE_CURRENT_SOURCE_DIR}/mcap.dict --seconds ${WALK_FUZZ_SECONDS})
+math(EXPR _timeout "${WALK_FUZZ_SECONDS} + 300")
 set_tests_properties(fuzz_scenario fuzz_mcap PROPERTIES LABELS "fuzz" TIMEOUT ${_timeout})

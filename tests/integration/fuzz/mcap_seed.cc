@@ -1,7 +1,8 @@
-// walk-mcap-fuzz-seed DIR: writes small MCAP files into DIR as seeds for the MCAP fuzz target:
-// a complete one (header, schema with the project IDL, channels, messages, summary, footer),
-// the same cut inside a message, one without the summary (a killed recorder), and one with a
-// Chunk.
+// walk-mcap-fuzz-seed IDL DIR: writes small MCAP files into DIR as seeds for the MCAP fuzz
+// target: a complete one (header, schema with the project IDL, channels, messages, summary,
+// footer), the same cut inside a message, one without the summary (a killed recorder), and one
+// with a Chunk. The committed corpus seeds/mcap/ is its output; regressions/mcap/ holds inputs
+// that crashed the reader once (nested-chunks.mcap: --nested DIR writes it).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -103,11 +104,41 @@ void writeChunked(const std::string& path) {
   out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
 }
 
+// Magic, Header, then `depth` Chunks each holding the next as its only record: what overflowed
+// the reader's stack before chunks were refused inside chunks. Written outermost first: a Chunk
+// record is 1 + 8 bytes of record header and 40 of fields before its records, so the one at
+// nesting level L (innermost 1, empty) holds 49 (L - 1) bytes.
+void writeNestedChunks(const std::string& path, int depth) {
+  std::vector<std::uint8_t> file(walk::mcap::kMagic, walk::mcap::kMagic + 8);
+  std::vector<std::uint8_t> header;
+  putStr(header, "");
+  putStr(header, "seed");
+  const auto hr = record(0x01, header);
+  file.insert(file.end(), hr.begin(), hr.end());
+  for (int level = depth; level >= 1; --level) {
+    const std::uint64_t inner = 49u * static_cast<std::uint64_t>(level - 1);
+    file.push_back(0x06);
+    put(file, 40 + inner, 8);
+    put(file, 0, 8);
+    put(file, 0, 8);
+    put(file, inner, 8);
+    put(file, 0, 4);
+    putStr(file, "");
+    put(file, inner, 8);
+  }
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--nested") {
+    writeNestedChunks(std::string(argv[2]) + "/nested-chunks.mcap", 20000);
+    return 0;
+  }
   if (argc != 3) {
-    std::cerr << "usage: walk-mcap-fuzz-seed IDL_FILE DIR\n";
+    std::cerr << "usage: walk-mcap-fuzz-seed IDL_FILE DIR | --nested DIR\n";
     return 2;
   }
   std::ifstream f(argv[1]);

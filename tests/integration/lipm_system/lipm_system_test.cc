@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,8 @@ using walk::testing::waitForPid;
 
 const std::string kSrc = WALK_SOURCE_DIR;
 const std::string kBin = WALK_BIN_DIR;
+// Late plans of the 10 s canonical walk in real time (of 2000 plans).
+constexpr std::uint64_t kRealTimeMissedMax = 100;
 
 std::string outDir(const std::string& name) {
   const auto d = fs::path(WALK_TEST_OUT_DIR) / name;
@@ -112,7 +115,8 @@ TEST_P(SchemeWalk, CanonicalWalkCompletesAndMatchesWalkLipm) {
     ASSERT_NEAR(s.t, rows[k].at("t"), 1e-9);
     worst = std::max({worst, std::fabs(s.y(0) - rows[k].at("com_y")), std::fabs(s.x(0) - rows[k].at("com_x"))});
   }
-  EXPECT_LT(worst, 1e-3);
+  // README: 5e-10 m (the same arithmetic in another order over DDS); 1e-8 leaves a margin of 20.
+  EXPECT_LT(worst, 1e-8);
   std::printf("scheme %s: largest CoM difference to walk-lipm %.3g m\n", scheme.c_str(), worst);
 }
 
@@ -142,6 +146,9 @@ TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
   EXPECT_EQ(p.exit_code, 0) << p.output;
   const auto r = launch.wait(90);
   ASSERT_FALSE(r.timed_out) << r.output;
+  // What this test checks is the push's way through walkctl to the plant and the recording. It
+  // lands when walkctl's sample arrives (a wall-clock moment of the walk), so survival is not
+  // claimed here: 4 (did not survive) is accepted, a failed process (3) or bad input (2) is not.
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
   const auto ev = walk::launcher::evaluateRecording(out + "/run.mcap", 0.04);
   ASSERT_GE(ev.messages.count("injector/perturbation"), 1u);
@@ -152,8 +159,9 @@ TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
     best = std::max(best, ev.samples[i].y(1) - ev.samples[i - 1].y(1));
   EXPECT_NEAR(best, dv, 0.1 * dv);
   const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
-  EXPECT_NE(plant_log.find("1 perturbations applied"), std::string::npos) << plant_log;
-  EXPECT_NE(plant_log.find("missed deadlines"), std::string::npos) << plant_log;
+  // Exactly one: the log's count, not a substring (which "11 perturbations applied" would match).
+  ASSERT_NE(plant_log.find(" perturbations applied"), std::string::npos) << plant_log;
+  EXPECT_EQ(walk::testing::numberAfter(plant_log, "perturbations applied"), 1u) << plant_log;
 }
 
 TEST(LipmSystem, UnrelatedParticipantTopicIsRecorded) {
@@ -272,6 +280,9 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
            walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const auto kill_ns = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                        std::chrono::system_clock::now().time_since_epoch())
+                                                        .count());
     ASSERT_EQ(kill(mpc, SIGKILL), 0);
     const auto r = launch.wait(120);
     ASSERT_FALSE(r.timed_out) << r.output;
@@ -290,26 +301,34 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
     EXPECT_EQ(plans.missing_ticks, 0u);
     double worst = 0;
     for (std::size_t k = 0; k < rows.size(); ++k)
-      worst = std::max(worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")));
-    EXPECT_LT(worst, 1e-3);
-    // Failover time: the longest wall-clock gap between consecutive new plans in the recording.
+      worst = std::max({worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")),
+                        std::fabs(ev.samples.at(5 * k).x(0) - rows[k].at("com_x"))});
+    // README: 5e-11 m; 1e-8 leaves a margin.
+    EXPECT_LT(worst, 1e-8);
+    // The failover: from the last new plan received by the time of the kill (one still in flight
+    // arrives within a few ms) to the next new plan, the standby's, in the recorder's wall clock.
+    // (Later, once, comes the estimator's 0.5 s flow-control wait on the dead MPC's reader:
+    // README, hot standby; it is not part of the failover.)
     const auto f = walk::mcap::readMcap(out + "/run.mcap");
-    std::int64_t last = -1, gap = 0;
+    std::vector<std::uint64_t> new_plan_times;
     std::uint64_t last_tick = 0;
     for (const auto& m : f.messages) {
       const auto* ch = f.channel(m.channel_id);
       if (!ch || ch->topic != "mpc/com_plan") continue;
       walk::msg::ComPlan p;
-      if (!walk::dds::decodeCdr(m.data, p) || (last >= 0 && p.tick() <= last_tick)) continue;
-      if (last >= 0) gap = std::max(gap, static_cast<std::int64_t>(m.log_time) - last);
-      last = static_cast<std::int64_t>(m.log_time);
+      if (!walk::dds::decodeCdr(m.data, p) || (!new_plan_times.empty() && p.tick() <= last_tick)) continue;
+      new_plan_times.push_back(m.log_time);
       last_tick = p.tick();
     }
-    // (The longest gap is the failover or, once after it, the estimator's flow-control wait on the
-    // dead MPC's reader, 0.5 s: README, hot standby.)
-    std::printf("kill after %d ms: longest wall-clock gap between new plans %.1f ms, CoM vs walk-lipm %.2g m\n",
-                delay_ms, gap / 1e6, worst);
-    EXPECT_LT(gap, 2000000000);
+    const auto in_flight = std::upper_bound(new_plan_times.begin(), new_plan_times.end(), kill_ns + 5'000'000);
+    ASSERT_NE(in_flight, new_plan_times.begin()) << "no plan before the kill";
+    ASSERT_NE(in_flight, new_plan_times.end()) << "no plan after the kill";
+    const double failover_ms = static_cast<double>(*in_flight - *std::prev(in_flight)) / 1e6;
+    std::printf("kill after %d ms: failover %.1f ms of wall time, CoM vs walk-lipm %.2g m\n", delay_ms, failover_ms,
+                worst);
+    // README: 50-69 ms (the readers' 50 ms deadline, then the next MPC tick); at least the deadline.
+    EXPECT_GT(failover_ms, 45.0);
+    EXPECT_LT(failover_ms, 150.0);
   }
 }
 
@@ -385,12 +404,16 @@ TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
                       "--realtime"},
                      120, out + "/launch.txt");
   ASSERT_FALSE(r.timed_out) << r.output;
-  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
+  // The canonical walk without a push survives in real time as in lockstep.
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
   EXPECT_NE(plant_log.find("10000 ticks"), std::string::npos) << plant_log;
-  const auto pos = plant_log.find("missed deadlines");
-  ASSERT_NE(pos, std::string::npos) << plant_log;
+  ASSERT_NE(plant_log.find(" missed deadlines"), std::string::npos) << plant_log;
+  const auto missed = walk::testing::numberAfter(plant_log, "missed deadlines");
   std::printf("real time: %s\n", plant_log.substr(0, plant_log.find('\n')).c_str());
+  // A late plan is held and counted, not waited for; on the reduced plant a tick's answer takes
+  // ~0.2 ms of the 5 ms between plans, so a late plan is a stall of the machine: a few at most.
+  EXPECT_LT(missed, kRealTimeMissedMax) << plant_log;
   // Real time means about 10 s of wall time for 10 s of walk.
   EXPECT_NE(plant_log.find("real-time factor 1.0"), std::string::npos) << plant_log;
 }

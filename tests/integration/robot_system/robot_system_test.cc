@@ -72,9 +72,17 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // Laterally, the axis of the paper's Figs. 1 and 2 and of its "always less than 2 cm": measured
   // 0.9 (tracking), 2.3 (preview, 120 ms after the last touchdown, where its plan reacts to the
   // landing) and 1.4 cm (qp). Sagittally the swing leg's forward swing gives 3.7-4.8 cm.
-  EXPECT_LT(e.max_model_cop_vs_lipm_y, 0.03);
-  EXPECT_LE(e.max_model_cop_vs_lipm_y, e.max_model_cop_vs_lipm);
-  EXPECT_GT(e.max_model_cop_vs_lipm, 0.0);
+  // Lockstep runs are repeatable (LockstepRunsAreRepeatable), so these are the README's numbers
+  // with 5 mm of margin, not a statistical bound.
+  const std::map<std::string, double> lateral_max = {{"tracking", 0.009}, {"preview", 0.023}, {"qp", 0.014}};
+  EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.005);
+  // Sagittally the swing leg: 3.7-4.8 cm, not within the paper's 2 cm (README).
+  EXPECT_GT(e.max_model_cop_vs_lipm_x, 0.02);
+  EXPECT_LT(e.max_model_cop_vs_lipm_x, 0.048 + 0.005);
+  // The smallest CoP margin in the true support (README: tracking 0.01 mm, preview 12.5 mm, qp
+  // 5.4 mm), the tracking walk's edge contact within walk-robot-eval's 0.5 mm edge tolerance.
+  const std::map<std::string, double> margin_min = {{"tracking", -5e-4}, {"preview", 0.010}, {"qp", 0.004}};
+  EXPECT_GT(e.min_support_margin, margin_min.at(scheme));
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_planned, 6);
   EXPECT_EQ(e.steps_done, 6) << "final left (" << e.final_feet[0].transpose() << ") right ("
@@ -105,8 +113,9 @@ TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
               1e3 * e.rms_com_position, 1e3 * e.max_com_position, 1e2 * e.rms_com_velocity, 1e2 * e.max_com_velocity, n);
   EXPECT_GT(n, 9900u);
   EXPECT_FALSE(e.fell);
-  EXPECT_LT(e.rms_com_position, 0.005);
-  EXPECT_LT(e.rms_com_velocity, 0.02);
+  // README: RMS 1.7 mm and 2.8 mm/s on this (lockstep, repeatable) walk; about 40% of margin.
+  EXPECT_LT(e.rms_com_position, 0.0025);
+  EXPECT_LT(e.rms_com_velocity, 0.004);
 }
 
 // Hot standby on the robot: the primary MPC kills itself 50 ms after the push of the main
@@ -157,7 +166,9 @@ TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
   std::printf("standby: %zu plan ticks recorded; failover (plan 2545 -> 2550) %.1f ms wall; longest gap between new "
               "plans %.1f ms after tick %llu\n",
               first_seen.size(), failover_ms, static_cast<double>(gap) / 1e6, static_cast<unsigned long long>(gap_tick));
-  EXPECT_LT(failover_ms, 1000.0);
+  // README: 50-69 ms in lockstep (the readers' 50 ms deadline, then the next MPC tick).
+  EXPECT_GT(failover_ms, 45.0);
+  EXPECT_LT(failover_ms, 150.0);
 }
 
 // Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory. The
@@ -315,7 +326,8 @@ TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
   const auto rr = rec.wait(20);
   ASSERT_FALSE(plant.timed_out) << plant.output;
   EXPECT_EQ(plant.exit_code, 0) << plant.output;
-  EXPECT_NE(plant.output.find("2000 missed deadlines"), std::string::npos) << plant.output;
+  ASSERT_NE(plant.output.find(" missed deadlines"), std::string::npos) << plant.output;
+  EXPECT_EQ(walk::testing::numberAfter(plant.output, "missed deadlines"), 2000u) << plant.output;
   const auto f = walk::mcap::readMcap(out + "/run.mcap");
   int n = 0;
   double zmin = 1e9, zmax = -1e9, xy = 0;

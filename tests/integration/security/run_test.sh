@@ -133,7 +133,7 @@ wait "$L"; RC=$?
 
 # Only the authorized push reached the plant. The recorder subscribes to a topic when it discovers
 # a writer, so a walkctl that leaves quickly may be gone before it is recorded: at most that one.
-grep -q "1 perturbations applied" "$WORK/walk/logs/walk-lipm-plant.log" \
+grep -qE "(^|[^0-9])1 perturbations applied" "$WORK/walk/logs/walk-lipm-plant.log" \
   || fail "plant: expected exactly 1 perturbation applied: $(tail -n 3 "$WORK/walk/logs/walk-lipm-plant.log")"
 python3 - "$WORK/walk/summary.json" <<'PY' || fail "recording: $(head -c 400 "$WORK/walk/summary.json")"
 import json, sys

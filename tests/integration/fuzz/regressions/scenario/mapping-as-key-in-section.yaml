@@ -1,0 +1,4 @@
+name: k
+mpc:
+  ? {scheme: qp}
+  : 1

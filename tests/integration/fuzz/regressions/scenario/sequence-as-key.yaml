@@ -1,0 +1,2 @@
+? [duration, name]
+: 1.0
