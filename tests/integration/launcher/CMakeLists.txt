@@ -2,5 +2,5 @@
 # process and no shared-memory segment of the run left.
 add_test(NAME launcher_interrupt
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(launcher_interrupt PROPERTIES TIMEOUT 120 LABELS "integration;launcher"
+set_tests_properties(launcher_interrupt PROPERTIES TIMEOUT 120 LABELS "integration;launcher" RUN_SERIAL TRUE
   ENVIRONMENT "WALK_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -307,28 +307,33 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
     EXPECT_LT(worst, 1e-8);
     // The failover: from the last new plan received by the time of the kill (one still in flight
     // arrives within a few ms) to the next new plan, the standby's, in the recorder's wall clock.
-    // (Later, once, comes the estimator's 0.5 s flow-control wait on the dead MPC's reader:
-    // README, hot standby; it is not part of the failover.)
     const auto f = walk::mcap::readMcap(out + "/run.mcap");
-    std::vector<std::uint64_t> new_plan_times;
-    std::uint64_t last_tick = 0;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> new_plans;  // (log time, tick)
     for (const auto& m : f.messages) {
       const auto* ch = f.channel(m.channel_id);
       if (!ch || ch->topic != "mpc/com_plan") continue;
       walk::msg::ComPlan p;
-      if (!walk::dds::decodeCdr(m.data, p) || (!new_plan_times.empty() && p.tick() <= last_tick)) continue;
-      new_plan_times.push_back(m.log_time);
-      last_tick = p.tick();
+      if (!walk::dds::decodeCdr(m.data, p) || (!new_plans.empty() && p.tick() <= new_plans.back().second)) continue;
+      new_plans.emplace_back(m.log_time, p.tick());
     }
-    const auto in_flight = std::upper_bound(new_plan_times.begin(), new_plan_times.end(), kill_ns + 5'000'000);
-    ASSERT_NE(in_flight, new_plan_times.begin()) << "no plan before the kill";
-    ASSERT_NE(in_flight, new_plan_times.end()) << "no plan after the kill";
-    const double failover_ms = static_cast<double>(*in_flight - *std::prev(in_flight)) / 1e6;
-    std::printf("kill after %d ms: failover %.1f ms of wall time, CoM vs walk-lipm %.2g m\n", delay_ms, failover_ms,
+    const auto after = std::upper_bound(new_plans.begin(), new_plans.end(),
+                                        std::make_pair(kill_ns + 5'000'000, std::uint64_t{0}));
+    ASSERT_NE(after, new_plans.begin()) << "no plan before the kill";
+    ASSERT_NE(after, new_plans.end()) << "no plan after the kill";
+    const auto before = std::prev(after);
+    const double failover_ms = static_cast<double>(after->first - before->first) / 1e6;
+    // The writers' flow control waits for every reader's acknowledgment after each 1000th sample
+    // (the estimator's com_state after ticks 999, 1999, ...); a dead reader makes that wait time
+    // out after 0.5 s (README, hot standby). A kill just before such a point puts that wait
+    // inside the hand-over.
+    const bool flow_point = before->second / 1000 != after->second / 1000;
+    std::printf("kill after %d ms: failover %.1f ms of wall time (plan ticks %llu -> %llu%s), CoM vs walk-lipm %.2g m\n",
+                delay_ms, failover_ms, static_cast<unsigned long long>(before->second),
+                static_cast<unsigned long long>(after->second), flow_point ? ", across a flow-control point" : "",
                 worst);
     // README: 50-69 ms (the readers' 50 ms deadline, then the next MPC tick); at least the deadline.
     EXPECT_GT(failover_ms, 45.0);
-    EXPECT_LT(failover_ms, 150.0);
+    EXPECT_LT(failover_ms, flow_point ? 1500.0 : 150.0);
   }
 }
 
