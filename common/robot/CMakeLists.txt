@@ -17,7 +17,8 @@ add_library(walk_robot
   simbody_builder.cc
   robot_config.cc
   robot_model.cc
-  wbc.cc)
+  wbc.cc
+  cop_tracking.cc)
 walk_warnings(walk_robot)
 target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_include_directories(walk_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -64,8 +64,19 @@ FootTarget footTarget(const FootstepPlan& plan, Side side, const Eigen::Vector3d
   return f;
 }
 
+namespace {
+
+Eigen::Vector2d halfSole(const RobotModel& model, const RobotConfig& config) {
+  const Eigen::Vector3d size = model.description().collisionBox(config.left.link).size;
+  return Eigen::Vector2d(0.5 * size.x(), 0.5 * size.y());
+}
+
+}  // namespace
+
 WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSettings& settings)
-    : model_(config), settings_(settings) {
+    : model_(config),
+      settings_(settings),
+      cop_tracking_(settings.cop, model_.totalMass() * settings.gravity, settings.dt, halfSole(model_, config)) {
   left_sole_ = model_.frameIndex(config.left.sole_frame);
   right_sole_ = model_.frameIndex(config.right.sole_frame);
   trunk_ = model_.frameIndex(config.trunk_frame);
@@ -87,6 +98,21 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
   out_.qd_ref.resize(static_cast<size_t>(nj));
   out_.tau_ff.resize(static_cast<size_t>(nj));
   wrenches_.resize(2);
+  ik_q_ref_.resize(static_cast<size_t>(nj));
+  ik_qd_ref_.resize(static_cast<size_t>(nj));
+  // Each leg: the joints that move its sole (nonzero columns of the sole Jacobian), six of them.
+  model_.setState(model_.startConfiguration(), zero_v_);
+  for (int s = 0; s < 2; ++s) {
+    model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);
+    int n = 0;
+    for (int j = 0; j < nj; ++j) {
+      if (jframe_.col(6 + j).norm() < 1e-9) continue;
+      if (n == 6) throw ModelError("WholeBodyController: more than 6 joints move a sole (CoP tracking needs 6-joint legs)");
+      leg_joints_[s][n++] = j;
+    }
+    if (n != 6)
+      throw ModelError("WholeBodyController: " + std::to_string(n) + " joints move a sole, CoP tracking needs 6");
+  }
   reset(model_.startConfiguration());
 }
 
@@ -107,6 +133,7 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
     initial_yaw_[s] = std::atan2(r(1, 0), r(0, 0));
   }
   first_ = true;
+  cop_tracking_.reset();
 }
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
@@ -144,6 +171,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - com_filtered_.head<2>());
   }
   const FootTarget ft[2] = {target(Side::Left, in.time), target(Side::Right, in.time)};
+  in_contact_[0] = ft[0].in_contact;
+  in_contact_[1] = ft[1].in_contact;
 
   // Task rows: CoM (3), left sole (6), right sole (6), trunk orientation (3).
   model_.setState(q_ik_, v_ik_);
@@ -186,8 +215,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   v_prev_ = v_ik_;
   // References for this tick: the configuration at its start and the IK velocity over it.
   for (int j = 0; j < nj; ++j) {
-    out_.q_ref[static_cast<size_t>(j)] = q_ik_(7 + j);
-    out_.qd_ref[static_cast<size_t>(j)] = v_ik_(6 + j);
+    out_.q_ref[static_cast<size_t>(j)] = ik_q_ref_[static_cast<size_t>(j)] = q_ik_(7 + j);
+    out_.qd_ref[static_cast<size_t>(j)] = ik_qd_ref_[static_cast<size_t>(j)] = v_ik_(6 + j);
   }
 
   // Contact wrenches: total force m (g e_z + CoM acceleration) at the ZMP, split over stance feet.
@@ -265,6 +294,45 @@ const WbcOutput& WholeBodyController::feedForwardWithMeasuredWrenches(const Eige
   }
   model_.inverseDynamics(vd_, wrenches_, tau_);
   for (int j = 0; j < model_.numJoints(); ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
+  return out_;
+}
+
+const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
+                                              const Eigen::Vector3d torque[2]) {
+  // The model still holds this tick's reference state (step sets it before its inverse dynamics).
+  const double g = settings_.gravity;
+  CopFootInput feet[2];
+  for (int s = 0; s < 2; ++s) {
+    const int sole = s == 0 ? left_sole_ : right_sole_;
+    const Eigen::Isometry3d xs = model_.framePose(sole), xa = model_.framePose(ankle_[s]);
+    const Eigen::Vector3d weight(0, 0, foot_mass_[s] * g);
+    CopFootInput& f = feet[s];
+    f.planned_contact = in_contact_[s];
+    f.sole = xs.translation();
+    f.yaw = std::atan2(xs.linear()(1, 0), xs.linear()(0, 0));
+    f.ankle = xa.translation();
+    // Ground reaction on a static foot: the sensor's wrench plus the foot's weight.
+    f.force = force[s] + weight;
+    f.moment = torque[s] + (xa * ankle_to_foot_com_[s] - f.ankle).cross(weight);
+  }
+  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet);
+  const size_t nj = ik_q_ref_.size();
+  for (size_t j = 0; j < nj; ++j) {
+    out_.q_ref[j] = ik_q_ref_[j];
+    out_.qd_ref[j] = ik_qd_ref_[j];
+  }
+  for (int s = 0; s < 2; ++s) {
+    const CopFootOutput& fo = o.foot[s];
+    if (fo.roll == 0.0 && fo.pitch == 0.0 && fo.lift == 0.0) continue;
+    model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);
+    for (int c = 0; c < 6; ++c) leg_jacobian_.col(c) = jframe_.col(6 + leg_joints_[s][c]);
+    const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(leg_jacobian_);
+    const double cy = std::cos(feet[s].yaw), sy = std::sin(feet[s].yaw);
+    Eigen::Matrix<double, 6, 1> pose;
+    pose << cy * fo.roll - sy * fo.pitch, sy * fo.roll + cy * fo.pitch, 0, 0, 0, fo.lift;
+    const Eigen::Matrix<double, 6, 1> dq = lu.solve(pose);
+    for (int c = 0; c < 6; ++c) out_.q_ref[static_cast<size_t>(leg_joints_[s][c])] += dq(c);
+  }
   return out_;
 }
 

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "robot/cop_tracking.hpp"
 #include "robot/robot_config.hpp"
 #include "robot/robot_model.hpp"
 
@@ -60,6 +61,9 @@ struct WbcSettings {
   bool stabilizer = false;
   double stabilizer_gain = 1.0;
   double stabilizer_filter_time = 0.02;  ///< [s] first-order low-pass on the measured CoM
+  /// CoP tracking (trackCop after step): gains of the ankle admittance and foot force-difference
+  /// control that make the contact CoP follow a desired CoP.
+  CopTrackingSettings cop;
 };
 
 /// Measured state for one tick (RobotModel conventions for the base).
@@ -114,8 +118,19 @@ class WholeBodyController {
   /// ground reaction is its sensor's plus the foot's weight (a static foot); a foot carrying
   /// less than 1% of the weight carries none. Loop-safe.
   const WbcOutput& feedForwardWithMeasuredWrenches(const Eigen::Vector3d force[2], const Eigen::Vector3d torque[2]);
+  /// After step: the servo references of this tick with the CoP tracking's foot offsets (see
+  /// CopTracking) mapped onto the leg joints, q_ref += J_leg^-1 [rotation; lift] (qd_ref stays
+  /// the IK's: the offsets' rates are the CoP error times a gain, and the servos' damping on them
+  /// would feed the error through at once: unstable with the 1 ms delay), J_leg the 6 x 6 block of the sole Jacobian over that leg's joints at the
+  /// reference configuration. `desired_cop` [m, world]: where the contact CoP should be (the MPC's
+  /// planned CoP); force/torque: the ankle sensors' wrenches as for feedForwardWithMeasuredWrenches.
+  /// Advances the tracking's state by one tick: call once per tick. Loop-safe.
+  const WbcOutput& trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
+                            const Eigen::Vector3d torque[2]);
+  const CopTrackingOutput& copTracking() const { return cop_tracking_.output(); }
 
   const RobotModel& model() const { return model_; }
+  const WbcOutput& output() const { return out_; }
   const Eigen::VectorXd& referenceConfiguration() const { return q_ik_; }
   const WbcSettings& settings() const { return settings_; }
   FootTarget target(Side side, double t) const;
@@ -149,6 +164,11 @@ class WholeBodyController {
   WbcOutput out_;
   Eigen::Vector3d com_filtered_ = Eigen::Vector3d::Zero();
   bool first_ = true;
+  CopTracking cop_tracking_;
+  int leg_joints_[2][6] = {{0}};                 // joint indices of each leg (sole Jacobian columns 6 + j)
+  std::vector<double> ik_q_ref_, ik_qd_ref_;     // this tick's references from the IK alone
+  Eigen::Matrix<double, 6, 6> leg_jacobian_;
+  bool in_contact_[2] = {true, true};            // the plan's contacts at the last step
 };
 
 }  // namespace walk::robot

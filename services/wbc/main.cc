@@ -42,12 +42,33 @@ int main(int argc, char** argv) {
                  "force (the late plan is taken as soon as it comes; the fallback only after --plan-deadline); < 0: "
                  "wait up to --plan-deadline (lockstep)")
       ->capture_default_str();
+  std::string cop_tracking = "off";
+  app.add_option("--cop-tracking", cop_tracking,
+                 "CoP tracking: ankle admittance and foot force-difference control from the ankle sensors make the "
+                 "contact CoP follow the MPC's planned CoP")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--cop-ankle-gain", o.settings.cop.ankle_gain,
+                 "CoP tracking: foot rotation rate per metre of CoP error at full load [rad/(s m)]")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--cop-ankle-leak", o.settings.cop.ankle_leak, "CoP tracking: foot rotation leak time constant [s]")
+      ->check(CLI::Range(0.001, 100.0))
+      ->capture_default_str();
+  app.add_option("--cop-force-gain", o.settings.cop.force_gain,
+                 "CoP tracking: foot height-difference rate per newton of force-difference error [m/(s N)]")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--cop-force-leak", o.settings.cop.force_leak, "CoP tracking: foot height-difference leak time constant [s]")
+      ->check(CLI::Range(0.001, 100.0))
+      ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,
                "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "
                "command is computed while the plant steps; it does not depend on the state)");
   CLI11_PARSE(app, argc, argv);
   o.pipeline = !no_pipeline;
+  o.cop_tracking = cop_tracking == "on";
   o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();

@@ -400,6 +400,7 @@ bool WbcService::step(milliseconds timeout) {
   }
   computeCommand(k, s.time());
   applyMeasuredWrenches(s);
+  applyCopTracking(s);
   publishCommand(k, s.time(), t0);
   computeAhead(k, s.time());
   return true;
@@ -414,6 +415,34 @@ void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
     t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
   }
   cmd_.tau_ff(wbc_.feedForwardWithMeasuredWrenches(f, t).tau_ff);
+}
+
+void WbcService::applyCopTracking(const msg::PlantState& s) {
+  if (!opt_.cop_tracking) return;
+  Eigen::Vector2d desired = wbc_.output().zmp.head<2>();
+  if (have_plan_ && !fallback_ && s.tick() >= plan_.tick()) {
+    // The CoP the MPC planned for this tick: (1) on its plan's CoM motion.
+    const robot::ComReference r = referenceFromPlan(plan_, static_cast<double>(s.tick() - plan_.tick()) * service::kPlantDt);
+    desired = r.position.head<2>() - r.position.z() / opt_.settings.gravity * r.acceleration.head<2>();
+  }
+  const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
+  Eigen::Vector3d f[2], t[2];
+  for (int i = 0; i < 2; ++i) {
+    f[i] = Eigen::Vector3d(w[i]->force().x(), w[i]->force().y(), w[i]->force().z());
+    t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
+  }
+  const robot::WbcOutput& out = wbc_.trackCop(desired, f, t);
+  if (std::getenv("COPDBG") && s.tick() % 10 == 0) {
+    const auto& c = wbc_.copTracking();
+    std::fprintf(stderr, "DBG %.3f des %.4f %.4f meas %.4f %.4f | L ld %d sh %.2f p %.4f r %.4f l %.4f dc %.4f %.4f mc %.4f %.4f | R ld %d sh %.2f p %.4f r %.4f l %.4f dc %.4f %.4f mc %.4f %.4f\n",
+                 s.time(), desired.x(), desired.y(), c.measured_cop.x(), c.measured_cop.y(), c.foot[0].loaded, c.foot[0].share,
+                 c.foot[0].pitch, c.foot[0].roll, c.foot[0].lift, c.foot[0].desired_cop.x(), c.foot[0].desired_cop.y(),
+                 c.foot[0].measured_cop.x(), c.foot[0].measured_cop.y(), c.foot[1].loaded, c.foot[1].share, c.foot[1].pitch,
+                 c.foot[1].roll, c.foot[1].lift, c.foot[1].desired_cop.x(), c.foot[1].desired_cop.y(),
+                 c.foot[1].measured_cop.x(), c.foot[1].measured_cop.y());
+  }
+  cmd_.q_ref(out.q_ref);
+  cmd_.qd_ref(out.qd_ref);
 }
 
 bool WbcService::applyPlan(msg::ComPlan& p, std::uint64_t k, double t) {
@@ -528,6 +557,7 @@ void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0
   ++ahead_used_;
   cmd_.time(s.time());
   applyMeasuredWrenches(s);
+  applyCopTracking(s);
   publishCommand(s.tick(), s.time(), t0);
   computeAhead(s.tick(), s.time());
 }

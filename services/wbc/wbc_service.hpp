@@ -63,6 +63,10 @@ struct WbcServiceOptions {
   /// come within plan_deadline does the controller fall back. < 0 (lockstep, the default): the
   /// tick waits for its plan up to plan_deadline.
   double plan_wait = -1.0;
+  /// CoP tracking (robot::CopTracking): the leg joints' references follow the foot offsets that make
+  /// the contact CoP, measured by the ankle sensors of the state answered, follow the CoP the MPC
+  /// planned for this tick (in the fallback, the reference's ZMP).
+  bool cop_tracking = false;
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -114,6 +118,8 @@ class WbcService {
   void advanceReference(std::uint64_t tick);
   /// With settings.measured_wrenches: cmd_'s feed-forward torques from the state's ankle wrenches.
   void applyMeasuredWrenches(const msg::PlantState& s);
+  /// With cop_tracking: cmd_'s servo references with the CoP tracking of the state's ankle wrenches.
+  void applyCopTracking(const msg::PlantState& s);
   /// in_ (but the measured CoM) and cmd_ for tick k at plant time t, from the reference at k.
   void computeCommand(std::uint64_t k, double t);
   void publishCommand(std::uint64_t k, double t, std::chrono::steady_clock::time_point t0);
