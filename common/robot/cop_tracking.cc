@@ -56,6 +56,8 @@ CopTracking::CopTracking(const CopTrackingSettings& settings, double weight, dou
   positive("ankle_leak [s]", settings.ankle_leak);
   positive("force_leak [s]", settings.force_leak);
   positive("air_leak [s]", settings.air_leak);
+  positive("com_leak [s]", settings.com_leak);
+  positive("max_com_offset [m]", settings.max_com_offset);
   positive("max_rotation [rad]", settings.max_rotation);
   positive("max_lift [m]", settings.max_lift);
   if (!(settings.ankle_gain >= 0.0) || !(settings.force_gain >= 0.0) || !(settings.sole_margin >= 0.0) ||
@@ -76,7 +78,8 @@ void CopTracking::reset() {
   out_ = CopTrackingOutput();
 }
 
-const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2]) {
+const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2],
+                                             double com_height) {
   const CopTrackingSettings& s = settings_;
   // Measured CoP per foot and of both.
   double fz_sum = 0.0;
@@ -108,6 +111,7 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
     for (int i = 0; i < 2; ++i)
       if (feet[i].planned_contact) offset = desired_cop - feet[i].sole.head<2>();
   }
+  Eigen::Vector2d transfer = Eigen::Vector2d::Zero();
   for (int i = 0; i < 2; ++i) {
     CopFootOutput& o = out_.foot[i];
     const CopFootInput& f = feet[i];
@@ -129,6 +133,13 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
       u_roll = -s.ankle_gain * load * e.y();
       leak = s.ankle_leak;
     }
+    if (active) {
+      // What the leak removes this tick goes into the CoM offset, weighted by the foot's load.
+      const double removed = 1.0 - std::exp(-dt_ / leak);
+      const Eigen::Vector2d w = r * Eigen::Vector2d(o.roll, o.pitch);
+      const double h = com_height - (f.ankle.z() - f.sole.z());
+      transfer += (f.force.z() / fz_sum) * removed * h * Eigen::Vector2d(-w.y(), w.x());
+    }
     o.pitch = leakyStep(o.pitch, u_pitch, leak, dt_);
     o.roll = leakyStep(o.roll, u_roll, leak, dt_);
     o.pitch_rate = u_pitch - o.pitch / leak;
@@ -147,6 +158,8 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
   dz_ = leakyStep(dz_, u_dz, leak_dz, dt_);
   double dz_rate = u_dz - dz_ / leak_dz;
   clampWithRate(dz_, dz_rate, s.max_lift);
+  out_.com_offset = std::exp(-dt_ / s.com_leak) * out_.com_offset + transfer;
+  out_.com_offset = out_.com_offset.cwiseMax(-s.max_com_offset).cwiseMin(s.max_com_offset);
   out_.foot[0].lift = 0.5 * dz_;
   out_.foot[1].lift = -0.5 * dz_;
   out_.foot[0].lift_rate = 0.5 * dz_rate;

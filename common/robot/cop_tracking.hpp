@@ -27,15 +27,18 @@
 namespace walk::robot {
 
 struct CopTrackingSettings {
-  double ankle_gain = 6.0;        ///< k_a [rad/(s m)]: foot rotation rate per metre of CoP error at full load
-  double ankle_leak = 0.5;        ///< T_a [s]
-  double force_gain = 2e-4;       ///< k_f [m/(s N)]: height-difference rate per newton of force-difference error
+  double ankle_gain = 100.0;      ///< k_a [rad/(s m)]: foot rotation rate per metre of CoP error at full load
+  double ankle_leak = 0.2;        ///< T_a [s]
+  double force_gain = 1e-3;       ///< k_f [m/(s N)]: height-difference rate per newton of force-difference error
   double force_leak = 0.2;        ///< T_f [s]
   double air_leak = 0.03;         ///< T_air [s]: decay of the offsets of a foot in the air
   double max_rotation = 0.15;     ///< [rad] per axis
   double max_lift = 0.03;         ///< [m] |dz|
   double sole_margin = 0.015;     ///< [m] a foot's desired CoP stays this far inside its sole
   double contact_fraction = 0.03; ///< a foot is loaded above this fraction of the weight
+  /// T_c [s]: the CoM offset (below) returns to zero with this time constant.
+  double com_leak = 1e3;
+  double max_com_offset = 1.0;    ///< [m] per axis
 };
 
 /// One foot this tick: the reference's sole and ankle (world) and the measured ground reaction.
@@ -61,6 +64,8 @@ struct CopFootOutput {
 
 struct CopTrackingOutput {
   CopFootOutput foot[2];                                   ///< left, right
+  /// [m] world x, y: where the CoM reference is moved to (see CopTracking).
+  Eigen::Vector2d com_offset = Eigen::Vector2d::Zero();
   Eigen::Vector2d measured_cop = Eigen::Vector2d::Zero();  ///< [m] both loaded feet (0 if none)
   bool any_loaded = false;
 };
@@ -78,7 +83,8 @@ class CopTracking {
   /// Offsets back to zero. Setup-only.
   void reset();
   /// One control tick: integrates the offsets with the measurement of this tick. Loop-safe.
-  const CopTrackingOutput& update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2]);
+  /// `com_height` [m]: the CoM's height above the ground.
+  const CopTrackingOutput& update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2], double com_height);
   const CopTrackingOutput& output() const { return out_; }
   const CopTrackingSettings& settings() const { return settings_; }
 

@@ -80,6 +80,12 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
   left_sole_ = model_.frameIndex(config.left.sole_frame);
   right_sole_ = model_.frameIndex(config.right.sole_frame);
   trunk_ = model_.frameIndex(config.trunk_frame);
+  {
+    const Eigen::VectorXd q0 = model_.startConfiguration();
+    model_.setState(q0, Eigen::VectorXd::Zero(model_.nv()));
+    imu_in_trunk_ = model_.framePose(trunk_).linear().transpose() *
+                    model_.framePose(model_.frameIndex(config.imu_frame)).linear();
+  }
   const FootConfig* feet[2] = {&config.left, &config.right};
   for (int i = 0; i < 2; ++i) {
     ankle_[i] = model_.frameIndex(feet[i]->ankle_frame);
@@ -163,6 +169,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   const int nv = model_.nv(), nj = model_.numJoints();
   const double dt = settings_.dt, g = settings_.gravity;
   ComReference ref = in.com;
+  // The CoP tracking's CoM offset from the last tick (trackCop).
+  ref.position.head<2>() += cop_tracking_.output().com_offset;
   if (settings_.stabilizer) {
     // Low-passed measured CoM, so estimator noise does not reach the servo references.
     if (first_) com_filtered_ = in.measured_com;
@@ -298,7 +306,8 @@ const WbcOutput& WholeBodyController::feedForwardWithMeasuredWrenches(const Eige
 }
 
 const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
-                                              const Eigen::Vector3d torque[2]) {
+                                              const Eigen::Vector3d torque[2],
+                                              const Eigen::Quaterniond& imu_orientation) {
   // The model still holds this tick's reference state (step sets it before its inverse dynamics).
   const double g = settings_.gravity;
   CopFootInput feet[2];
@@ -315,22 +324,37 @@ const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_co
     f.force = force[s] + weight;
     f.moment = torque[s] + (xa * ankle_to_foot_com_[s] - f.ankle).cross(weight);
   }
-  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet);
+  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, model_.comPosition().z() - 0.5 * (feet[0].sole.z() + feet[1].sole.z()));
   const size_t nj = ik_q_ref_.size();
   for (size_t j = 0; j < nj; ++j) {
     out_.q_ref[j] = ik_q_ref_[j];
     out_.qd_ref[j] = ik_qd_ref_[j];
   }
+  // Each foot's offset as a twist of its sole relative to the trunk, world axes [rotation; lift].
+  Eigen::Matrix<double, 6, 1> pose[2];
   for (int s = 0; s < 2; ++s) {
     const CopFootOutput& fo = o.foot[s];
-    if (fo.roll == 0.0 && fo.pitch == 0.0 && fo.lift == 0.0) continue;
+    const double cy = std::cos(feet[s].yaw), sy = std::sin(feet[s].yaw);
+    pose[s] << cy * fo.roll - sy * fo.pitch, sy * fo.roll + cy * fo.pitch, 0, 0, 0, fo.lift;
+  }
+  // In single support the swing foot turns with the trunk about the stance sole: the measured
+  // trunk orientation is the reference's turned by d (stance leg compliance, the ankle admittance),
+  // so the swing foot's pose relative to the trunk turns by -d about the stance sole, to stay on
+  // its path (and not land early).
+  const Eigen::Matrix3d r_trunk = imu_orientation.normalized().toRotationMatrix() * imu_in_trunk_.transpose();
+  const Eigen::Vector3d d = logRotation(r_trunk * model_.framePose(trunk_).linear().transpose());
+  for (int s = 0; s < 2; ++s) {
+    const int o_s = 1 - s;
+    if (!(in_contact_[s] && o.foot[s].loaded) || in_contact_[o_s] || !d.allFinite()) continue;
+    pose[o_s].head<3>() -= d;
+    pose[o_s].tail<3>() -= d.cross(feet[o_s].sole - feet[s].sole);
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (pose[s].isZero(0.0)) continue;
     model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);
     for (int c = 0; c < 6; ++c) leg_jacobian_.col(c) = jframe_.col(6 + leg_joints_[s][c]);
     const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(leg_jacobian_);
-    const double cy = std::cos(feet[s].yaw), sy = std::sin(feet[s].yaw);
-    Eigen::Matrix<double, 6, 1> pose;
-    pose << cy * fo.roll - sy * fo.pitch, sy * fo.roll + cy * fo.pitch, 0, 0, 0, fo.lift;
-    const Eigen::Matrix<double, 6, 1> dq = lu.solve(pose);
+    const Eigen::Matrix<double, 6, 1> dq = lu.solve(pose[s]);
     for (int c = 0; c < 6; ++c) out_.q_ref[static_cast<size_t>(leg_joints_[s][c])] += dq(c);
   }
   return out_;

@@ -123,10 +123,13 @@ class WholeBodyController {
   /// the IK's: the offsets' rates are the CoP error times a gain, and the servos' damping on them
   /// would feed the error through at once: unstable with the 1 ms delay), J_leg the 6 x 6 block of the sole Jacobian over that leg's joints at the
   /// reference configuration. `desired_cop` [m, world]: where the contact CoP should be (the MPC's
-  /// planned CoP); force/torque: the ankle sensors' wrenches as for feedForwardWithMeasuredWrenches.
+  /// planned CoP); force/torque: the ankle sensors' wrenches as for feedForwardWithMeasuredWrenches;
+  /// imu_orientation: the IMU's (world <- IMU), for the swing foot in single support: its pose
+  /// relative to the trunk is turned back by the trunk's measured rotation from the reference,
+  /// about the stance sole, so that it follows its path in the world.
   /// Advances the tracking's state by one tick: call once per tick. Loop-safe.
   const WbcOutput& trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
-                            const Eigen::Vector3d torque[2]);
+                            const Eigen::Vector3d torque[2], const Eigen::Quaterniond& imu_orientation);
   const CopTrackingOutput& copTracking() const { return cop_tracking_.output(); }
 
   const RobotModel& model() const { return model_; }
@@ -169,6 +172,7 @@ class WholeBodyController {
   std::vector<double> ik_q_ref_, ik_qd_ref_;     // this tick's references from the IK alone
   Eigen::Matrix<double, 6, 6> leg_jacobian_;
   bool in_contact_[2] = {true, true};            // the plan's contacts at the last step
+  Eigen::Matrix3d imu_in_trunk_ = Eigen::Matrix3d::Identity();  // trunk <- IMU
 };
 
 }  // namespace walk::robot

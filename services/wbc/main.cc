@@ -62,6 +62,12 @@ int main(int argc, char** argv) {
   app.add_option("--cop-force-leak", o.settings.cop.force_leak, "CoP tracking: foot height-difference leak time constant [s]")
       ->check(CLI::Range(0.001, 100.0))
       ->capture_default_str();
+  app.add_option("--cop-com-leak", o.settings.cop.com_leak, "CoP tracking: CoM offset leak time constant [s]")
+      ->check(CLI::Range(0.001, 1e6))
+      ->capture_default_str();
+  app.add_option("--cop-max-com-offset", o.settings.cop.max_com_offset, "CoP tracking: largest CoM offset [m]")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,
                "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "

@@ -431,16 +431,8 @@ void WbcService::applyCopTracking(const msg::PlantState& s) {
     f[i] = Eigen::Vector3d(w[i]->force().x(), w[i]->force().y(), w[i]->force().z());
     t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
   }
-  const robot::WbcOutput& out = wbc_.trackCop(desired, f, t);
-  if (std::getenv("COPDBG") && s.tick() % 10 == 0) {
-    const auto& c = wbc_.copTracking();
-    std::fprintf(stderr, "DBG %.3f des %.4f %.4f meas %.4f %.4f | L ld %d sh %.2f p %.4f r %.4f l %.4f dc %.4f %.4f mc %.4f %.4f | R ld %d sh %.2f p %.4f r %.4f l %.4f dc %.4f %.4f mc %.4f %.4f\n",
-                 s.time(), desired.x(), desired.y(), c.measured_cop.x(), c.measured_cop.y(), c.foot[0].loaded, c.foot[0].share,
-                 c.foot[0].pitch, c.foot[0].roll, c.foot[0].lift, c.foot[0].desired_cop.x(), c.foot[0].desired_cop.y(),
-                 c.foot[0].measured_cop.x(), c.foot[0].measured_cop.y(), c.foot[1].loaded, c.foot[1].share, c.foot[1].pitch,
-                 c.foot[1].roll, c.foot[1].lift, c.foot[1].desired_cop.x(), c.foot[1].desired_cop.y(),
-                 c.foot[1].measured_cop.x(), c.foot[1].measured_cop.y());
-  }
+  const auto& qi = s.imu_orientation();
+  const robot::WbcOutput& out = wbc_.trackCop(desired, f, t, Eigen::Quaterniond(qi.w(), qi.x(), qi.y(), qi.z()));
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
 }

@@ -1,10 +1,12 @@
 // CoP tracking on the Simbody plant in one process: a standing robot, the whole-body controller
-// holding its CoM, and robot::CopTracking (through WholeBodyController::trackCop) asked for a CoP
-// away from the one standing gives.
+// holding its CoM, and robot::CopTracking (WholeBodyController::trackCop, measuring with the
+// plant's ankle force/torque sensors) asked for a CoP 2 cm forward and 2 cm left of the one
+// standing gives. The reference is the physics: the CoP of the plant's contact forces (ground
+// truth), which the controller never reads.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -14,26 +16,24 @@
 namespace walk::sim {
 namespace {
 
-struct StepResponse {
-  std::vector<Eigen::Vector2d> cop;  // contact CoP (ground truth) per ms after the step
-  Eigen::Vector2d before = Eigen::Vector2d::Zero();
+// Largest |contact CoP - desired| per axis between `from` and `to` seconds after the step.
+struct StepError {
+  double x = 0.0, y = 0.0;
 };
 
-// Stands 1 s with the desired CoP under the CoM, then asks for `offset` from there for `hold` s.
-StepResponse stepResponse(const Eigen::Vector2d& offset, double hold, bool track, bool verbose) {
+// Stands 1 s with the desired CoP under the CoM, then asks for `offset` from there for `hold` s;
+// `track` false sends the IK's references only.
+StepError stepResponse(const Eigen::Vector2d& offset, double from, double to, bool track) {
   Plant plant;
   plant.resetToStart();
   const robot::RobotConfig cfg = robot::loadRobotConfig(plant.config().robot_config);
-  robot::WbcSettings ws;
-  if (std::getenv("KA")) ws.cop.ankle_gain = std::atof(std::getenv("KA"));
-  if (std::getenv("KF")) ws.cop.force_gain = std::atof(std::getenv("KF"));
-  robot::WholeBodyController wbc(cfg, ws);
+  robot::WholeBodyController wbc(cfg, robot::WbcSettings());
   wbc.reset(plant.groundTruth().q);
   wbc.setPlan(robot::FootstepPlan());
   const Eigen::Vector3d c0 = plant.groundTruth().com_position;
   JointCommand cmd;
-  StepResponse r;
-  const int settle = 1000, n = settle + static_cast<int>(std::lround(hold * 1000));
+  StepError e;
+  const int settle = 1000, n = settle + static_cast<int>(std::lround(to * 1000));
   for (int k = 0; k < n; ++k) {
     robot::WbcInput in;
     in.time = plant.time();
@@ -43,31 +43,34 @@ StepResponse stepResponse(const Eigen::Vector2d& offset, double hold, bool track
     const Eigen::Vector3d f[2] = {s.ankle_left.force, s.ankle_right.force};
     const Eigen::Vector3d t[2] = {s.ankle_left.torque, s.ankle_right.torque};
     const Eigen::Vector2d desired = c0.head<2>() + (k >= settle ? offset : Eigen::Vector2d::Zero());
-    cmd.q_ref = wbc.output().q_ref;
-    cmd.qd_ref = wbc.output().qd_ref;
-    cmd.tau_ff = wbc.output().tau_ff;
-    const robot::WbcOutput& out = wbc.trackCop(desired, f, t);
-    if (track) {
-      cmd.q_ref = out.q_ref;
-      cmd.qd_ref = out.qd_ref;
-    }
+    const robot::WbcOutput& out = track ? wbc.trackCop(desired, f, t, s.imu_orientation) : wbc.output();
+    cmd.q_ref = out.q_ref;
+    cmd.qd_ref = out.qd_ref;
+    cmd.tau_ff = out.tau_ff;
     plant.step(cmd);
-    const Eigen::Vector2d cop = plant.groundTruth().cop.head<2>();
-    if (k == settle - 1) r.before = cop;
-    if (k >= settle) r.cop.push_back(cop);
-    if (verbose && (k % 10 == 0 || k < 40))
-      std::printf("pitchL %.4f rollL %.4f liftL %.4f t %.3f cop %.4f %.4f desired %.4f %.4f measured %.4f %.4f com %.4f %.4f\n", wbc.copTracking().foot[0].pitch, wbc.copTracking().foot[0].roll, wbc.copTracking().foot[0].lift, plant.time(), cop.x(),
-                  cop.y(), desired.x(), desired.y(), wbc.copTracking().measured_cop.x(),
-                  wbc.copTracking().measured_cop.y(), plant.groundTruth().com_position.x(),
-                  plant.groundTruth().com_position.y());
+    const double after = plant.time() - settle * 1e-3;
+    if (after >= from - 1e-9) {
+      const Eigen::Vector2d d = plant.groundTruth().cop.head<2>() - desired;
+      e.x = std::max(e.x, std::fabs(d.x()));
+      e.y = std::max(e.y, std::fabs(d.y()));
+    }
   }
-  return r;
+  return e;
 }
 
-TEST(CopTrackingOnPlant, Explore) {
-  const bool verbose = std::getenv("WALK_VERBOSE") != nullptr;
-  const StepResponse r = stepResponse(Eigen::Vector2d(0.02, 0.02), 0.3, std::getenv("TRACK") != nullptr, verbose);
-  (void)r;
+// Tracked, the contact CoP is within 4 mm of a 2 cm step from 20 ms to 150 ms after it (the CoM
+// then has moved by less than a millimetre: 0.5 g/h 0.02 m t^2); untracked it stays near the CoP
+// standing gives, so the error is about the step.
+TEST(CopTrackingOnPlant, ContactCopReachesACommandedOffsetWithin20ms) {
+  const Eigen::Vector2d offset(0.02, 0.02);
+  const StepError on = stepResponse(offset, 0.02, 0.15, true);
+  const StepError off = stepResponse(offset, 0.02, 0.15, false);
+  std::printf("20-150 ms after a (2, 2) cm step: max |contact CoP - desired| tracked %.1f / %.1f mm (x / y), "
+              "untracked %.1f / %.1f mm\n", 1e3 * on.x, 1e3 * on.y, 1e3 * off.x, 1e3 * off.y);
+  EXPECT_LT(on.x, 0.004);
+  EXPECT_LT(on.y, 0.004);
+  EXPECT_GT(off.x, 0.015);
+  EXPECT_GT(off.y, 0.015);
 }
 
 }  // namespace
