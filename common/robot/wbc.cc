@@ -140,6 +140,8 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
   }
   first_ = true;
   cop_tracking_.reset();
+  swing_turn_[0].setZero();
+  swing_turn_[1].setZero();
 }
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
@@ -343,12 +345,17 @@ const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_co
   // its path (and not land early).
   const Eigen::Matrix3d r_trunk = imu_orientation.normalized().toRotationMatrix() * imu_in_trunk_.transpose();
   const Eigen::Vector3d d = logRotation(r_trunk * model_.framePose(trunk_).linear().transpose());
+  // Once the swing foot is down that turn fades out over swing_fade (no step in its reference).
+  const double fade = std::exp(-settings_.dt / swing_fade_);
   for (int s = 0; s < 2; ++s) {
     const int o_s = 1 - s;
+    swing_turn_[o_s] *= fade;
     if (!(in_contact_[s] && o.foot[s].loaded) || in_contact_[o_s] || !d.allFinite()) continue;
-    pose[o_s].head<3>() -= d;
-    pose[o_s].tail<3>() -= d.cross(feet[o_s].sole - feet[s].sole);
+    swing_turn_[o_s].head<3>() = -d;
+    swing_turn_[o_s].tail<3>() = -d.cross(feet[o_s].sole - feet[s].sole);
   }
+  pose[0] += swing_turn_[0];
+  pose[1] += swing_turn_[1];
   for (int s = 0; s < 2; ++s) {
     if (pose[s].isZero(0.0)) continue;
     model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);

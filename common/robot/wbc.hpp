@@ -173,6 +173,8 @@ class WholeBodyController {
   Eigen::Matrix<double, 6, 6> leg_jacobian_;
   bool in_contact_[2] = {true, true};            // the plan's contacts at the last step
   Eigen::Matrix3d imu_in_trunk_ = Eigen::Matrix3d::Identity();  // trunk <- IMU
+  Eigen::Matrix<double, 6, 1> swing_turn_[2];    // swing foot twist back by the trunk's turn (trackCop)
+  double swing_fade_ = 0.1;                      // [s] its fade once the foot is down
 };
 
 }  // namespace walk::robot
