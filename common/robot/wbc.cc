@@ -326,7 +326,8 @@ const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_co
     f.force = force[s] + weight;
     f.moment = torque[s] + (xa * ankle_to_foot_com_[s] - f.ankle).cross(weight);
   }
-  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, model_.comPosition().z() - 0.5 * (feet[0].sole.z() + feet[1].sole.z()));
+  const double com_height = model_.comPosition().z() - 0.5 * (feet[0].sole.z() + feet[1].sole.z());
+  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, com_height);
   const size_t nj = ik_q_ref_.size();
   for (size_t j = 0; j < nj; ++j) {
     out_.q_ref[j] = ik_q_ref_[j];

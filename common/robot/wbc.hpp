@@ -6,8 +6,8 @@
 //
 // The IK integrates its own reference configuration (it starts from the measured one at
 // reset()); balance comes from the CoM reference (the MPC), not from this controller, unless
-// the optional stabilizer is on.
-// Setup-only: constructor, reset, setPlan. Loop: step (about 70-170 us per tick on this machine;
+// the optional stabilizer is on; trackCop (CoP tracking) makes the contact CoP follow a desired one.
+// Setup-only: constructor, reset, setPlan. Loop: step, trackCop (about 70-170 us per tick on this machine;
 // work buffers are sized at construction, but no test proves it allocation-free yet).
 
 #include <vector>
