@@ -17,7 +17,8 @@ add_library(walk_robot
   simbody_builder.cc
   robot_config.cc
   robot_model.cc
-  wbc.cc)
+  wbc.cc
+  cop_tracking.cc)
 walk_warnings(walk_robot)
 target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_include_directories(walk_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
@@ -26,6 +27,6 @@ target_compile_definitions(walk_robot PRIVATE WALK_MODELS_DIR="${PROJECT_SOURCE_
 
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_robot_test
-    SOURCES test/robot_description_test.cc test/robot_model_test.cc
+    SOURCES test/robot_description_test.cc test/robot_model_test.cc test/cop_tracking_test.cc
     LIBS walk_robot)
 endif()

@@ -64,11 +64,28 @@ FootTarget footTarget(const FootstepPlan& plan, Side side, const Eigen::Vector3d
   return f;
 }
 
+namespace {
+
+Eigen::Vector2d halfSole(const RobotModel& model, const RobotConfig& config) {
+  const Eigen::Vector3d size = model.description().collisionBox(config.left.link).size;
+  return Eigen::Vector2d(0.5 * size.x(), 0.5 * size.y());
+}
+
+}  // namespace
+
 WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSettings& settings)
-    : model_(config), settings_(settings) {
+    : model_(config),
+      settings_(settings),
+      cop_tracking_(settings.cop, model_.totalMass() * settings.gravity, settings.dt, halfSole(model_, config)) {
   left_sole_ = model_.frameIndex(config.left.sole_frame);
   right_sole_ = model_.frameIndex(config.right.sole_frame);
   trunk_ = model_.frameIndex(config.trunk_frame);
+  {
+    const Eigen::VectorXd q0 = model_.startConfiguration();
+    model_.setState(q0, Eigen::VectorXd::Zero(model_.nv()));
+    imu_in_trunk_ = model_.framePose(trunk_).linear().transpose() *
+                    model_.framePose(model_.frameIndex(config.imu_frame)).linear();
+  }
   const FootConfig* feet[2] = {&config.left, &config.right};
   for (int i = 0; i < 2; ++i) {
     ankle_[i] = model_.frameIndex(feet[i]->ankle_frame);
@@ -87,6 +104,21 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
   out_.qd_ref.resize(static_cast<size_t>(nj));
   out_.tau_ff.resize(static_cast<size_t>(nj));
   wrenches_.resize(2);
+  ik_q_ref_.resize(static_cast<size_t>(nj));
+  ik_qd_ref_.resize(static_cast<size_t>(nj));
+  // Each leg: the joints that move its sole (nonzero columns of the sole Jacobian), six of them.
+  model_.setState(model_.startConfiguration(), zero_v_);
+  for (int s = 0; s < 2; ++s) {
+    model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);
+    int n = 0;
+    for (int j = 0; j < nj; ++j) {
+      if (jframe_.col(6 + j).norm() < 1e-9) continue;
+      if (n == 6) throw ModelError("WholeBodyController: more than 6 joints move a sole (CoP tracking needs 6-joint legs)");
+      leg_joints_[s][n++] = j;
+    }
+    if (n != 6)
+      throw ModelError("WholeBodyController: " + std::to_string(n) + " joints move a sole, CoP tracking needs 6");
+  }
   reset(model_.startConfiguration());
 }
 
@@ -107,6 +139,9 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
     initial_yaw_[s] = std::atan2(r(1, 0), r(0, 0));
   }
   first_ = true;
+  cop_tracking_.reset();
+  swing_turn_[0].setZero();
+  swing_turn_[1].setZero();
 }
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
@@ -136,6 +171,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   const int nv = model_.nv(), nj = model_.numJoints();
   const double dt = settings_.dt, g = settings_.gravity;
   ComReference ref = in.com;
+  // The CoP tracking's CoM offset from the last tick (trackCop).
+  ref.position.head<2>() += cop_tracking_.output().com_offset;
   if (settings_.stabilizer) {
     // Low-passed measured CoM, so estimator noise does not reach the servo references.
     if (first_) com_filtered_ = in.measured_com;
@@ -144,6 +181,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - com_filtered_.head<2>());
   }
   const FootTarget ft[2] = {target(Side::Left, in.time), target(Side::Right, in.time)};
+  in_contact_[0] = ft[0].in_contact;
+  in_contact_[1] = ft[1].in_contact;
 
   // Task rows: CoM (3), left sole (6), right sole (6), trunk orientation (3).
   model_.setState(q_ik_, v_ik_);
@@ -186,8 +225,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   v_prev_ = v_ik_;
   // References for this tick: the configuration at its start and the IK velocity over it.
   for (int j = 0; j < nj; ++j) {
-    out_.q_ref[static_cast<size_t>(j)] = q_ik_(7 + j);
-    out_.qd_ref[static_cast<size_t>(j)] = v_ik_(6 + j);
+    out_.q_ref[static_cast<size_t>(j)] = ik_q_ref_[static_cast<size_t>(j)] = q_ik_(7 + j);
+    out_.qd_ref[static_cast<size_t>(j)] = ik_qd_ref_[static_cast<size_t>(j)] = v_ik_(6 + j);
   }
 
   // Contact wrenches: total force m (g e_z + CoM acceleration) at the ZMP, split over stance feet.
@@ -265,6 +304,67 @@ const WbcOutput& WholeBodyController::feedForwardWithMeasuredWrenches(const Eige
   }
   model_.inverseDynamics(vd_, wrenches_, tau_);
   for (int j = 0; j < model_.numJoints(); ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
+  return out_;
+}
+
+const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
+                                              const Eigen::Vector3d torque[2],
+                                              const Eigen::Quaterniond& imu_orientation) {
+  // The model still holds this tick's reference state (step sets it before its inverse dynamics).
+  const double g = settings_.gravity;
+  CopFootInput feet[2];
+  for (int s = 0; s < 2; ++s) {
+    const int sole = s == 0 ? left_sole_ : right_sole_;
+    const Eigen::Isometry3d xs = model_.framePose(sole), xa = model_.framePose(ankle_[s]);
+    const Eigen::Vector3d weight(0, 0, foot_mass_[s] * g);
+    CopFootInput& f = feet[s];
+    f.planned_contact = in_contact_[s];
+    f.sole = xs.translation();
+    f.yaw = std::atan2(xs.linear()(1, 0), xs.linear()(0, 0));
+    f.ankle = xa.translation();
+    // Ground reaction on a static foot: the sensor's wrench plus the foot's weight.
+    f.force = force[s] + weight;
+    f.moment = torque[s] + (xa * ankle_to_foot_com_[s] - f.ankle).cross(weight);
+  }
+  const double com_height = model_.comPosition().z() - 0.5 * (feet[0].sole.z() + feet[1].sole.z());
+  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, com_height);
+  const size_t nj = ik_q_ref_.size();
+  for (size_t j = 0; j < nj; ++j) {
+    out_.q_ref[j] = ik_q_ref_[j];
+    out_.qd_ref[j] = ik_qd_ref_[j];
+  }
+  // Each foot's offset as a twist of its sole relative to the trunk, world axes [rotation; lift].
+  Eigen::Matrix<double, 6, 1> pose[2];
+  for (int s = 0; s < 2; ++s) {
+    const CopFootOutput& fo = o.foot[s];
+    const double cy = std::cos(feet[s].yaw), sy = std::sin(feet[s].yaw);
+    pose[s] << cy * fo.roll - sy * fo.pitch, sy * fo.roll + cy * fo.pitch, 0, 0, 0, fo.lift;
+  }
+  // In single support the swing foot turns with the trunk about the stance sole: the measured
+  // trunk orientation is the reference's turned by d (stance leg compliance, the ankle admittance),
+  // so the swing foot's pose relative to the trunk turns by -d about the stance sole, to stay on
+  // its path (and not land early).
+  const Eigen::Matrix3d r_trunk = imu_orientation.normalized().toRotationMatrix() * imu_in_trunk_.transpose();
+  const Eigen::Vector3d d = logRotation(r_trunk * model_.framePose(trunk_).linear().transpose());
+  // Once the swing foot is down that turn fades out over swing_fade (no step in its reference).
+  const double fade = std::exp(-settings_.dt / swing_fade_);
+  for (int s = 0; s < 2; ++s) {
+    const int o_s = 1 - s;
+    swing_turn_[o_s] *= fade;
+    if (!(in_contact_[s] && o.foot[s].loaded) || in_contact_[o_s] || !d.allFinite()) continue;
+    swing_turn_[o_s].head<3>() = -d;
+    swing_turn_[o_s].tail<3>() = -d.cross(feet[o_s].sole - feet[s].sole);
+  }
+  pose[0] += swing_turn_[0];
+  pose[1] += swing_turn_[1];
+  for (int s = 0; s < 2; ++s) {
+    if (pose[s].isZero(0.0)) continue;
+    model_.frameJacobian(s == 0 ? left_sole_ : right_sole_, jframe_);
+    for (int c = 0; c < 6; ++c) leg_jacobian_.col(c) = jframe_.col(6 + leg_joints_[s][c]);
+    const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(leg_jacobian_);
+    const Eigen::Matrix<double, 6, 1> dq = lu.solve(pose[s]);
+    for (int c = 0; c < 6; ++c) out_.q_ref[static_cast<size_t>(leg_joints_[s][c])] += dq(c);
+  }
   return out_;
 }
 

@@ -6,8 +6,8 @@
 //
 // The IK integrates its own reference configuration (it starts from the measured one at
 // reset()); balance comes from the CoM reference (the MPC), not from this controller, unless
-// the optional stabilizer is on.
-// Setup-only: constructor, reset, setPlan. Loop: step (about 70-170 us per tick on this machine;
+// the optional stabilizer is on; trackCop (CoP tracking) makes the contact CoP follow a desired one.
+// Setup-only: constructor, reset, setPlan. Loop: step, trackCop (about 70-170 us per tick on this machine;
 // work buffers are sized at construction, but no test proves it allocation-free yet).
 
 #include <vector>
@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "robot/cop_tracking.hpp"
 #include "robot/robot_config.hpp"
 #include "robot/robot_model.hpp"
 
@@ -60,6 +61,9 @@ struct WbcSettings {
   bool stabilizer = false;
   double stabilizer_gain = 1.0;
   double stabilizer_filter_time = 0.02;  ///< [s] first-order low-pass on the measured CoM
+  /// CoP tracking (trackCop after step): gains of the ankle admittance and foot force-difference
+  /// control that make the contact CoP follow a desired CoP.
+  CopTrackingSettings cop;
 };
 
 /// Measured state for one tick (RobotModel conventions for the base).
@@ -114,8 +118,22 @@ class WholeBodyController {
   /// ground reaction is its sensor's plus the foot's weight (a static foot); a foot carrying
   /// less than 1% of the weight carries none. Loop-safe.
   const WbcOutput& feedForwardWithMeasuredWrenches(const Eigen::Vector3d force[2], const Eigen::Vector3d torque[2]);
+  /// After step: the servo references of this tick with the CoP tracking's foot offsets (see
+  /// CopTracking) mapped onto the leg joints, q_ref += J_leg^-1 [rotation; lift] (qd_ref stays
+  /// the IK's: the offsets' rates are the CoP error times a gain, and the servos' damping on them
+  /// would feed the error through at once: unstable with the 1 ms delay), J_leg the 6 x 6 block of the sole Jacobian over that leg's joints at the
+  /// reference configuration. `desired_cop` [m, world]: where the contact CoP should be (the MPC's
+  /// planned CoP); force/torque: the ankle sensors' wrenches as for feedForwardWithMeasuredWrenches;
+  /// imu_orientation: the IMU's (world <- IMU), for the swing foot in single support: its pose
+  /// relative to the trunk is turned back by the trunk's measured rotation from the reference,
+  /// about the stance sole, so that it follows its path in the world.
+  /// Advances the tracking's state by one tick: call once per tick. Loop-safe.
+  const WbcOutput& trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
+                            const Eigen::Vector3d torque[2], const Eigen::Quaterniond& imu_orientation);
+  const CopTrackingOutput& copTracking() const { return cop_tracking_.output(); }
 
   const RobotModel& model() const { return model_; }
+  const WbcOutput& output() const { return out_; }
   const Eigen::VectorXd& referenceConfiguration() const { return q_ik_; }
   const WbcSettings& settings() const { return settings_; }
   FootTarget target(Side side, double t) const;
@@ -149,6 +167,14 @@ class WholeBodyController {
   WbcOutput out_;
   Eigen::Vector3d com_filtered_ = Eigen::Vector3d::Zero();
   bool first_ = true;
+  CopTracking cop_tracking_;
+  int leg_joints_[2][6] = {{0}};                 // joint indices of each leg (sole Jacobian columns 6 + j)
+  std::vector<double> ik_q_ref_, ik_qd_ref_;     // this tick's references from the IK alone
+  Eigen::Matrix<double, 6, 6> leg_jacobian_;
+  bool in_contact_[2] = {true, true};            // the plan's contacts at the last step
+  Eigen::Matrix3d imu_in_trunk_ = Eigen::Matrix3d::Identity();  // trunk <- IMU
+  Eigen::Matrix<double, 6, 1> swing_turn_[2];    // swing foot twist back by the trunk's turn (trackCop)
+  double swing_fade_ = 0.1;                      // [s] its fade once the foot is down
 };
 
 }  // namespace walk::robot

@@ -379,6 +379,7 @@ bool WbcService::step(milliseconds timeout) {
   }
   computeCommand(k, s.time(), ref_);
   applyMeasuredWrenches(s);
+  applyCopTracking(s);
   publishCommand(k, s.time(), t0);
   computeAhead(k, s.time());
   return true;
@@ -403,6 +404,29 @@ void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
     t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
   }
   cmd_.tau_ff(wbc_.feedForwardWithMeasuredWrenches(f, t).tau_ff);
+}
+
+void WbcService::applyCopTracking(const msg::PlantState& s) {
+  if (!opt_.cop_tracking) return;
+  Eigen::Vector2d desired = wbc_.output().zmp.head<2>();
+  const bool following = ref_.mode == reference::ReferenceMode::kTracking ||
+                         ref_.mode == reference::ReferenceMode::kPlanLate;
+  if (following && !ref_.plan.horizon.empty()) {
+    // The CoP the MPC planned for this tick: (1) on its plan's CoM motion.
+    lipm::State x, y;
+    reference::horizonStateAt(ref_.plan.horizon, s.time(), x, y);
+    desired = Eigen::Vector2d(x(0), y(0)) - ref_.z / opt_.settings.gravity * Eigen::Vector2d(x(2), y(2));
+  }
+  const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
+  Eigen::Vector3d f[2], t[2];
+  for (int i = 0; i < 2; ++i) {
+    f[i] = Eigen::Vector3d(w[i]->force().x(), w[i]->force().y(), w[i]->force().z());
+    t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
+  }
+  const auto& qi = s.imu_orientation();
+  const robot::WbcOutput& out = wbc_.trackCop(desired, f, t, Eigen::Quaterniond(qi.w(), qi.x(), qi.y(), qi.z()));
+  cmd_.q_ref(out.q_ref);
+  cmd_.qd_ref(out.qd_ref);
 }
 
 void WbcService::computeCommand(std::uint64_t k, double t, const reference::ReferenceState& r) {
@@ -473,6 +497,7 @@ void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0
   ++ahead_used_;
   cmd_.time(s.time());
   applyMeasuredWrenches(s);
+  applyCopTracking(s);
   publishCommand(s.tick(), s.time(), t0);
   computeAhead(s.tick(), s.time());
 }

@@ -71,6 +71,10 @@ struct WbcServiceOptions {
   /// come within plan_deadline does the controller fall back. < 0 (lockstep, the default): the
   /// tick waits for its plan (see plan_deadline).
   double plan_wait = -1.0;
+  /// CoP tracking (robot::CopTracking): the leg joints' references follow the foot offsets that make
+  /// the contact CoP, measured by the ankle sensors of the state answered, follow the CoP the MPC
+  /// planned for this tick (in the fallback, the reference's ZMP).
+  bool cop_tracking = false;
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -146,6 +150,8 @@ class WbcService {
   bool waitComState(std::uint64_t tick, msg::ComState& out);
   /// With settings.measured_wrenches: cmd_'s feed-forward torques from the state's ankle wrenches.
   void applyMeasuredWrenches(const msg::PlantState& s);
+  /// With cop_tracking: cmd_'s servo references with the CoP tracking of the state's ankle wrenches.
+  void applyCopTracking(const msg::PlantState& s);
   /// in_ (but the measured CoM) and cmd_ for tick k at plant time t, from the reference r.
   void computeCommand(std::uint64_t k, double t, const reference::ReferenceState& r);
   void holdPosture(std::uint64_t k, double t);
