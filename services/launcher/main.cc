@@ -358,7 +358,9 @@ int main(int argc, char** argv) {
     // time; in real time the robot walks with it and falls without). The reduced plant's ticks
     // are ~0.1 ms: there polling only takes the two cores from the processes that work (9.7x ->
     // 6-8x real time).
-    if (spin_us < 0) spin_us = robot ? 500 : 0;
+    // Polling under SCHED_FIFO would keep a core from the processes a tick waits on (and the
+    // kernel throttles real-time tasks that use more than 95% of a second): block at once there.
+    if (spin_us < 0) spin_us = robot && !(realtime && rt_priority > 0) ? 500 : 0;
     setenv("WALK_DDS_SPIN_US", std::to_string(spin_us).c_str(), 1);
     // In real time the plant runs on while a hot standby takes over; the controller plays the last
     // plan's horizon meanwhile, so the push recovery starts that much later (with 50 ms, killing
