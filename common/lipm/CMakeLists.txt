@@ -1,6 +1,6 @@
 # walk_lipm: the cart-table model, prediction matrices, preview control, support schedules and the
 # three MPC schemes. Depends on Eigen and walk_qp only.
-set(WALK_LIPM_SOURCES lipm_model.cc prediction.cc support.cc preview.cc mpc.cc simulate.cc kinematic_limits.cc)
+set(WALK_LIPM_SOURCES lipm_model.cc prediction.cc support.cc preview.cc mpc.cc simulate.cc kinematic_limits.cc adaptive.cc)
 add_library(walk_lipm ${WALK_LIPM_SOURCES})
 target_include_directories(walk_lipm PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(walk_lipm PUBLIC Eigen3::Eigen walk_qp)

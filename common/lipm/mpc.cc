@@ -45,6 +45,7 @@ const char* to_string(Scheme s) {
     case Scheme::Tracking: return "tracking";
     case Scheme::Preview: return "preview";
     case Scheme::Qp: return "qp";
+    case Scheme::Adaptive: return "adaptive";
   }
   return "unknown";
 }
@@ -53,7 +54,8 @@ Scheme parseScheme(const std::string& name) {
   if (name == "tracking") return Scheme::Tracking;
   if (name == "preview") return Scheme::Preview;
   if (name == "qp") return Scheme::Qp;
-  throw std::invalid_argument("unknown scheme '" + name + "': expected tracking, preview or qp");
+  if (name == "adaptive") return Scheme::Adaptive;
+  throw std::invalid_argument("unknown scheme '" + name + "': expected tracking, preview, qp or adaptive");
 }
 
 const char* to_string(MpcStatus s) {
@@ -70,7 +72,7 @@ const char* to_string(MpcStatus s) {
 MpcParams MpcParams::defaults(Scheme s) {
   MpcParams p;
   p.scheme = s;
-  if (s == Scheme::Qp) {
+  if (s == Scheme::Qp || s == Scheme::Adaptive) {
     p.T = 0.1;
     p.N = 16;
   } else {
@@ -88,7 +90,8 @@ void MpcParams::validate() const {
   else if (!std::isfinite(inset) || inset < 0.0 || inset > 0.1)
     os << "mpc.inset = " << inset << " m out of range [0, 0.1] m";
   if (!os.str().empty()) throw std::invalid_argument(os.str());
-  if (scheme == Scheme::Qp) {
+  if (scheme == Scheme::Qp || scheme == Scheme::Adaptive) {
+    if (scheme == Scheme::Adaptive) limits.validate();
     if (!std::isfinite(T) || T < control_period - 1e-12 || T > 0.5)
       os << "mpc.T = " << T << " s out of range [control_period, 0.5] s for the qp scheme";
     else if (N < 2 || N > 200)
@@ -118,7 +121,8 @@ struct Mpc::QpAxis {
 
 Mpc::Mpc(const MpcParams& params) : params_(params) {
   params_.validate();
-  const int n_h = params_.scheme == Scheme::Qp ? params_.N + 1 : std::min(params_.N, 30) + 1;
+  const bool grid = params_.scheme == Scheme::Qp || params_.scheme == Scheme::Adaptive;
+  const int n_h = grid ? params_.N + 1 : std::min(params_.N, 30) + 1;
   horizon_.t.assign(static_cast<std::size_t>(n_h), 0.0);
   horizon_.x.assign(static_cast<std::size_t>(n_h), State::Zero());
   horizon_.y.assign(static_cast<std::size_t>(n_h), State::Zero());
@@ -126,6 +130,18 @@ Mpc::Mpc(const MpcParams& params) : params_(params) {
   horizon_.cop_y.assign(static_cast<std::size_t>(n_h), 0.0);
   if (params_.scheme == Scheme::Qp) {
     buildQpTables();
+  } else if (params_.scheme == Scheme::Adaptive) {
+    AdaptiveParams ap;
+    ap.lipm = params_.lipm;
+    ap.limits = params_.limits;
+    ap.weights = params_.adaptive;
+    ap.T = params_.T;
+    ap.N = params_.N;
+    ap.control_period = params_.control_period;
+    ap.plant_period = params_.plant_period > 0.0 ? params_.plant_period : params_.control_period;
+    ap.inset = params_.inset;
+    ap.qp = params_.qp;
+    adaptive_ = std::make_unique<AdaptiveMpc>(ap);
   } else {
     gains_ = std::make_unique<PreviewGains>(params_.lipm, PreviewParams{params_.T, params_.N, params_.r_over_q});
     zref_x_.resize(params_.N);
@@ -223,6 +239,7 @@ void Mpc::setSchedule(const SupportSchedule& schedule, const State& x0, const St
     qx_->solver.resetWarmStart();
     qy_->solver.resetWarmStart();
   }
+  if (adaptive_) adaptive_->setSchedule(schedule_);
   if (params_.scheme != Scheme::Tracking) return;
   // Tracking: the whole trajectory once, by preview control on the model, before walking.
   const double dt = params_.control_period;
@@ -262,6 +279,7 @@ MpcStatus Mpc::step(std::int64_t tick, const State& xs, const State& ys, MpcResu
     switch (params_.scheme) {
       case Scheme::Tracking: st = stepTracking(tick, out); break;
       case Scheme::Preview: st = stepPreview(tick, xs, ys, out); break;
+      case Scheme::Adaptive: st = stepAdaptive(tick, xs, ys, out); break;
       default: st = stepQp(tick, xs, ys, out); break;
     }
   }
@@ -491,6 +509,49 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
       horizon_.cop_y[static_cast<std::size_t>(i + 1)] = cop(params_.lipm, y);
     }
     horizon_.size = N + 1;
+  }
+  return status;
+}
+
+MpcStatus Mpc::stepAdaptive(std::int64_t tick, const State& xs, const State& ys, MpcResult& out) {
+  AdaptiveMpc::Output o;
+  adaptive_->step(tick, xs, ys, o);
+  out.jerk_x = o.jerk_x;
+  out.jerk_y = o.jerk_y;
+  out.qp_status_x = o.status_x;
+  out.qp_status_y = o.status_y;
+  out.iterations = o.iterations;
+  out.active_constraints = o.active;
+  out.relaxed_by = o.relaxed_by;
+  out.next_x = integrate(xs, out.jerk_x, params_.control_period);
+  out.next_y = integrate(ys, out.jerk_y, params_.control_period);
+  solve_end_ = std::chrono::steady_clock::now();
+  const MpcStatus status = !o.ok ? MpcStatus::Failed : o.relaxed_by > 0.0 ? MpcStatus::Relaxed : MpcStatus::Ok;
+  if (params_.predict_horizon && o.ok) {
+    const auto& vx = adaptive_->solution(Axis::X);
+    const auto& vy = adaptive_->solution(Axis::Y);
+    const double t = static_cast<double>(tick) * params_.control_period;
+    State x = xs, y = ys;
+    double th = t;
+    horizon_.t[0] = t;
+    horizon_.x[0] = x;
+    horizon_.y[0] = y;
+    horizon_.cop_x[0] = cop(params_.lipm, x);
+    horizon_.cop_y[0] = cop(params_.lipm, y);
+    for (int i = 0; i < params_.N; ++i) {
+      const double d = i == 0 ? adaptive_->firstInterval() : params_.T;
+      const double sd = std::sqrt(d);
+      x = integrate(x, vx(i) / sd, d);
+      y = integrate(y, vy(i) / sd, d);
+      th += d;
+      const auto k = static_cast<std::size_t>(i + 1);
+      horizon_.t[k] = th;
+      horizon_.x[k] = x;
+      horizon_.y[k] = y;
+      horizon_.cop_x[k] = cop(params_.lipm, x);
+      horizon_.cop_y[k] = cop(params_.lipm, y);
+    }
+    horizon_.size = params_.N + 1;
   }
   return status;
 }

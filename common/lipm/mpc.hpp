@@ -3,7 +3,9 @@
 //   tracking  section IV, Fig. 5: the whole trajectory computed once by preview control from the
 //             initial state, then played without looking at the measured state;
 //   preview   sections II-III, Figs. 1 and 6: closed form (11) from the measured state every tick;
-//   qp        section V, Figs. 7-9: the inequality-constrained QP (15) every tick.
+//   qp        section V, Figs. 7-9: the inequality-constrained QP (15) every tick;
+//   adaptive  beyond the paper: the qp scheme's horizon with the footholds and the durations of
+//             the current and next single support chosen too (lipm/adaptive.hpp).
 //
 // The qp scheme samples its horizon on a grid fixed in absolute time (grid points at multiples of
 // T), so its first interval T0 = T - (t mod T) shrinks tick after tick and bound changes that lie on
@@ -22,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "lipm/adaptive.hpp"
+#include "lipm/kinematic_limits.hpp"
 #include "lipm/lipm_model.hpp"
 #include "lipm/preview.hpp"
 #include "lipm/support.hpp"
@@ -29,7 +33,7 @@
 
 namespace walk::lipm {
 
-enum class Scheme { Tracking, Preview, Qp };
+enum class Scheme { Tracking, Preview, Qp, Adaptive };
 const char* to_string(Scheme s);
 /// Throws std::invalid_argument listing the accepted names.
 Scheme parseScheme(const std::string& name);
@@ -58,6 +62,9 @@ struct MpcParams {
   /// and the model's would drift from it whenever a late plan makes the plant hold its jerk.
   bool model_acceleration = false;
   qp::Settings qp;
+  /// adaptive: the footholds' and timing's limits, and the cost weights.
+  KinematicLimits limits;
+  AdaptiveWeights adaptive;
 
   /// The paper's values for a scheme (tracking/preview: T = 5 ms, N = 300; qp: T = 0.1 s, N = 16).
   static MpcParams defaults(Scheme s);
@@ -125,12 +132,15 @@ class Mpc {
   const Eigen::MatrixXd& lastC(Axis a) const;
   const Eigen::VectorXd& lastLb(Axis a) const;
   const Eigen::VectorXd& lastUb(Axis a) const;
+  /// Adaptive only (else nullptr): the adapted plan, its support and footholds.
+  const AdaptiveMpc* adaptive() const { return adaptive_.get(); }
 
  private:
   struct QpAxis;
   MpcStatus stepPreview(std::int64_t tick, const State& xs, const State& ys, MpcResult& out);
   MpcStatus stepTracking(std::int64_t tick, MpcResult& out);
   MpcStatus stepQp(std::int64_t tick, const State& xs, const State& ys, MpcResult& out);
+  MpcStatus stepAdaptive(std::int64_t tick, const State& xs, const State& ys, MpcResult& out);
   void buildQpTables();
 
   MpcParams params_;
@@ -161,6 +171,7 @@ class Mpc {
   std::vector<int> row_slot_, col_slot_;  // logical -> circular slot, this tick
   double last_jx_ = 0, last_jy_ = 0;
   std::chrono::steady_clock::time_point solve_end_;
+  std::unique_ptr<AdaptiveMpc> adaptive_;
 };
 
 }  // namespace walk::lipm

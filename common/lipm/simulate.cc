@@ -132,6 +132,7 @@ RunResult runLipmWalk(const LipmRunConfig& cfg, const SupportSchedule* schedule_
   RunResult res;
   res.ticks.reserve(static_cast<std::size_t>(K + 1));
   MpcResult out;
+  const AdaptiveMpc* ad = mpc.adaptive();
   for (std::int64_t k = 0; k <= K; ++k) {
     if (k == k_push) (cfg.push.axis == Axis::X ? x : y)(1) += dv;
     const double t = static_cast<double>(k) * dt;
@@ -141,13 +142,29 @@ RunResult runLipmWalk(const LipmRunConfig& cfg, const SupportSchedule* schedule_
     r.y = y;
     r.cop_x = cop(cfg.mpc.lipm, x);
     r.cop_y = cop(cfg.mpc.lipm, y);
-    r.bounds_true = schedule.boundsAt(t);
+    // The adaptive plan lands feet and moves touchdowns inside step(): step first, then read the
+    // support in force at t from the plan.
+    if (ad) mpc.step(k, x, y, out);
+    r.bounds_true = ad ? ad->supportAt(t) : schedule.boundsAt(t);
     r.bounds = r.bounds_true.inset(cfg.mpc.inset);
+    if (ad) {
+      const auto& pl = ad->plan();
+      r.left_x = pl.left[0];
+      r.left_y = pl.left[1];
+      r.right_x = pl.right[0];
+      r.right_y = pl.right[1];
+      if (pl.current_step < pl.steps) {
+        r.next_x = pl.footholds[0][0];
+        r.next_y = pl.footholds[0][1];
+        r.ss_current = pl.single_support;
+        r.ss_next = pl.next_single_support;
+      }
+    }
     if (k == K) {
       res.ticks.push_back(r);
       break;
     }
-    mpc.step(k, x, y, out);
+    if (!ad) mpc.step(k, x, y, out);
     r.jerk_x = out.jerk_x;
     r.jerk_y = out.jerk_y;
     r.status = out.status;
@@ -158,7 +175,7 @@ RunResult runLipmWalk(const LipmRunConfig& cfg, const SupportSchedule* schedule_
     x = integrate(x, out.jerk_x, dt);
     y = integrate(y, out.jerk_y, dt);
   }
-  const Box final_support = schedule.phases().back().bounds;
+  const Box final_support = ad ? ad->doubleSupportBox() : schedule.phases().back().bounds;
   res.summary = summarize(to_string(cfg.mpc.scheme), res.ticks, final_support);
   return res;
 }
@@ -183,14 +200,17 @@ void writeCsv(const std::string& path, const std::vector<TickRecord>& ticks) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write CSV file '" + path + "'");
   f << "t,com_y,cop_y,zmin_y,zmax_y,zmin_true_y,zmax_true_y,jerk_y,com_x,cop_x,zmin_x,zmax_x,zmin_true_x,"
-       "zmax_true_x,jerk_x,comd_y,comdd_y,comd_x,comdd_x,status,solve_us,iterations,active\n";
+       "zmax_true_x,jerk_x,comd_y,comdd_y,comd_x,comdd_x,status,solve_us,iterations,active,left_x,left_y,right_x,"
+       "right_y,next_foothold_x,next_foothold_y,ss_current,ss_next\n";
   f << std::setprecision(10);
   for (const auto& r : ticks) {
     f << r.t << ',' << r.y(0) << ',' << r.cop_y << ',' << r.bounds.y_min << ',' << r.bounds.y_max << ','
       << r.bounds_true.y_min << ',' << r.bounds_true.y_max << ',' << r.jerk_y << ',' << r.x(0) << ',' << r.cop_x
       << ',' << r.bounds.x_min << ',' << r.bounds.x_max << ',' << r.bounds_true.x_min << ',' << r.bounds_true.x_max
       << ',' << r.jerk_x << ',' << r.y(1) << ',' << r.y(2) << ',' << r.x(1) << ',' << r.x(2) << ','
-      << to_string(r.status) << ',' << r.solve_us << ',' << r.iterations << ',' << r.active << '\n';
+      << to_string(r.status) << ',' << r.solve_us << ',' << r.iterations << ',' << r.active << ',' << r.left_x
+      << ',' << r.left_y << ',' << r.right_x << ',' << r.right_y << ',' << r.next_x << ',' << r.next_y << ','
+      << r.ss_current << ',' << r.ss_next << '\n';
   }
   if (!f) throw std::runtime_error("error while writing CSV file '" + path + "'");
 }

@@ -3,6 +3,7 @@
 // both axes every control period along a support schedule, with an optional push. Used by
 // walk-lipm, the LIPM sweep and the tests.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,11 @@ struct TickRecord {
   double solve_us = 0;
   int iterations = 0;
   int active = 0;
+  static constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+  /// adaptive only (NaN otherwise): the feet on the ground (x, y) [m], the next foothold chosen
+  /// (x, y) [m] and the current and next single-support durations chosen [s].
+  double left_x = kNoValue, left_y = kNoValue, right_x = kNoValue, right_y = kNoValue;
+  double next_x = kNoValue, next_y = kNoValue, ss_current = kNoValue, ss_next = kNoValue;
 };
 
 struct RunSummary {
@@ -68,7 +74,9 @@ struct RunResult {
   RunSummary summary;
 };
 
-/// Runs the closed loop; throws std::invalid_argument on an invalid configuration.
+/// Runs the closed loop; throws std::invalid_argument on an invalid configuration. For the
+/// adaptive scheme the support in force (bounds, the survival judgement, the final support) is the
+/// adapted plan's, not the schedule's.
 RunResult runLipmWalk(const LipmRunConfig& cfg, const SupportSchedule* schedule = nullptr);
 
 /// Largest push fraction the configuration survives in direction `dir`, by bisection on [0, hi]

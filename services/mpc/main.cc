@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   double die_at = -1.0;
   app.add_option("--die-at", die_at,
                  "fault injection for tests: SIGKILL itself at this plant time [s] (default: never)");
-  app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp"}));
+  app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp", "adaptive"}));
   app.add_option("--T", T, "override the horizon interval [s]");
   app.add_option("--N", N, "override the horizon length");
   app.add_option("--name", name, "service name on system/status");

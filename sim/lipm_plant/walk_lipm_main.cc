@@ -258,7 +258,8 @@ int viabilityReport(const walk::scenario::Scenario& sc, double t0, bool json) {
     double xi_x, xi_y;
   };
   std::vector<SchemeRow> schemes;
-  for (auto s : {walk::lipm::Scheme::Tracking, walk::lipm::Scheme::Preview, walk::lipm::Scheme::Qp}) {
+  for (auto s : {walk::lipm::Scheme::Tracking, walk::lipm::Scheme::Preview, walk::lipm::Scheme::Qp,
+                 walk::lipm::Scheme::Adaptive}) {
     const auto [xx, xy] = prePushCapturePoint(s, sc, t0);
     schemes.push_back({s, xx, xy});
   }
@@ -400,7 +401,8 @@ int main(int argc, char** argv) {
   bool stability = false, sweep = false, viability = false, json = false;
   std::string push_sweep_dir;
   double sweep_tol = 0.01;
-  app.add_option("--scheme", scheme_name, "tracking | preview | qp")->check(CLI::IsMember({"tracking", "preview", "qp"}));
+  app.add_option("--scheme", scheme_name, "tracking | preview | qp | adaptive")
+      ->check(CLI::IsMember({"tracking", "preview", "qp", "adaptive"}));
   app.add_option("--scenario", scenario_file, "scenario YAML (flags given here override it)");
   app.add_option("--T", T, "horizon interval [s] (default: qp 0.1, preview/tracking 0.005)");
   app.add_option("--N", N, "horizon intervals (default: qp 16, preview/tracking 300)");

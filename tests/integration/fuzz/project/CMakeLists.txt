@@ -19,6 +19,7 @@ add_executable(scenario_fuzz ${WALK_ROOT}/tests/integration/fuzz/scenario_fuzz.c
   ${WALK_COMMON}/lipm/lipm_model.cc ${WALK_COMMON}/lipm/prediction.cc ${WALK_COMMON}/lipm/support.cc
   ${WALK_COMMON}/lipm/preview.cc ${WALK_COMMON}/lipm/mpc.cc ${WALK_COMMON}/lipm/simulate.cc
   ${WALK_COMMON}/lipm/kinematic_limits.cc
+  ${WALK_COMMON}/lipm/adaptive.cc
   ${WALK_COMMON}/qp/dense_qp.cc)
 target_include_directories(scenario_fuzz PRIVATE ${WALK_COMMON})
 target_link_libraries(scenario_fuzz PRIVATE Eigen3::Eigen yaml-cpp)
