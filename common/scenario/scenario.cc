@@ -52,6 +52,7 @@ void read(const YAML::Node& n, const char* key, T& out, const std::string& origi
 lipm::LipmRunConfig Scenario::lipmRun() const {
   lipm::LipmRunConfig c;
   c.mpc = mpc;
+  c.mpc.limits = limits;
   c.walk = walk;
   c.push = push.push;
   c.duration = duration;
@@ -172,6 +173,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     read(l, "single_support_step", k.single_support_step, origin, "limits");
     read(l, "double_support", k.double_support, origin, "limits");
   }
+  s.mpc.limits = s.limits;  // the adaptive scheme keeps to them
   if (const auto p = root["plant"]) {
     checkKeys(p, origin, "plant", {"type", "mode", "robot_mass"});
     read(p, "type", s.plant.type, origin, "plant");

@@ -221,6 +221,79 @@ std::pair<double, double> prePushCapturePoint(walk::lipm::Scheme scheme, const w
   return {r.x(0) + r.x(1) / w, r.y(0) + r.y(1) / w};
 }
 
+
+// walk-lipm --scheme adaptive --push-sweep DIR: the adaptive scheme's largest push per direction
+// (+y, -y, +x, -x) by bisection to `tol`, against its own physical limit (adaptive footsteps and
+// timing, true soles, from its own pre-push capture point; common/viability).
+int adaptiveSweep(const std::string& dir, double tol, const walk::scenario::Scenario& sc) {
+  using walk::lipm::Axis;
+  const auto start = std::chrono::steady_clock::now();
+  const double t0 = sc.push.push.time;
+  const auto [xi_x, xi_y] = prePushCapturePoint(walk::lipm::Scheme::Adaptive, sc, t0);
+  walk::viability::Problem prob;
+  prob.lipm = sc.mpc.lipm;
+  prob.walk = sc.walk;
+  prob.limits = sc.limits;
+  prob.push_time = t0;
+  const double v1 = std::sqrt(2.0 * sc.mpc.lipm.gravity * 0.5);
+  struct Job {
+    const char* name;
+    Axis axis;
+    int direction;
+    double limit = 0, result = 0;
+    int runs = 0;
+  };
+  std::vector<Job> jobs{{"+y", Axis::Y, 1}, {"-y", Axis::Y, -1}, {"+x", Axis::X, 1}, {"-x", Axis::X, -1}};
+  for (auto& j : jobs)
+    j.limit = walk::viability::largestPush(prob, walk::viability::FootstepClass::StepsAndTiming, j.axis, j.direction,
+                                           j.axis == Axis::X ? xi_x : xi_y) / v1;
+  std::atomic<std::size_t> next{0};
+  std::mutex io;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < jobs.size();) {
+      auto& j = jobs[i];
+      auto c = sc.lipmRun();
+      c.mpc.predict_horizon = false;
+      c.push.axis = j.axis;
+      c.push.time = t0;
+      // Bisection above the limit would only confirm falls: search [0, limit + 5%].
+      j.result = walk::lipm::largestSurvivablePush(c, j.direction, std::min(2.0, j.limit + 0.05), tol, &j.runs);
+      std::lock_guard<std::mutex> lock(io);
+      std::fprintf(stderr, "walk-lipm sweep: adaptive %s: %.1f%% of limit %.1f%% (%d runs, %.1f s)\n", j.name,
+                   100 * j.result, 100 * j.limit, j.runs,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  };
+  std::thread a(worker), b(worker);
+  a.join();
+  b.join();
+  std::filesystem::create_directories(dir);
+  std::ofstream md(dir + "/lipm-adaptive-sweep.md"), js(dir + "/lipm-adaptive-sweep.json");
+  md << std::fixed << std::setprecision(1);
+  md << "Largest survivable push of the adaptive scheme on the LIPM (mass fraction, bisection to " << 100 * tol
+     << "%), push at " << t0 << " s, against its physical limit (adaptive footsteps and timing, true soles, from "
+     << "its pre-push capture point xi = (" << std::setprecision(4) << xi_x << ", " << xi_y << ") m)\n\n"
+     << std::setprecision(1);
+  md << "| direction | limit | survived | ratio |\n|---|---|---|---|\n";
+  js << "{\"model\":\"lipm\",\"scheme\":\"adaptive\",\"tolerance\":" << tol << ",\"xi_x\":" << xi_x
+     << ",\"xi_y\":" << xi_y << ",\"results\":[";
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto& j = jobs[i];
+    md << "| " << j.name << " | " << 100 * j.limit << "% | " << 100 * j.result << "% | "
+       << (j.limit > 0 ? 100 * j.result / j.limit : 0.0) << "% |\n";
+    js << (i ? "," : "") << "{\"direction\":\"" << j.name << "\",\"limit\":" << j.limit
+       << ",\"largest_fraction\":" << j.result << ",\"runs\":" << j.runs << "}";
+  }
+  md << "\nLateral f+ + f- = " << 100 * (jobs[0].result + jobs[1].result) << "%, sagittal "
+     << 100 * (jobs[2].result + jobs[3].result) << "%; "
+     << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s.\n";
+  js << "]}\n";
+  md.close();
+  js.close();
+  std::printf("%s", walk::readText(dir + "/lipm-adaptive-sweep.md").c_str());
+  return 0;
+}
+
 const char* classKey(walk::viability::FootstepClass c) {
   switch (c) {
     case walk::viability::FootstepClass::Fixed: return "fixed";
@@ -420,7 +493,8 @@ int main(int argc, char** argv) {
   app.add_flag("--stability-sweep", sweep, "print the spectral radius of (14) over horizon length NT and N");
   app.add_option("--push-sweep", push_sweep_dir,
                  "find the largest survivable push of each scheme and direction by bisection; write "
-                 "lipm-sweep.{md,json,png} into this folder");
+                 "lipm-sweep.{md,json,png} into this folder; with --scheme adaptive: the adaptive scheme in "
+                 "+y, -y, +x, -x against its physical limit, lipm-adaptive-sweep.{md,json}");
   app.add_flag("--viability", viability,
                "print the physical push limit of the LIPM by linear programming: the capture-point interval "
                "per axis for fixed footsteps, adaptive footsteps, adaptive footsteps and timing (true soles and "
@@ -433,6 +507,19 @@ int main(int argc, char** argv) {
 
   try {
     if (sweep) return stabilitySweep();
+    if (!push_sweep_dir.empty() && scheme_name == "adaptive") {
+      auto asc = scenario_file.empty() ? walk::scenario::defaultScenario(walk::lipm::Scheme::Adaptive)
+                                       : walk::scenario::loadScenarioFile(scenario_file);
+      if (asc.mpc.scheme != walk::lipm::Scheme::Adaptive) {
+        const auto keep = asc.mpc;
+        asc.mpc = walk::lipm::MpcParams::defaults(walk::lipm::Scheme::Adaptive);
+        asc.mpc.lipm = keep.lipm;
+        asc.mpc.limits = keep.limits;
+      }
+      if (inset) asc.mpc.inset = *inset;
+      if (push_time) asc.push.push.time = *push_time;
+      return adaptiveSweep(push_sweep_dir, sweep_tol, asc);
+    }
     if (!push_sweep_dir.empty()) return pushSweep(push_sweep_dir, sweep_tol, inset.value_or(0.04));
     if (viability) {
       const auto vsc = scenario_file.empty() ? walk::scenario::defaultScenario(walk::lipm::Scheme::Qp)
