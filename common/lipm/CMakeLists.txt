@@ -8,7 +8,7 @@ walk_warnings(walk_lipm)
 
 if(WALK_BUILD_TESTS)
   walk_gtest(lipm_test
-    SOURCES test/prediction_test.cc test/preview_test.cc test/support_test.cc test/mpc_test.cc
+    SOURCES test/prediction_test.cc test/preview_test.cc test/support_test.cc test/mpc_test.cc test/adaptive_test.cc
     LIBS walk_lipm)
   # Allocation check: the MPC step and the QP solve compiled with Eigen's malloc guard, from source.
   get_target_property(_qp_sources walk_qp SOURCES)

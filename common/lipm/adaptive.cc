@@ -262,7 +262,8 @@ bool AdaptiveMpc::buildAndSolve(int p, double t, const State& xs, const State& y
     const double am = std::max(0.0, std::min(half, half - p_.inset + widen));
     C.setZero();
     // Two one-sided rows per point: z - f_lo >= -am and z - f_hi <= am.
-    auto point = [&](int row, double ts, const Eigen::Ref<const Eigen::RowVectorXd>& pu, double oz) {
+    auto point = [&](int row, double ts, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& pu,
+                     double oz) {
       const auto& q = tl.at(ts);
       FootRef lo = q.a, hi = q.a;
       if (!q.single) {
@@ -324,7 +325,7 @@ bool AdaptiveMpc::buildAndSolve(int p, double t, const State& xs, const State& y
       const double c = q.single ? q.a.at(a) : 0.5 * (q.a.at(a) + q.b.at(a));
       e(k) = Px.row(k).dot(xh) - c;
     }
-    g.head(N_).noalias() = 2.0 * w.centring * Pu.topRows(N_).transpose() * e;
+    for (int i = 0; i < N_; ++i) g(i) = 2.0 * w.centring * Pu.col(i).head(N_).dot(e);
     double ref_sq = 0.0;
     for (int j = 0; j < 3; ++j) {
       const double fr = cur + j < S ? (ax == 0 ? steps_[static_cast<std::size_t>(cur + j)].x

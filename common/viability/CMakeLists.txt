@@ -12,5 +12,5 @@ target_link_libraries(walk_viability PUBLIC walk_lipm PRIVATE ${GLPK_LIBRARY})
 walk_warnings(walk_viability)
 
 if(WALK_BUILD_TESTS)
-  walk_gtest(viability_test SOURCES test/viability_test.cc LIBS walk_viability)
+  walk_gtest(viability_test SOURCES test/viability_test.cc test/adaptive_limit_test.cc LIBS walk_viability)
 endif()

@@ -1,4 +1,4 @@
-// No allocation in the control loop: the MPC step (qp and preview) and the QP solve under Eigen's
+// No allocation in the control loop: the MPC step (qp, preview and adaptive) and the QP solve under Eigen's
 // runtime malloc guard. This translation unit and the library sources compiled into this test
 // define EIGEN_RUNTIME_NO_MALLOC, so every Eigen allocation on these paths is checked.
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -32,6 +32,7 @@ void runNoMalloc(Scheme s) {
 
 TEST(NoMalloc, QpStep) { runNoMalloc(Scheme::Qp); }
 TEST(NoMalloc, PreviewStep) { runNoMalloc(Scheme::Preview); }
+TEST(NoMalloc, AdaptiveStep) { runNoMalloc(Scheme::Adaptive); }
 TEST(NoMalloc, GuardIsActive) {
   // The guard must really fire, or the tests above prove nothing.
   Eigen::internal::set_is_malloc_allowed(false);
