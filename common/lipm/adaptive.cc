@@ -220,11 +220,14 @@ bool AdaptiveMpc::buildAndSolve(int p, double t, const State& xs, const State& y
   const FootRef L{-1, true, plan_.left[0], plan_.left[1]}, R{-1, false, plan_.right[0], plan_.right[1]};
   if (cur >= S) {
     const bool last_left = steps_.back().side == Stance::Left;
-    tl.add(-kInf, kInf, false, last_left ? R : L, last_left ? L : R, true);
+    const FootRef& older = last_left ? R : L;
+    const FootRef& newer = last_left ? L : R;
+    tl.add(-kInf, kInf, false, older, newer, newer.x >= older.x);
   } else {
     const bool swing_left = steps_[static_cast<std::size_t>(cur)].side == Stance::Left;
     FootRef prev = swing_left ? R : L;
-    tl.add(-kInf, plan_.liftoff, false, swing_left ? L : R, prev, true);
+    const FootRef& swing = swing_left ? L : R;
+    tl.add(-kInf, plan_.liftoff, false, swing, prev, prev.x >= swing.x);
     double ss0 = plan_.liftoff, d = d1;
     for (int j = 0;; ++j) {
       const auto js = static_cast<std::size_t>(cur + j);
@@ -410,13 +413,21 @@ void AdaptiveMpc::step(std::int64_t tick, const State& xs, const State& ys, Outp
       }
     };
     eval(d1c, d2c, true);
-    if (can_d1)
+    // The current duration over the grid with the next one kept; when none is feasible, with the
+    // shortest next one (a strong push wants both steps quick).
+    auto passD1 = [&](double d2) {
       for (int i = 0; i < ng; ++i) {
         const double d = grid(i);
-        if (std::fabs(d - d1c) < 1e-9 || plan_.liftoff + d < t + p_.weights.freeze + p_.control_period - 1e-9)
+        if ((d2 == d2c && std::fabs(d - d1c) < 1e-9) ||
+            plan_.liftoff + d < t + p_.weights.freeze + p_.control_period - 1e-9)
           continue;
-        eval(d, d2c, false);
+        eval(d, d2, false);
       }
+    };
+    if (can_d1) {
+      passD1(d2c);
+      if (best == kInf && can_d2 && d2c > p_.limits.single_support_min + 1e-9) passD1(p_.limits.single_support_min);
+    }
     if (can_d2) {
       const double d1b = b1;
       for (int i = 0; i < ng; ++i) {

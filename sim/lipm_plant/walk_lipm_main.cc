@@ -517,6 +517,8 @@ int main(int argc, char** argv) {
         asc.mpc.limits = keep.limits;
       }
       if (inset) asc.mpc.inset = *inset;
+      if (T) asc.mpc.T = *T;
+      if (N) asc.mpc.N = *N;
       if (push_time) asc.push.push.time = *push_time;
       return adaptiveSweep(push_sweep_dir, sweep_tol, asc);
     }
