@@ -1,6 +1,6 @@
 #pragma once
 // The fourth scheme, `adaptive`: the qp scheme's horizon (fixed absolute-time grid, first
-// interval T0 = T - (t mod T), N intervals of T) with the positions of the footsteps that land
+// interval T0 = T - (t mod T), N intervals of T; by default T = 0.05 s, N = 32) with the positions of the footsteps that land
 // inside the horizon as extra QP variables (Herdt, Diedam, Wieber 2010) and the durations of the
 // current and the next single support chosen among candidates (PUSH-RECOVERY.md, "Timing
 // adaptation"). Per axis and candidate timing, one QP in v = [y (N scaled jerks y_i = sqrt(T_i)

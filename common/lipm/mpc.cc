@@ -72,9 +72,15 @@ const char* to_string(MpcStatus s) {
 MpcParams MpcParams::defaults(Scheme s) {
   MpcParams p;
   p.scheme = s;
-  if (s == Scheme::Qp || s == Scheme::Adaptive) {
+  if (s == Scheme::Qp) {
     p.T = 0.1;
     p.N = 16;
+  } else if (s == Scheme::Adaptive) {
+    // The qp scheme's 1.6 s horizon on a finer grid: with T = 0.1 s the CoP, cubic and continuous
+    // on each interval, cannot move between the feet fast enough to use the last 15-25% of the
+    // physical push limit (README, adaptive sweep).
+    p.T = 0.05;
+    p.N = 32;
   } else {
     p.T = 0.005;
     p.N = 300;

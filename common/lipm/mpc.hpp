@@ -66,7 +66,8 @@ struct MpcParams {
   KinematicLimits limits;
   AdaptiveWeights adaptive;
 
-  /// The paper's values for a scheme (tracking/preview: T = 5 ms, N = 300; qp: T = 0.1 s, N = 16).
+  /// The paper's values for a scheme (tracking/preview: T = 5 ms, N = 300; qp: T = 0.1 s, N = 16);
+  /// adaptive: T = 0.05 s, N = 32.
   static MpcParams defaults(Scheme s);
   /// Throws std::invalid_argument naming the field, value and allowed range. For qp, T must be a
   /// whole multiple of control_period.

@@ -89,6 +89,32 @@ void plotRun(const std::string& path, const std::string& title, const std::vecto
     }
     ax.series.push_back(lo);
     ax.series.push_back(hi);
+    // Adaptive: the feet on the ground and the next foothold the plan chose.
+    if (!ticks.empty() && std::isfinite(ticks.front().left_x)) {
+      plot::Series lf, rf, nf;
+      for (const auto& r : ticks) {
+        lf.x.push_back(r.t);
+        rf.x.push_back(r.t);
+        lf.y.push_back(lateral ? r.left_y : r.left_x);
+        rf.y.push_back(lateral ? r.right_y : r.right_x);
+        if (std::isfinite(r.next_x)) {
+          nf.x.push_back(r.t);
+          nf.y.push_back(lateral ? r.next_y : r.next_x);
+        }
+      }
+      lf.label = "left foot (adapted)";
+      rf.label = "right foot (adapted)";
+      nf.label = "next foothold (planned now)";
+      lf.color = plot::Color{0.1, 0.6, 0.2};
+      rf.color = plot::Color{0.6, 0.3, 0.7};
+      nf.color = plot::Color{0.95, 0.6, 0.1};
+      lf.width_px = rf.width_px = 1.5;
+      nf.width_px = 1.0;
+      nf.dashed = true;
+      ax.series.push_back(lf);
+      ax.series.push_back(rf);
+      ax.series.push_back(nf);
+    }
     ax.series.push_back(copv);
     ax.series.push_back(com);
   }
@@ -229,7 +255,23 @@ int adaptiveSweep(const std::string& dir, double tol, const walk::scenario::Scen
   using walk::lipm::Axis;
   const auto start = std::chrono::steady_clock::now();
   const double t0 = sc.push.push.time;
-  const auto [xi_x, xi_y] = prePushCapturePoint(walk::lipm::Scheme::Adaptive, sc, t0);
+  // The pre-push capture point of this very configuration: its closed loop, no push, up to the
+  // push tick.
+  double xi_x = 0.0, xi_y = 0.0;
+  {
+    auto c = sc.lipmRun();
+    c.mpc.predict_horizon = false;
+    c.push.fraction = 0.0;
+    const auto k_push = static_cast<long long>(std::ceil(t0 / c.mpc.control_period - 1e-9));
+    if (k_push > 0) {
+      c.duration = static_cast<double>(k_push) * c.mpc.control_period;
+      const auto run = walk::lipm::runLipmWalk(c);
+      const auto& r = run.ticks.back();
+      const double w = std::sqrt(sc.mpc.lipm.gravity / sc.mpc.lipm.com_height);
+      xi_x = r.x(0) + r.x(1) / w;
+      xi_y = r.y(0) + r.y(1) / w;
+    }
+  }
   walk::viability::Problem prob;
   prob.lipm = sc.mpc.lipm;
   prob.walk = sc.walk;

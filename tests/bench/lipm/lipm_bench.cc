@@ -9,7 +9,7 @@
 //   PreviewStep/0|1    the preview scheme's step (T = 5 ms, N = 300), both axes; 1: with the
 //                      predicted horizon of (11) that walk-mpc publishes
 //   PredictionMatrices/N  building Px, Pu of (8)-(9)
-//   MpcAdaptiveStep/P  the adaptive scheme's step (N = 16, T = 0.1 s, up to ~30 candidate timings,
+//   MpcAdaptiveStep/P  the adaptive scheme's step (default N = 32, T = 0.05 s; up to ~45 candidate timings,
 //                      two QPs each), both axes, on the canonical walk with a push of P% (+y) at
 //                      2.5 s
 #include <benchmark/benchmark.h>
@@ -197,6 +197,32 @@ void MpcAdaptiveStep(benchmark::State& state) {
   report(state, us);
 }
 BENCHMARK(MpcAdaptiveStep)->Arg(0)->Arg(15)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The same on the qp scheme's grid (N = 16, T = 0.1 s).
+void MpcAdaptiveStepCoarse(benchmark::State& state) {
+  MpcParams p = MpcParams::defaults(Scheme::Adaptive);
+  p.N = 16;
+  p.T = 0.1;
+  p.predict_horizon = false;
+  const double dv = 0.01 * static_cast<double>(state.range(0)) * std::sqrt(2 * 9.81 * 0.5);
+  std::vector<double> us;
+  for (auto _ : state) {
+    Mpc mpc(p);
+    mpc.setSchedule(makeWalk(WalkParams{}));
+    State x = State::Zero(), y = State::Zero();
+    MpcResult out;
+    for (std::int64_t k = 0; k < 2000; ++k) {
+      if (k == 500) y(1) += dv;
+      const auto t0 = Clock::now();
+      mpc.step(k, x, y, out);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      x = integrate(x, out.jerk_x, p.control_period);
+      y = integrate(y, out.jerk_y, p.control_period);
+    }
+  }
+  report(state, us);
+}
+BENCHMARK(MpcAdaptiveStepCoarse)->Arg(0)->Arg(15)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(PredictionMatrices)->Arg(16)->Arg(30)->Arg(300)->Iterations(200);
 
