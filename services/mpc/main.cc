@@ -1,4 +1,4 @@
-// walk-mpc: the tracking, preview or qp scheme as a service. See mpc_service.hpp.
+// walk-mpc: the tracking, preview, qp or adaptive scheme as a service. See mpc_service.hpp.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
