@@ -1,4 +1,4 @@
-// No allocation in the control loop: the MPC step (qp and preview) and the QP solve under Eigen's
+// No allocation in the control loop: the MPC step (qp, preview and adaptive) and the QP solve under Eigen's
 // runtime malloc guard. This translation unit and the library sources compiled into this test
 // define EIGEN_RUNTIME_NO_MALLOC, so every Eigen allocation on these paths is checked.
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -55,6 +55,11 @@ TEST(NoMalloc, PreviewStep) {
   ASSERT_EQ(count.size(), 1u);
   EXPECT_EQ(count.begin()->first, MpcStatus::Ok);
   EXPECT_EQ(count.begin()->second, 1200);
+}
+TEST(NoMalloc, AdaptiveStep) {
+  // Footsteps and timing as decisions: every step of the same pushed walk runs under the guard.
+  const auto count = runNoMalloc(Scheme::Adaptive);
+  EXPECT_EQ(count.count(MpcStatus::InvalidInput) + count.count(MpcStatus::NoSchedule), 0u);
 }
 TEST(NoMalloc, GuardIsActive) {
   // The guard must really fire, or the tests above prove nothing.
