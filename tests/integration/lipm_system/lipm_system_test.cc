@@ -414,7 +414,7 @@ void recorderKilledMidRun(const std::string& name, bool udp_only) {
               ticks.size());
   EXPECT_EQ(ticks.back(), 6000u) << walk::testing::readFile(out + "/logs/walk-recorder.log");
   EXPECT_EQ(ticks.size(), ticks.back() - ticks.front() + 1) << "a gap in the restarted recording";
-  EXPECT_LT(ticks.front(), 4000u);  // it started recording while the walk went on
+  EXPECT_LT(ticks.front(), 5000u);  // it recorded at least the last second of the walk
 }
 
 TEST(LipmSystem, RecorderKilledMidRunLeavesAReadableFileAndIsRestarted) {

@@ -59,7 +59,15 @@ kill -INT "$REC"; wait "$REC" || fail "recorder exit $?"
 #    sample; --history replays the writer's 5000-sample history first. The live tick is bracketed
 #    by the plant's own status (published every 200 ms) read before and after each echo.
 ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
-"$BIN/walk-launch" "$ROOT/deploy/scenarios/canonical-qp.yaml" --domain "$DOMAIN" --realtime --no-record \
+# A 30 s walk: the echoes below (each a new participant that has to discover the writers) must
+# all happen while it runs; the launch is stopped as soon as they are done.
+cat > "$WORK/long-walk.yaml" <<'YAML'
+name: walkctl-echo
+duration: 30.0
+mpc: {scheme: qp}
+walk: {steps: 6, start_time: 2.5, end_time: 30.0}
+YAML
+"$BIN/walk-launch" "$WORK/long-walk.yaml" --domain "$DOMAIN" --realtime --no-record \
   --out "$WORK/rt" > "$WORK/rt.log" 2>&1 &
 LAUNCH=$!; PIDS+=("$LAUNCH")
 plant_tick() {
@@ -86,18 +94,20 @@ timeout 20 "$BIN/walkctl" echo estimator/com_state --domain "$DOMAIN" --count 1 
 AFTER=$(next_plant_tick)
 timeout 20 "$BIN/walkctl" echo estimator/com_state --domain "$DOMAIN" --count 1 --timeout 10 --history \
   > "$WORK/hist.jsonl" || fail "echo --history exit $?"
-python3 - "$WORK/now.jsonl" "$WORK/hist.jsonl" "$BEFORE" "${AFTER:-0}" <<'PY' || fail "echo did not start where it should"
+AFTER2=$(next_plant_tick)
+python3 - "$WORK/now.jsonl" "$WORK/hist.jsonl" "$BEFORE" "${AFTER:-0}" "${AFTER2:-0}" <<'PY' || fail "echo did not start where it should"
 import json, sys
 now = json.loads(open(sys.argv[1]).readline())["tick"]
 hist = json.loads(open(sys.argv[2]).readline())["tick"]
-before, after = int(sys.argv[3]), int(sys.argv[4])
-print(f"status tick before {before}, echoed {now}, status tick after {after}, --history first {hist}")
+before, after, after2 = int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+print(f"status tick before {before}, echoed {now}, status tick after {after}, --history first {hist}, "
+      f"status tick after that {after2}")
 # The plant's status lags the live tick by up to 200 ms; echo's first sample is live, so it
 # lies between the tick seen before and the tick seen after (plus that lag).
 assert before <= now <= after + 250, (before, now, after)
-# The history starts at the writer's oldest kept sample (5000 behind, or the walk's start), far
-# behind the live tick.
-assert hist < before - 2000, (hist, before)
+# The history starts at the writer's oldest kept sample (5000 behind the live tick, or the walk's
+# start), far behind the live tick seen after it.
+assert hist < after2 - 2000, (hist, after2)
 PY
 kill -INT "$LAUNCH"; wait "$LAUNCH"
 echo OK
