@@ -494,29 +494,41 @@ MpcStatus Mpc::stepQp(std::int64_t tick, const State& xs, const State& ys, MpcRe
   out.next_y = integrate(ys, out.jerk_y, params_.control_period);
   solve_end_ = std::chrono::steady_clock::now();
   if (params_.predict_horizon && okx && oky) {
-    State x = xs, y = ys;
-    double th = t;
-    horizon_.t[0] = t;
-    horizon_.x[0] = x;
-    horizon_.y[0] = y;
-    horizon_.cop_x[0] = cop(params_.lipm, x);
-    horizon_.cop_y[0] = cop(params_.lipm, y);
-    for (int i = 0; i < N; ++i) {
-      const double d = i == 0 ? (M_ - p) * params_.control_period : params_.T;
-      const double sd = std::sqrt(d);
+    const double first = (M_ - p) * params_.control_period;
+    fillHorizon(t, xs, ys, N, first, [&](int i) {
       const int c = col_slot_[static_cast<std::size_t>(i)];
-      x = integrate(x, qx_->solver.x()(c) / sd, d);
-      y = integrate(y, qy_->solver.x()(c) / sd, d);
-      th += d;
-      horizon_.t[static_cast<std::size_t>(i + 1)] = th;
-      horizon_.x[static_cast<std::size_t>(i + 1)] = x;
-      horizon_.y[static_cast<std::size_t>(i + 1)] = y;
-      horizon_.cop_x[static_cast<std::size_t>(i + 1)] = cop(params_.lipm, x);
-      horizon_.cop_y[static_cast<std::size_t>(i + 1)] = cop(params_.lipm, y);
-    }
-    horizon_.size = N + 1;
+      return Eigen::Vector2d(qx_->solver.x()(c), qy_->solver.x()(c));
+    });
   }
   return status;
+}
+
+template <class ScaledJerk>
+void Mpc::fillHorizon(double t, const State& xs, const State& ys, int n, double first, const ScaledJerk& y_at) {
+  // The QP's variables are y_i = sqrt(d_i) j_i (README, the qp scheme): the jerk over interval i
+  // of length d_i (the first one `first`, then T) is y_i / sqrt(d_i), integrated by (3).
+  State x = xs, y = ys;
+  double th = t;
+  horizon_.t[0] = t;
+  horizon_.x[0] = x;
+  horizon_.y[0] = y;
+  horizon_.cop_x[0] = cop(params_.lipm, x);
+  horizon_.cop_y[0] = cop(params_.lipm, y);
+  for (int i = 0; i < n; ++i) {
+    const double d = i == 0 ? first : params_.T;
+    const double sd = std::sqrt(d);
+    const Eigen::Vector2d v = y_at(i);
+    x = integrate(x, v(0) / sd, d);
+    y = integrate(y, v(1) / sd, d);
+    th += d;
+    const auto k = static_cast<std::size_t>(i + 1);
+    horizon_.t[k] = th;
+    horizon_.x[k] = x;
+    horizon_.y[k] = y;
+    horizon_.cop_x[k] = cop(params_.lipm, x);
+    horizon_.cop_y[k] = cop(params_.lipm, y);
+  }
+  horizon_.size = n + 1;
 }
 
 MpcStatus Mpc::stepAdaptive(std::int64_t tick, const State& xs, const State& ys, MpcResult& out) {
@@ -536,28 +548,8 @@ MpcStatus Mpc::stepAdaptive(std::int64_t tick, const State& xs, const State& ys,
   if (params_.predict_horizon && o.ok) {
     const auto& vx = adaptive_->solution(Axis::X);
     const auto& vy = adaptive_->solution(Axis::Y);
-    const double t = static_cast<double>(tick) * params_.control_period;
-    State x = xs, y = ys;
-    double th = t;
-    horizon_.t[0] = t;
-    horizon_.x[0] = x;
-    horizon_.y[0] = y;
-    horizon_.cop_x[0] = cop(params_.lipm, x);
-    horizon_.cop_y[0] = cop(params_.lipm, y);
-    for (int i = 0; i < params_.N; ++i) {
-      const double d = i == 0 ? adaptive_->firstInterval() : params_.T;
-      const double sd = std::sqrt(d);
-      x = integrate(x, vx(i) / sd, d);
-      y = integrate(y, vy(i) / sd, d);
-      th += d;
-      const auto k = static_cast<std::size_t>(i + 1);
-      horizon_.t[k] = th;
-      horizon_.x[k] = x;
-      horizon_.y[k] = y;
-      horizon_.cop_x[k] = cop(params_.lipm, x);
-      horizon_.cop_y[k] = cop(params_.lipm, y);
-    }
-    horizon_.size = params_.N + 1;
+    fillHorizon(static_cast<double>(tick) * params_.control_period, xs, ys, params_.N, adaptive_->firstInterval(),
+                [&](int i) { return Eigen::Vector2d(vx(i), vy(i)); });
   }
   return status;
 }

@@ -142,6 +142,10 @@ class Mpc {
   MpcStatus stepTracking(std::int64_t tick, MpcResult& out);
   MpcStatus stepQp(std::int64_t tick, const State& xs, const State& ys, MpcResult& out);
   MpcStatus stepAdaptive(std::int64_t tick, const State& xs, const State& ys, MpcResult& out);
+  /// horizon_ from (xs, ys) at time t over n intervals (the first `first` long, then T), the
+  /// scaled jerks of interval i given by y_at(i) (x, y). Loop-safe.
+  template <class ScaledJerk>
+  void fillHorizon(double t, const State& xs, const State& ys, int n, double first, const ScaledJerk& y_at);
   void buildQpTables();
 
   MpcParams params_;
