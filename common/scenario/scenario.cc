@@ -197,6 +197,17 @@ bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type) {
   return scheme == lipm::Scheme::Qp && plant_type == "robot";
 }
 
+void switchScheme(Scenario& s, lipm::Scheme scheme) {
+  if (scheme == s.mpc.scheme) return;
+  const lipm::MpcParams keep = s.mpc;
+  s.mpc = lipm::MpcParams::defaults(scheme);
+  s.mpc.lipm = keep.lipm;
+  s.mpc.inset = keep.inset;
+  s.mpc.control_period = keep.control_period;
+  s.mpc.limits = keep.limits;
+  s.mpc.model_acceleration = autoModelAcceleration(scheme, s.plant.type);
+}
+
 std::string toYaml(const Scenario& s) {
   std::ostringstream o;
   o.precision(17);

@@ -63,6 +63,10 @@ Scenario loadScenarioFile(const std::string& path);
 /// measured one otherwise (lipm::MpcParams::model_acceleration). Call it again after changing the
 /// scheme or the plant of a loaded scenario.
 bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type);
+/// Switches `s` to another scheme and keeps the rest: the new scheme's defaults (T, N, R/Q, ...),
+/// but the scenario's model, inset, control period and kinematic limits, and mpc.acceleration
+/// resolved as auto for the new scheme. The same scheme leaves `s` as it is.
+void switchScheme(Scenario& s, lipm::Scheme scheme);
 /// The scenario as YAML that parseScenario reads back to the same values.
 std::string toYaml(const Scenario& s);
 /// `origin` names the text in messages.

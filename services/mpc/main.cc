@@ -35,15 +35,7 @@ int main(int argc, char** argv) {
     walk::service::installStopHandlers();
     walk::service::applyRealtimeOptions(name, common);
     auto sc = walk::service::loadScenario(common);
-    if (!scheme.empty() && walk::lipm::parseScheme(scheme) != sc.mpc.scheme) {
-      const auto keep = sc.mpc;
-      sc.mpc = walk::lipm::MpcParams::defaults(walk::lipm::parseScheme(scheme));
-      sc.mpc.lipm = keep.lipm;
-      sc.mpc.inset = keep.inset;
-      sc.mpc.control_period = keep.control_period;
-      // As the scenario's mpc.acceleration: auto does for the new scheme.
-      sc.mpc.model_acceleration = walk::scenario::autoModelAcceleration(sc.mpc.scheme, sc.plant.type);
-    }
+    if (!scheme.empty()) walk::scenario::switchScheme(sc, walk::lipm::parseScheme(scheme));
     if (T) sc.mpc.T = *T;
     if (N) sc.mpc.N = *N;
     sc.validate();

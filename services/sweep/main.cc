@@ -125,14 +125,7 @@ int main(int argc, char** argv) {
         Combo& c = combos[i];
         auto survives = [&](double f) {
           scenario::Scenario sc = sc0;
-          const auto keep_mpc = sc.mpc;
-          sc.mpc = lipm::MpcParams::defaults(lipm::parseScheme(c.scheme));
-          sc.mpc.lipm = keep_mpc.lipm;
-          sc.mpc.control_period = keep_mpc.control_period;
-          sc.mpc.inset = keep_mpc.inset;
-          // The base scenario's mpc.acceleration was resolved for its own scheme: auto again.
-          sc.mpc.model_acceleration = scenario::autoModelAcceleration(sc.mpc.scheme, sc.plant.type);
-          if (sc.mpc.scheme == sc0.mpc.scheme) sc.mpc = keep_mpc;
+          scenario::switchScheme(sc, lipm::parseScheme(c.scheme));
           sc.push.push.fraction = f;
           sc.push.push.direction = c.direction;
           sc.push.model = c.model;

@@ -582,14 +582,7 @@ int main(int argc, char** argv) {
     if (!scenario_file.empty()) {
       sc = walk::scenario::loadScenarioFile(scenario_file);
       if (app.count("--scheme")) {
-        const auto s = walk::lipm::parseScheme(scheme_name);
-        if (s != sc.mpc.scheme) {
-          const auto keep = sc.mpc;
-          sc.mpc = walk::lipm::MpcParams::defaults(s);
-          sc.mpc.lipm = keep.lipm;
-          sc.mpc.inset = keep.inset;
-          sc.mpc.control_period = keep.control_period;
-        }
+        walk::scenario::switchScheme(sc, walk::lipm::parseScheme(scheme_name));
       }
     } else {
       sc = walk::scenario::defaultScenario(walk::lipm::parseScheme(scheme_name));

@@ -162,5 +162,26 @@ TEST(Scenario, ShippedScenariosAllLoad) {
   EXPECT_GT(n, 0);
 }
 
+TEST(Scenario, SwitchingTheSchemeKeepsTheModelInsetPeriodAndLimits) {
+  Scenario s = parseScenario(
+      "mpc: {scheme: preview, inset: 0.03, dt: 0.01}\nplant: {type: robot}\n"
+      "limits: {lateral_max: 0.35, step_forward: 0.25}\n");
+  s.mpc.lipm.com_height = 0.75;
+  switchScheme(s, lipm::Scheme::Qp);
+  const lipm::MpcParams qp = lipm::MpcParams::defaults(lipm::Scheme::Qp);
+  EXPECT_EQ(s.mpc.scheme, lipm::Scheme::Qp);
+  EXPECT_EQ(s.mpc.N, qp.N);  // the new scheme's own horizon
+  EXPECT_DOUBLE_EQ(s.mpc.T, qp.T);
+  EXPECT_DOUBLE_EQ(s.mpc.inset, 0.03);
+  EXPECT_DOUBLE_EQ(s.mpc.control_period, 0.01);
+  EXPECT_DOUBLE_EQ(s.mpc.lipm.com_height, 0.75);
+  EXPECT_DOUBLE_EQ(s.lipmRun().mpc.limits.lateral_max, 0.35);
+  EXPECT_DOUBLE_EQ(s.lipmRun().mpc.limits.step_forward, 0.25);
+  EXPECT_TRUE(s.mpc.model_acceleration);  // auto: the model's for qp on the robot
+  switchScheme(s, lipm::Scheme::Preview);
+  EXPECT_FALSE(s.mpc.model_acceleration);  // and the measured one for preview
+  EXPECT_DOUBLE_EQ(s.lipmRun().mpc.limits.lateral_max, 0.35);
+}
+
 }  // namespace
 }  // namespace walk::scenario
