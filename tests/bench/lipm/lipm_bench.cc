@@ -175,8 +175,9 @@ void PredictionMatrices(benchmark::State& state) {
   }
   report(state, us);
 }
-void MpcAdaptiveStep(benchmark::State& state) {
-  MpcParams p = MpcParams::defaults(Scheme::Adaptive);
+// A 2000-tick pushed walk (push of state.range(0) % at tick 500) on the adaptive scheme with
+// parameters p: the time of every MPC step.
+void runAdaptiveWalk(benchmark::State& state, MpcParams p) {
   p.predict_horizon = false;
   const double dv = 0.01 * static_cast<double>(state.range(0)) * std::sqrt(2 * 9.81 * 0.5);
   std::vector<double> us;
@@ -196,6 +197,7 @@ void MpcAdaptiveStep(benchmark::State& state) {
   }
   report(state, us);
 }
+void MpcAdaptiveStep(benchmark::State& state) { runAdaptiveWalk(state, MpcParams::defaults(Scheme::Adaptive)); }
 BENCHMARK(MpcAdaptiveStep)->Arg(0)->Arg(15)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The same on the qp scheme's grid (N = 16, T = 0.1 s).
@@ -203,24 +205,7 @@ void MpcAdaptiveStepCoarse(benchmark::State& state) {
   MpcParams p = MpcParams::defaults(Scheme::Adaptive);
   p.N = 16;
   p.T = 0.1;
-  p.predict_horizon = false;
-  const double dv = 0.01 * static_cast<double>(state.range(0)) * std::sqrt(2 * 9.81 * 0.5);
-  std::vector<double> us;
-  for (auto _ : state) {
-    Mpc mpc(p);
-    mpc.setSchedule(makeWalk(WalkParams{}));
-    State x = State::Zero(), y = State::Zero();
-    MpcResult out;
-    for (std::int64_t k = 0; k < 2000; ++k) {
-      if (k == 500) y(1) += dv;
-      const auto t0 = Clock::now();
-      mpc.step(k, x, y, out);
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      x = integrate(x, out.jerk_x, p.control_period);
-      y = integrate(y, out.jerk_y, p.control_period);
-    }
-  }
-  report(state, us);
+  runAdaptiveWalk(state, p);
 }
 BENCHMARK(MpcAdaptiveStepCoarse)->Arg(0)->Arg(15)->Iterations(1)->Unit(benchmark::kMillisecond);
 

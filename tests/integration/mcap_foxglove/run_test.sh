@@ -6,18 +6,7 @@ set -u
 BIN=$1
 WORK=$2
 SRC=$3
-if ! command -v npm >/dev/null || ! command -v node >/dev/null; then
-  echo "SKIP: npm or node not installed; cannot run Foxglove's MCAP decoders"
-  exit 77
-fi
-mkdir -p "$WORK"
-NPM_DIR="$WORK/npm"
-if [ ! -d "$NPM_DIR/node_modules/@foxglove/omgidl-serialization" ]; then
-  mkdir -p "$NPM_DIR"
-  cp "$SRC/package.json" "$NPM_DIR/package.json"
-  (cd "$NPM_DIR" && timeout 300 npm install --no-audit --no-fund --prefix "$NPM_DIR") || {
-    echo "FAIL: npm install of @mcap/core / @foxglove/omgidl-serialization failed"; exit 1; }
-fi
+source "$(dirname "$0")/npm_setup.sh"
 
 source "$(dirname "$0")/../lib/domain.sh"
 walk_reserve_domain || exit 1

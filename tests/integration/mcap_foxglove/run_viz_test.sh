@@ -9,18 +9,7 @@ BIN=$1
 WORK=$2
 SRC=$3
 ROOT=$4
-if ! command -v npm >/dev/null || ! command -v node >/dev/null; then
-  echo "SKIP: npm or node not installed; cannot run Foxglove's MCAP decoders"
-  exit 77
-fi
-mkdir -p "$WORK"
-NPM_DIR="$WORK/npm"
-if [ ! -d "$NPM_DIR/node_modules/@foxglove/omgidl-serialization" ]; then
-  mkdir -p "$NPM_DIR"
-  cp "$SRC/package.json" "$NPM_DIR/package.json"
-  (cd "$NPM_DIR" && timeout 300 npm install --no-audit --no-fund --prefix "$NPM_DIR") || {
-    echo "FAIL: npm install of @mcap/core / @foxglove/omgidl-serialization failed"; exit 1; }
-fi
+source "$(dirname "$0")/npm_setup.sh"
 # The main scenario's push (2%, 2.5 s, 10 ms) on a short walk: one step, 4 s.
 cat > "$WORK/viz-walk.yaml" <<'YAML'
 name: viz-walk
