@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
   std::string security_dir;
-  std::vector<std::string> evaluate_only, wbc_args;
+  std::vector<std::string> evaluate_only, wbc_args, plant_args;
   int spin_us = -1;
   int rt_priority = -1;
   double owned_deadline_ms = -1;
@@ -143,14 +143,18 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority,
                  "with --realtime: SCHED_FIFO priority of the 1 kHz chain (plant P, walk-wbc P-1, walk-estimator "
                  "P-2, walk-mpc P-3, walk-recorder P-10; memory locked), so that other programs cannot delay a tick or "
-                 "starve the recording; 0 turns it off (default 80; a process that is not allowed warns and runs "
-                 "with normal scheduling)")
+                 "starve the recording; 0 turns it off. Default: 80 on the reduced plant; 0 on the robot, where five "
+                 "FIFO processes on two cores (a hot standby's two MPCs among them) missed more deadlines and fell "
+                 "where normal scheduling with polling walked (README, \"Real time\"). A process that is not "
+                 "allowed warns and runs with normal scheduling")
       ->check(CLI::Range(0, 99));
   app.add_option("--plan-owner-deadline", owned_deadline_ms,
                  "DDS deadline of mpc/com_plan in ms (env WALK_OWNED_DEADLINE_MS of the children): how long a "
                  "silent primary MPC keeps the stream before a hot standby takes over (default 20 with --realtime, "
                  "where the robot walks on during the hand-over; otherwise 0: the QoS file's 50)")
       ->check(CLI::Range(0.0, 60000.0));
+  app.add_option("--plant-arg", plant_args,
+                 "an extra argument for the plant, repeatable (e.g. --plant-arg=--drop-commands=0.05)");
   app.add_option("--wbc-arg", wbc_args,
                  "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
       ->allow_extra_args(false);
@@ -257,7 +261,10 @@ int main(int argc, char** argv) {
     };
     if (!evaluate_only.empty()) return evaluate(evaluate_only);
     std::vector<launcher::ProcessSpec> specs;
-    if (rt_priority < 0) rt_priority = 80;
+    // Measured (README, "Real time"): on the robot, FIFO made the pushed walk with a hot standby
+    // fall 2 of 3 times where normal scheduling walked 3 of 3; on the reduced plant FIFO is what
+    // keeps a restarted recorder gap-free beside two CPU hogs.
+    if (rt_priority < 0) rt_priority = robot ? 0 : 80;
     if (rt_priority > 0 && rt_priority < 11) throw std::invalid_argument("--rt-priority must be 0 or 11..99");
     // The recorder, in real time, under the chain but above every normal program: a starved
     // recorder loses the run.
@@ -327,6 +334,7 @@ int main(int argc, char** argv) {
                                 true};
     if (realtime) plant.argv.push_back("--realtime");
     rtArgs(plant, 0);
+    plant.argv.insert(plant.argv.end(), plant_args.begin(), plant_args.end());
     specs.push_back(plant);
     if (describe) {
       std::printf("plant=%s push=%d duration=%.6g ticks=%lld require=%s expect=%s\n", plant.name.c_str(),

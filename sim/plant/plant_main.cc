@@ -35,6 +35,16 @@ int main(int argc, char** argv) {
   double accuracy = 1e-2;
   app.add_option("--accuracy", accuracy, "integrator (CPodes) relative accuracy (default 1e-2)")
       ->check(CLI::Range(1e-6, 0.1));
+  double drop_commands = 0.0, hold_extrapolate = 0.02;
+  app.add_option("--drop-commands", drop_commands,
+                 "fault injection: treat this fraction of the joint commands (drawn from --seed) as lost, as a missed "
+                 "real-time deadline is (default 0)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--hold-extrapolate", hold_extrapolate,
+                 "a lost command: the servo reference goes on at its last velocity for this many seconds, then stops "
+                 "(0: stop at once)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-plant", [&] {
     walk::service::installStopHandlers();
@@ -50,6 +60,8 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.accuracy = accuracy;
     o.verbose = common.verbose;
+    o.drop_commands = drop_commands;
+    o.hold_extrapolate = hold_extrapolate;
     o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-plant", common.domain);
     walk::sim::PlantService plant(participant, o);
@@ -61,10 +73,11 @@ int main(int argc, char** argv) {
                       p.impulse.x(), p.impulse.y(), p.impulse.z());
       std::printf(
           "walk-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
-          "%llu perturbations applied; plant alone %.2f x real time (%.3f CPU s per simulated s)%s\n",
+          "%llu perturbations applied, %llu commands dropped; plant alone %.2f x real time (%.3f CPU s per simulated s)%s\n",
           static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
           static_cast<unsigned long long>(r.missed_deadlines),
-          static_cast<unsigned long long>(r.perturbations_applied), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
+          static_cast<unsigned long long>(r.perturbations_applied),
+          static_cast<unsigned long long>(r.dropped_commands), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
           r.fell ? "; FALL" : "");
       std::fflush(stdout);
       plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);

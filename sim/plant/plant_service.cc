@@ -64,6 +64,11 @@ PlantService::PlantService(dds::Participant& participant, PlantServiceOptions op
   state_msg_.q().resize(static_cast<std::size_t>(nj));
   state_msg_.qd().resize(static_cast<std::size_t>(nj));
   cmd_.hold = true;
+  drop_state_ = 0x5eed0000ull + opt_.seed;
+  if (!(opt_.drop_commands >= 0.0 && opt_.drop_commands <= 1.0))
+    throw std::invalid_argument("drop_commands must be in [0, 1], got " + std::to_string(opt_.drop_commands));
+  if (!(opt_.hold_extrapolate >= 0.0 && opt_.hold_extrapolate <= 1.0))
+    throw std::invalid_argument("hold_extrapolate must be in [0, 1] s, got " + std::to_string(opt_.hold_extrapolate));
   status_.publish(dds::status::kStarting);
 }
 
@@ -186,6 +191,7 @@ std::string PlantService::acceptCommand(const msg::JointCommand& c) {
       return "non-finite reference for joint " + plant_.jointNames()[j];
   }
   cmd_.hold = false;
+  held_for_ = 0.0;
   cmd_.q_ref = c.q_ref();
   cmd_.qd_ref = c.qd_ref();
   cmd_.tau_ff = c.tau_ff();
@@ -195,10 +201,27 @@ std::string PlantService::acceptCommand(const msg::JointCommand& c) {
 void PlantService::holdLastReference() {
   if (cmd_.hold) return;
   const double dt = plant_.config().dt;
+  // The servo reference goes on along its last velocity for hold_extrapolate seconds (a lost
+  // command in the middle of a swing must not brake the joints: a step of the damping term's
+  // velocity reference is a torque step of kd x qd_ref, which shakes the feet against the
+  // ground), then stops where it got to.
+  const bool extrapolate = held_for_ + 0.5 * dt < opt_.hold_extrapolate;
   for (std::size_t j = 0; j < cmd_.q_ref.size(); ++j) {
     cmd_.q_ref[j] += cmd_.qd_ref[j] * dt;
-    cmd_.qd_ref[j] = 0.0;
+    if (!extrapolate) cmd_.qd_ref[j] = 0.0;
   }
+  held_for_ += dt;
+}
+
+bool PlantService::dropThisCommand() {
+  if (opt_.drop_commands <= 0.0) return false;
+  // splitmix64: a fixed sequence per seed, so a lockstep run with lost commands is repeatable.
+  drop_state_ += 0x9e3779b97f4a7c15ull;
+  std::uint64_t z = drop_state_;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53 < opt_.drop_commands;
 }
 
 PlantServiceReport PlantService::run() {
@@ -232,6 +255,10 @@ PlantServiceReport PlantService::run() {
         continue;
       }
       if (c.tick() == k) got = true;  // commands for older ticks (late in real time) are dropped
+    }
+    if (got && dropThisCommand()) {
+      got = false;
+      ++report_.dropped_commands;
     }
     if (got) {
       const std::string err = acceptCommand(c);

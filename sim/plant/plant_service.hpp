@@ -16,8 +16,8 @@
 // Lockstep (default): state k is published, then the plant waits for the joint command that
 // answers k before it advances to k + 1. Real time: tick k is due at t0 + k ms of wall time; a
 // command that has not arrived by then (or within 0.6 ms of the state, when the tick itself
-// started late) is a missed deadline and the servos hold the last reference (its position at the
-// end of the previous tick, zero velocity, the last feed-forward).
+// started late) is a missed deadline and the servos go on along the last reference at its
+// velocity (and with its feed-forward) for hold_extrapolate seconds, then hold its position.
 
 #include <cstdint>
 #include <map>
@@ -50,6 +50,12 @@ struct PlantServiceOptions {
   /// (Fig. 2 difference within 1 mm, same estimator errors) at 3.5x the speed.
   double accuracy = 1e-2;
   bool verbose = false;
+  /// Fault injection: this fraction of the joint commands (drawn with `seed`) is treated as lost
+  /// after it arrived, as a missed real-time deadline would be; deterministic in lockstep.
+  double drop_commands = 0.0;
+  /// How a lost command is held (see holdLastReference): extrapolate the last reference at its
+  /// velocity for this long [s], then hold its position (0: hold at once with zero velocity).
+  double hold_extrapolate = 0.02;
 };
 
 struct PlantServiceReport {
@@ -57,6 +63,7 @@ struct PlantServiceReport {
   std::uint64_t missed_deadlines = 0;
   std::uint64_t perturbations_applied = 0;
   std::uint64_t rejected_commands = 0;
+  std::uint64_t dropped_commands = 0;  ///< lost on purpose (PlantServiceOptions::drop_commands)
   double wall_s = 0;
   double real_time_factor = 0;       ///< simulated / wall time of the whole loop
   double plant_real_time_factor = 0; ///< simulated / wall time spent in Plant::step alone
@@ -82,6 +89,7 @@ class PlantService {
   /// Fills cmd_ from a received command; "" or the reason it was rejected.
   std::string acceptCommand(const msg::JointCommand& c);
   void holdLastReference();
+  bool dropThisCommand();
 
   PlantServiceOptions opt_;
   Plant plant_;
@@ -95,6 +103,8 @@ class PlantService {
   dds::Reader<msg::ServiceStatus> status_reader_;
 
   JointCommand cmd_;
+  double held_for_ = 0.0;  ///< [s] the current command has been held (extrapolated) this long
+  std::uint64_t drop_state_ = 0;  ///< generator of drop_commands
   std::set<std::uint32_t> seen_perturbations_;
   PlantServiceReport report_;
   msg::PlantState state_msg_;
