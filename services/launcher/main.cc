@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
   std::string security_dir;
-  std::vector<std::string> evaluate_only, wbc_args, plant_args;
+  std::vector<std::string> evaluate_only, wbc_args, plant_args, mpc_args, estimator_args;
   int spin_us = -1;
   int rt_priority = -1;
   double owned_deadline_ms = -1;
@@ -155,6 +155,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60000.0));
   app.add_option("--plant-arg", plant_args,
                  "an extra argument for the plant, repeatable (e.g. --plant-arg=--drop-commands=0.05)");
+  app.add_option("--mpc-arg", mpc_args,
+                 "an extra argument for the primary walk-mpc, repeatable (e.g. --mpc-arg=--corrupt-at=1.0)");
+  app.add_option("--estimator-arg", estimator_args,
+                 "an extra argument for walk-estimator, repeatable (e.g. --estimator-arg=--corrupt-at=1.0)");
   app.add_option("--wbc-arg", wbc_args,
                  "an extra argument for walk-wbc, repeatable (e.g. --wbc-arg=--stabilizer, --wbc-arg=--no-pipeline)")
       ->allow_extra_args(false);
@@ -284,8 +288,10 @@ int main(int argc, char** argv) {
     }
     specs.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, false});
     specs.push_back({"walk-estimator", {exe("walk-estimator"), "--domain", dom, "--scenario", scen}, false});
+    specs.back().argv.insert(specs.back().argv.end(), estimator_args.begin(), estimator_args.end());
     specs.push_back({"walk-mpc", {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--strength", "100"}, false});
     if (mpc_die_at >= 0) specs.back().argv.insert(specs.back().argv.end(), {"--die-at", std::to_string(mpc_die_at)});
+    specs.back().argv.insert(specs.back().argv.end(), mpc_args.begin(), mpc_args.end());
     if (standby) {
       specs.push_back({"walk-mpc-standby",
                        {exe("walk-mpc"), "--domain", dom, "--scenario", scen, "--name", "walk-mpc-standby",

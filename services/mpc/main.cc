@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
   double die_at = -1.0;
   app.add_option("--die-at", die_at,
                  "fault injection for tests: SIGKILL itself at this plant time [s] (default: never)");
+  double corrupt_at = -1.0;
+  app.add_option("--corrupt-at", corrupt_at,
+                 "fault injection for tests: the plan at this plant time [s] goes out with a NaN jerk and horizon "
+                 "(default: never)");
   app.add_option("--scheme", scheme, "override the scenario's scheme")->check(CLI::IsMember({"tracking", "preview", "qp", "adaptive"}));
   app.add_option("--T", T, "override the horizon interval [s]");
   app.add_option("--N", N, "override the horizon length");
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     walk::dds::Participant participant(name, common.domain);
     walk::mpc::MpcService svc(participant, sc, name, strength);
     svc.setDieAt(die_at);
+    svc.setCorruptAt(corrupt_at);
     svc.setFlowControl(!realtime);
     if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
       svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
+#include <limits>
 
 #include <chrono>
 #include <cmath>
@@ -112,7 +113,15 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   out_.iterations(result_.iterations);
   out_.active_constraints(result_.active_constraints);
   if (published_ == 0) service::requireMatchedReaders("walk-mpc", plan_writer_.base(), std::chrono::milliseconds(3000));
-  plan_writer_.write(out_);
+  if (corrupt_at_ >= 0.0 && std::fabs(s.time() - corrupt_at_) < 0.5 * service::kPlantDt) {
+    msg::ComPlan bad = out_;  // fault injection: the next plan is valid again
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    bad.jerk(vec3(nan, nan, 0.0));
+    if (!bad.horizon().empty()) bad.horizon()[0].com_position(vec3(nan, nan, sc_.mpc.lipm.com_height));
+    plan_writer_.write(bad);
+  } else {
+    plan_writer_.write(out_);
+  }
   have_out_ = true;
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.

@@ -65,12 +65,16 @@ class MpcService {
   /// Fault injection for tests: the process kills itself (SIGKILL) on the first CoM state of an
   /// MPC tick at or after plant time `t` [s]; < 0 never.
   void setDieAt(double t) { die_at_ = t; }
+  /// Fault injection (tests): the plan of the MPC tick at this plant time [s] goes out with a NaN
+  /// jerk and first horizon state, as a broken writer would send it.
+  void setCorruptAt(double t) { corrupt_at_ = t; }
   /// Lockstep (default): every 200 plans, wait up to 0.5 s until every reader has acknowledged.
   /// Off in real time, where a dead reader would hold the loop that long.
   void setFlowControl(bool on) { flow_.setEnabled(on); }
 
  private:
   double die_at_ = -1.0;
+  double corrupt_at_ = -1.0;
 };
 
 }  // namespace walk::mpc

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "dds/topics.hpp"
 #include "service/service.hpp"
@@ -89,6 +90,11 @@ bool Estimator::step(std::chrono::milliseconds timeout) {
       status_.publishError(dds::status::kDegraded, "tick " + std::to_string(s.tick()) + ": " + err);
   }
   if (published_ == 0) service::requireMatchedReaders("walk-estimator", com_writer_.base(), std::chrono::milliseconds(3000));
+  if (corrupt_at_ >= 0.0 && std::fabs(s.time() - corrupt_at_) < 0.5e-3) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out.com_position(vec3(nan, nan, out.com_position().z()));
+    out.quality(1.0);
+  }
   com_writer_.write(out);
   ++published_;
   // Bound how far any reader (the recorder) can fall behind: see walk-lipm-plant.

@@ -49,6 +49,9 @@ class Estimator {
   /// Lockstep (default): every 1000 states, wait up to 0.5 s until every reader (the recorder)
   /// has acknowledged. Off in real time, where a dead reader would hold the loop that long.
   void setFlowControl(bool on) { flow_.setEnabled(on); }
+  /// Fault injection (tests): the CoM state of the tick at this plant time [s] goes out with a NaN
+  /// position and quality 1, as a broken writer would send it (the estimator's own check skipped).
+  void setCorruptAt(double t) { corrupt_at_ = t; }
   bool waitForPeers(std::chrono::milliseconds timeout);
   /// One tick: waits up to `timeout` for a plant state; publishes its ComState (quality 0, status
   /// degraded, when the source failed or the state is out of range). Returns false on timeout.
@@ -66,6 +69,7 @@ class Estimator {
   dds::StatusPublisher status_;
   lipm::SupportSchedule schedule_;
   bool have_plan_ = false;
+  double corrupt_at_ = -1.0;
   std::uint64_t published_ = 0;
   service::FlowControl flow_{"walk-estimator", 1000};
   std::uint64_t rejected_ = 0;

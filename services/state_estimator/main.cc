@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime,
                "the plant runs by the wall clock: no flow-control waits for slow readers (in lockstep, every 1000 "
                "states, up to 0.5 s until every reader has acknowledged)");
+  double corrupt_at = -1.0;
+  app.add_option("--corrupt-at", corrupt_at,
+                 "fault injection for tests: the CoM state at this plant time [s] goes out with a NaN position "
+                 "(default: never)");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-estimator", [&] {
     walk::service::installStopHandlers();
@@ -42,6 +46,7 @@ int main(int argc, char** argv) {
     walk::dds::Participant participant("walk-estimator", common.domain);
     walk::estimator::Estimator est(participant, sc, source);
     est.setFlowControl(!realtime);
+    est.setCorruptAt(corrupt_at);
     const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
     if (!est.waitForPeers(timeout)) {
       est.status().publishError(walk::dds::status::kFailed, "no plant/state writer or com_state reader appeared");

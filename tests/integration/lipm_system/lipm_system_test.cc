@@ -12,12 +12,18 @@
 #include <sstream>
 #include <thread>
 
+#include <csignal>
+#include <unistd.h>
+
 #include "../common/harness.hpp"
 #include "dds/participant.hpp"
 #include "dds/raw.hpp"
+#include "dds/status_publisher.hpp"
 #include "dds/topics.hpp"
-#include "mcap/mcap.hpp"
 #include "dds/types.hpp"
+#include "dds/writer.hpp"
+#include "mcap/mcap.hpp"
+#include "service/service.hpp"
 #include "services/launcher/evaluate.hpp"
 
 namespace fs = std::filesystem;
@@ -441,6 +447,166 @@ TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
   EXPECT_LT(missed, kRealTimeMissedMax) << plant_log;
   // Real time means about 10 s of wall time for 10 s of walk.
   EXPECT_NE(plant_log.find("real-time factor 1.0"), std::string::npos) << plant_log;
+}
+
+}  // namespace
+
+namespace {
+
+// One bad sample on the wire, sent by a broken writer (fault injection: --corrupt-at of
+// walk-estimator or walk-mpc, a NaN in the CoM state or in the plan of the MPC tick at 1.0 s):
+// the reader rejects it, says why on system/status (degraded), keeps the last valid input, the
+// lockstep run goes on to the end, and the recording keeps the bad sample as it arrived.
+struct BadSampleRun {
+  walk::testing::RunResult launch;
+  std::map<std::uint64_t, walk::msg::ComPlan> plans;    // by tick
+  std::map<std::uint64_t, walk::msg::ComState> states;  // by tick
+  std::vector<walk::msg::ServiceStatus> degraded;
+  std::uint64_t truth_ticks = 0;
+  bool truth_finite = true;
+};
+
+BadSampleRun runWithBadSample(const std::string& name, const std::string& flag) {
+  BadSampleRun b;
+  const std::string out = outDir(name);
+  b.launch = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/canonical-qp.yaml", "--out", out, flag}, 120,
+                 out + "/launch.txt");
+  if (!fs::exists(out + "/run.mcap")) return b;
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch) continue;
+    if (ch->topic == walk::dds::topics::kComPlan) {
+      walk::msg::ComPlan p;
+      if (walk::dds::decodeCdr(m.data, p)) b.plans.emplace(p.tick(), p);
+    } else if (ch->topic == walk::dds::topics::kComState) {
+      walk::msg::ComState s;
+      if (walk::dds::decodeCdr(m.data, s)) b.states.emplace(s.tick(), s);
+    } else if (ch->topic == walk::dds::topics::kStatus) {
+      walk::msg::ServiceStatus s;
+      if (walk::dds::decodeCdr(m.data, s) && s.state() == walk::dds::status::kDegraded) b.degraded.push_back(s);
+    } else if (ch->topic == walk::dds::topics::kGroundTruth) {
+      walk::msg::GroundTruth g;
+      if (!walk::dds::decodeCdr(m.data, g)) continue;
+      ++b.truth_ticks;
+      b.truth_finite = b.truth_finite && std::isfinite(g.com_position().x()) && std::isfinite(g.com_position().y());
+    }
+  }
+  return b;
+}
+
+bool saidDegraded(const BadSampleRun& b, const std::string& who, const std::string& reason) {
+  for (const auto& s : b.degraded)
+    if (s.who() == who && s.last_error().find(reason) != std::string::npos) return true;
+  return false;
+}
+
+TEST(LipmSystem, BadComStateOnTheWireKeepsTheLastValidPlan) {
+  const auto b = runWithBadSample("bad-com-state", "--estimator-arg=--corrupt-at=1.0");
+  ASSERT_FALSE(b.launch.timed_out) << b.launch.output;
+  EXPECT_EQ(b.launch.exit_code, 0) << b.launch.output;
+  // The recording holds the bad state as it arrived.
+  ASSERT_EQ(b.states.count(1000), 1u);
+  EXPECT_TRUE(std::isnan(b.states.at(1000).com_position().x()));
+  EXPECT_EQ(b.states.count(10000), 1u) << "the run did not go on to the end";
+  // The MPC answered tick 1000 with the last valid plan (tick 995's jerk, to the bit) and said so.
+  ASSERT_EQ(b.plans.count(995), 1u);
+  ASSERT_EQ(b.plans.count(1000), 1u);
+  const auto& held = b.plans.at(1000);
+  EXPECT_EQ(held.status(), "invalid_input");
+  EXPECT_EQ(held.jerk().x(), b.plans.at(995).jerk().x());
+  EXPECT_EQ(held.jerk().y(), b.plans.at(995).jerk().y());
+  EXPECT_NE(held.jerk().y(), 0.0) << "a held zero jerk would not tell which plan was kept";
+  EXPECT_TRUE(saidDegraded(b, "walk-mpc", "com_state tick 1000 rejected: com_state.com_position is not finite"));
+  // The next tick plans again from a valid state.
+  ASSERT_EQ(b.plans.count(1005), 1u);
+  EXPECT_EQ(b.plans.at(1005).status(), "ok");
+  EXPECT_EQ(b.truth_ticks, 10001u);
+  EXPECT_TRUE(b.truth_finite);
+}
+
+TEST(LipmSystem, BadPlanOnTheWireKeepsThePreviousJerk) {
+  const auto b = runWithBadSample("bad-com-plan", "--mpc-arg=--corrupt-at=1.0");
+  ASSERT_FALSE(b.launch.timed_out) << b.launch.output;
+  EXPECT_EQ(b.launch.exit_code, 0) << b.launch.output;
+  // The recording holds the bad plan as it arrived; the plant did not integrate it.
+  ASSERT_EQ(b.plans.count(1000), 1u);
+  EXPECT_TRUE(std::isnan(b.plans.at(1000).jerk().y()));
+  EXPECT_TRUE(saidDegraded(b, "walk-lipm-plant",
+                           "plan for tick 1000 rejected: com_plan.jerk is not finite; holding the previous jerk"));
+  ASSERT_EQ(b.plans.count(1005), 1u);
+  EXPECT_TRUE(std::isfinite(b.plans.at(1005).jerk().y()));
+  EXPECT_EQ(b.truth_ticks, 10001u);
+  EXPECT_TRUE(b.truth_finite) << "a NaN jerk reached the plant's state";
+  // Exactly one bad plan: nobody else complained.
+  for (const auto& s : b.degraded)
+    EXPECT_EQ(s.last_error().find("plan for tick 1000"), 0u) << s.who() << ": " << s.last_error();
+}
+
+}  // namespace
+
+namespace {
+
+// The writers' flow control (service::FlowControl, every 1000th sample in lockstep) with a reader
+// that stops answering (walk-recorder SIGSTOPped: it stays matched, its acknowledgments stop): the
+// first wait times out after 0.5 s, the next ones wait 20 ms only, and once the reader answers
+// again a stall waits 0.5 s again (README, "Hot standby": the stall after a failover).
+TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseconds) {
+  const std::string out = outDir("flow-control");
+  const int domain = 205 + static_cast<int>(getpid() % 25);
+  auto rec = start({kBin + "/walk-recorder", "--domain", std::to_string(domain), "--out", out + "/run.mcap"},
+                   out + "/recorder.txt");
+  double waits[6] = {0, 0, 0, 0, 0, 0};
+  double caught_up_s = 0;
+  {
+    walk::dds::Participant participant("flow-control-test", domain);
+    walk::dds::Writer<walk::msg::ComState> writer(participant, walk::dds::topics::kComState);
+    ASSERT_TRUE(writer.waitForMatched(1, std::chrono::seconds(20))) << "the recorder never subscribed";
+    walk::service::FlowControl flow("flow-control-test", 1);
+    walk::msg::ComState s;
+    std::uint64_t n = 0;
+    const auto timedWrite = [&] {
+      s.tick(n);
+      writer.write(s);
+      const auto t0 = std::chrono::steady_clock::now();
+      flow.afterWrite(writer.base(), ++n);
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    waits[0] = timedWrite();  // the reader answers
+    kill(rec.pid, SIGSTOP);
+    waits[1] = timedWrite();  // stalled: the 0.5 s wait times out
+    waits[2] = timedWrite();  // then 20 ms only
+    waits[3] = timedWrite();
+    kill(rec.pid, SIGCONT);
+    // Answering again: the reader catches up (repairs of what it missed), then a write is
+    // acknowledged within the 20 ms and the 0.5 s wait is armed again.
+    const auto resumed = std::chrono::steady_clock::now();
+    for (int i = 0; i < 200; ++i) {
+      waits[4] = timedWrite();
+      if (waits[4] < 0.019) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    caught_up_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - resumed).count();
+    kill(rec.pid, SIGSTOP);
+    waits[5] = timedWrite();
+    kill(rec.pid, SIGCONT);
+  }
+  kill(rec.pid, SIGTERM);
+  const auto rr = rec.wait(20);
+  std::printf("flow-control waits: live %.4f s; stalled %.4f, %.4f, %.4f s; live again %.4f s (caught up after %.3f s); "
+              "stalled again %.4f s\n",
+              waits[0], waits[1], waits[2], waits[3], waits[4], caught_up_s, waits[5]);
+  EXPECT_LT(waits[0], 0.3);
+  EXPECT_GE(waits[1], 0.5);
+  EXPECT_LT(waits[1], 1.5);
+  for (const int i : {2, 3}) {
+    EXPECT_GE(waits[i], 0.02) << i;
+    EXPECT_LT(waits[i], 0.3) << i;
+  }
+  EXPECT_LT(waits[4], 0.019) << "the resumed reader never acknowledged within 20 ms (" << caught_up_s << " s)";
+  EXPECT_GE(waits[5], 0.5);
+  EXPECT_LT(waits[5], 1.5);
+  EXPECT_EQ(rr.exit_code, 0) << rr.output;
 }
 
 }  // namespace

@@ -360,6 +360,39 @@ TEST(RobotSystem, LostCommandsAreBridgedByTheLastReferencesVelocity) {
   }
 }
 
+// A bad plan on the wire (fault injection: walk-mpc --corrupt-at, a NaN jerk and horizon in the plan
+// of the MPC tick at 3.0 s, in the first single support): walk-wbc rejects it, says why on
+// system/status (degraded), walks on with the last valid plan, and the recording keeps the bad
+// plan as it arrived.
+TEST(RobotSystem, BadPlanOnTheWireIsRejectedAndTheWalkGoesOn) {
+  const std::string out = outDir("robot-bad-plan");
+  const auto r = launch("robot-canonical-qp.yaml", out, {"--mpc-arg=--corrupt-at=3.0"});
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  bool bad_recorded = false, said = false;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch) continue;
+    if (ch->topic == walk::dds::topics::kComPlan) {
+      walk::msg::ComPlan p;
+      ASSERT_TRUE(walk::dds::decodeCdr(m.data, p));
+      if (p.tick() == 3000) bad_recorded = std::isnan(p.jerk().y());
+    } else if (ch->topic == walk::dds::topics::kStatus) {
+      walk::msg::ServiceStatus st;
+      ASSERT_TRUE(walk::dds::decodeCdr(m.data, st));
+      said = said || (st.who() == "walk-wbc" && st.state() == "degraded" &&
+                      st.last_error() == "com_plan tick 3000 rejected: com_plan.jerk is not finite; the last valid "
+                                         "plan goes on");
+    }
+  }
+  EXPECT_TRUE(bad_recorded) << "the recording does not hold the bad plan of tick 3000";
+  EXPECT_TRUE(said) << "walk-wbc did not say degraded with the reason";
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6);
+}
+
 // Real time with every process: the plant paced by the wall clock, late commands missed and
 // counted; the qp walk completes on this 2-core machine (README, speed). Missed deadlines depend
 // on the machine (measured 1-80 of 10 000 on this one idle, 625 beside one CPU hog); the bound is
