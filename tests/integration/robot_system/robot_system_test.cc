@@ -80,6 +80,12 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // Sagittally the swing leg: 3.7-4.8 cm, not within the paper's 2 cm (README).
   EXPECT_GT(e.max_model_cop_vs_lipm_x, 0.02);
   EXPECT_LT(e.max_model_cop_vs_lipm_x, 0.048 + 0.005);
+  // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 10.5 /
+  // 6.8 / 9.5 cm, RMS 3.9 / 1.9 / 2.8 cm). What the CoP inset has to absorb; 1 cm and 5 mm of margin.
+  const std::map<std::string, double> contact_max = {{"tracking", 0.105}, {"preview", 0.068}, {"qp", 0.095}};
+  const std::map<std::string, double> contact_rms = {{"tracking", 0.039}, {"preview", 0.019}, {"qp", 0.028}};
+  EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
+  EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // The smallest CoP margin in the true support (README: tracking 0.01 mm, preview 12.5 mm, qp
   // 5.4 mm), the tracking walk's edge contact within walk-robot-eval's 0.5 mm edge tolerance.
   const std::map<std::string, double> margin_min = {{"tracking", -5e-4}, {"preview", 0.010}, {"qp", 0.004}};
