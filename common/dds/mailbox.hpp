@@ -10,17 +10,36 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <algorithm>
 
 namespace walk::dds {
+
+/// WALK_DDS_SPIN_US (set by walk-launch --spin-us for its children): how long a reader polls for
+/// its next sample before it sleeps, in microseconds. Unset or empty: 0. Anything but a whole
+/// number in [0, 100000] is an error naming the variable (thrown at setup, when a reader is made).
+inline long spinMicrosecondsFromEnv() {
+  const char* e = std::getenv("WALK_DDS_SPIN_US");
+  if (e == nullptr || *e == '\0') return 0;
+  char* end = nullptr;
+  const long v = std::strtol(e, &end, 10);
+  if (end == e || *end != '\0' || v < 0 || v > 100000)
+    throw std::invalid_argument(std::string("WALK_DDS_SPIN_US='") + e +
+                                "' is not a polling time in microseconds (a whole number in [0, 100000])");
+  return v;
+}
 
 /// Producer: push() (the DDS listener thread). Consumer: take(), waitForSample(), latest().
 /// When full, push() drops the oldest queued sample and counts it in dropped().
 template <class T>
 class Mailbox {
  public:
-  explicit Mailbox(std::size_t capacity) : capacity_(capacity == 0 ? 1 : capacity) {}
+  /// Setup-only. `spin_us`: how long waitForSample polls before it sleeps (default: the
+  /// environment's, spinMicrosecondsFromEnv()).
+  explicit Mailbox(std::size_t capacity, long spin_us = spinMicrosecondsFromEnv())
+      : capacity_(capacity == 0 ? 1 : capacity), spin_us_(spin_us < 0 ? 0 : spin_us) {}
 
   void push(T&& sample) {
     {
@@ -86,15 +105,13 @@ class Mailbox {
     return dropped_;
   }
   std::size_t capacity() const { return capacity_; }
+  long spinMicroseconds() const { return spin_us_; }
 
  private:
-  // Spin-then-block (env WALK_DDS_SPIN_US, default 0): poll, yielding the CPU, before sleeping.
+  // Spin-then-block (spin_us_, default 0): poll, yielding the CPU, before sleeping.
   template <class Rep, class Period>
   void spin(std::chrono::duration<Rep, Period> timeout) const {
-    static const long spin_us = [] {
-      const char* e = std::getenv("WALK_DDS_SPIN_US");
-      return e ? std::atol(e) : 0L;
-    }();
+    const long spin_us = spin_us_;
     if (spin_us <= 0) return;
     const auto until = std::chrono::steady_clock::now() +
                        std::min<std::chrono::steady_clock::duration>(
@@ -105,6 +122,7 @@ class Mailbox {
   }
 
   const std::size_t capacity_;
+  const long spin_us_;
   std::atomic<std::size_t> size_{0};
   mutable std::mutex mutex_;
   std::condition_variable cv_;

@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -57,6 +58,29 @@ void expectStateEq(const PlantState& a, const PlantState& b) {
   EXPECT_EQ(a.imu_angular_velocity().z(), b.imu_angular_velocity().z());
   EXPECT_EQ(a.ankle_left().force().z(), b.ankle_left().force().z());
   EXPECT_EQ(a.ankle_right().torque().x(), b.ankle_right().torque().x());
+}
+
+// WALK_DDS_SPIN_US is read once per reader, at setup, and validated: a bad value is an error
+// naming the variable, not a silent 0 (std::atol) or a negative spin.
+TEST(Mailbox, SpinTimeFromTheEnvironmentIsValidated) {
+  const char* saved = std::getenv("WALK_DDS_SPIN_US");
+  const std::string keep = saved ? saved : "";
+  unsetenv("WALK_DDS_SPIN_US");
+  EXPECT_EQ(Mailbox<int>(4).spinMicroseconds(), 0);
+  setenv("WALK_DDS_SPIN_US", "250", 1);
+  EXPECT_EQ(Mailbox<int>(4).spinMicroseconds(), 250);
+  EXPECT_EQ(Mailbox<int>(4, 0).spinMicroseconds(), 0);  // an explicit value wins
+  for (const char* bad : {"abc", "12x", "-5", "100001", " "}) {
+    setenv("WALK_DDS_SPIN_US", bad, 1);
+    try {
+      Mailbox<int> box(4);
+      ADD_FAILURE() << "'" << bad << "' accepted as " << box.spinMicroseconds();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("WALK_DDS_SPIN_US"), std::string::npos) << e.what();
+    }
+  }
+  if (saved) setenv("WALK_DDS_SPIN_US", keep.c_str(), 1);
+  else unsetenv("WALK_DDS_SPIN_US");
 }
 
 TEST(Mailbox, DropsOldestWhenFull) {
