@@ -1,5 +1,9 @@
 #include "dds/types.hpp"
 
+#include "dds/malformed.hpp"
+
+#include <atomic>
+#include <cstring>
 #include <memory>
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
@@ -9,9 +13,35 @@
 
 namespace walk::dds {
 
+namespace {
+
+// The generated type support with its failures counted: a payload that does not deserialize is
+// refused (false, Fast DDS drops it) whatever the generated code throws.
+template <class PubSubType>
+class Counted final : public PubSubType {
+ public:
+  explicit Counted(std::atomic<std::uint64_t>* failures) : failures_(failures) {}
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = PubSubType::deserialize(payload, data);
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok) failures_->fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+
+ private:
+  std::atomic<std::uint64_t>* failures_;
+};
+
+}  // namespace
+
 #define WALK_DDS_DEFINE_MSG(T)                                                  \
+  static std::atomic<std::uint64_t> malformed_##T{0};                           \
   eprosima::fastdds::dds::TopicDataType* MsgType<walk::msg::T>::make() {        \
-    return new walk::msg::T##PubSubType();                                      \
+    return new Counted<walk::msg::T##PubSubType>(&malformed_##T);               \
   }
 WALK_DDS_DEFINE_MSG(Vec3)
 WALK_DDS_DEFINE_MSG(Quat)
@@ -29,6 +59,22 @@ WALK_DDS_DEFINE_MSG(Perturbation)
 WALK_DDS_DEFINE_MSG(WalkCommand)
 WALK_DDS_DEFINE_MSG(ServiceStatus)
 #undef WALK_DDS_DEFINE_MSG
+
+std::uint64_t malformedSamples(const char* type_name) {
+#define WALK_DDS_COUNT(T) \
+  if (std::strcmp(type_name, MsgType<walk::msg::T>::kName) == 0) return malformed_##T.load(std::memory_order_relaxed);
+  WALK_DDS_COUNT(PlantState)
+  WALK_DDS_COUNT(GroundTruth)
+  WALK_DDS_COUNT(ComState)
+  WALK_DDS_COUNT(FootstepPlan)
+  WALK_DDS_COUNT(ComPlan)
+  WALK_DDS_COUNT(JointCommand)
+  WALK_DDS_COUNT(Perturbation)
+  WALK_DDS_COUNT(WalkCommand)
+  WALK_DDS_COUNT(ServiceStatus)
+#undef WALK_DDS_COUNT
+  return 0;
+}
 
 eprosima::fastdds::dds::TopicDataType* MsgType<foxglove::SceneUpdate>::make() {
   return new foxglove::SceneUpdatePubSubType();

@@ -75,6 +75,9 @@ std::string Evaluation::toJson() const {
      << (fell ? "true" : "false") << ",\"max_tilt_deg\":" << max_tilt_deg << ",\"min_com_height\":" << min_com_height
      << ",\"min_margin_true_outside_impact\":" << min_margin_true_outside_impact
      << ",\"relaxed_plans\":" << relaxed_plans;
+  if (!verdict_by.empty())
+    os << ",\"verdict_by\":\"" << verdict_by << "\",\"plan_check\":{\"survived\":"
+       << (plan_check_survived ? "true" : "false") << ",\"reason\":\"" << plan_check_reason << "\"}";
   if (failover_ms >= 0) os << ",\"failover_ms\":" << failover_ms;
   if (command_latency.count > 0)
     os << ",\"command_latency\":{\"topic\":\"" << command_latency.topic << "\",\"ticks\":" << command_latency.count

@@ -28,6 +28,21 @@ std::string Child::describe() const {
 
 bool Child::clean() const { return exited && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
 
+const char* toString(Role r) {
+  switch (r) {
+    case Role::Recorder: return "recorder";
+    case Role::Planner: return "planner";
+    case Role::Estimator: return "estimator";
+    case Role::Mpc: return "mpc";
+    case Role::Injector: return "injector";
+    case Role::Controller: return "controller";
+    case Role::Viz: return "viz";
+    case Role::Plant: return "plant";
+    case Role::Tool: return "tool";
+  }
+  return "?";
+}
+
 Child startChild(const ProcessSpec& spec, const std::string& log_path) {
   Child c;
   c.spec = spec;
@@ -36,6 +51,17 @@ Child startChild(const ProcessSpec& spec, const std::string& log_path) {
   std::vector<char*> argv;
   for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child's environment, built here: between fork and exec only async-signal-safe calls.
+  std::vector<std::string> env_strings;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    const std::string kv(*e);
+    if (spec.env.count(kv.substr(0, kv.find('='))) == 0) env_strings.push_back(kv);
+  }
+  for (const auto& [k, v] : spec.env)
+    if (!v.empty()) env_strings.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
@@ -51,7 +77,7 @@ Child startChild(const ProcessSpec& spec, const std::string& log_path) {
     if (devnull >= 0) dup2(devnull, STDIN_FILENO);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     dprintf(STDERR_FILENO, "cannot start %s: %s\n", argv[0], std::strerror(errno));
     _exit(127);
   }

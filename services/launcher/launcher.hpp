@@ -4,16 +4,23 @@
 // launcher even if it is killed; on SIGINT/SIGTERM the launcher stops its children (SIGTERM, then
 // SIGKILL after a grace period) and removes stale Fast DDS shared-memory segments.
 
+#include <map>
 #include <string>
 #include <sys/types.h>
 #include <vector>
 
 namespace walk::launcher {
 
+/// What a process is to the run (the supervision policy is keyed on it, see topology.hpp).
+enum class Role { Recorder, Planner, Estimator, Mpc, Injector, Controller, Viz, Plant, Tool };
+const char* toString(Role r);
+
 struct ProcessSpec {
   std::string name;               ///< service name, e.g. walk-mpc
   std::vector<std::string> argv;  ///< argv[0] is the executable path
-  bool is_plant = false;          ///< the run ends when the plant exits
+  Role role = Role::Tool;
+  /// Set in the child before it starts ("" unsets); on top of the launcher's environment.
+  std::map<std::string, std::string> env;
 };
 
 struct Child {

@@ -55,9 +55,10 @@ int main(int argc, char** argv) {
     svc.status().publish(walk::dds::status::kReady);
     while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(20));
     svc.status().publish(walk::dds::status::kDone);
-    std::fprintf(stderr, "%s: published %llu plans and %llu repeats\n", name.c_str(),
-                 static_cast<unsigned long long>(svc.plansPublished()),
-                 static_cast<unsigned long long>(svc.plansRepeated()));
+    std::fprintf(stderr, "%s: published %llu plans and %llu repeats; %llu malformed com_state samples refused\n",
+                 name.c_str(), static_cast<unsigned long long>(svc.plansPublished()),
+                 static_cast<unsigned long long>(svc.plansRepeated()),
+                 static_cast<unsigned long long>(svc.malformedStates()));
     svc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;
   });

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "dds/malformed.hpp"
 #include "dds/topics.hpp"
 #include "service/service.hpp"
 
@@ -61,7 +62,17 @@ bool MpcService::waitForPeers(std::chrono::milliseconds timeout) {
   return true;
 }
 
+std::uint64_t MpcService::malformedStates() const { return dds::malformedSamples(dds::MsgType<msg::ComState>::kName); }
+
 bool MpcService::step(std::chrono::milliseconds timeout) {
+  if (const auto bad = malformedStates(); bad > malformed_reported_) {
+    // Said on the first and then on every 1000th: a flood must not flood system/status too.
+    if (malformed_reported_ == 0 || bad / 1000 > malformed_reported_ / 1000)
+      status_.publishError(dds::status::kDegraded, std::to_string(bad) + " malformed " +
+                                                       std::string(dds::topics::kComState) +
+                                                       " samples refused (a foreign or broken writer)");
+    malformed_reported_ = bad;
+  }
   msg::ComState s;
   if (!com_reader_.waitForSample(s, timeout)) {
     if (have_out_) {

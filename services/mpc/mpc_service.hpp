@@ -40,6 +40,8 @@ class MpcService {
   dds::StatusPublisher& status() { return status_; }
   std::uint64_t plansPublished() const { return published_; }
   std::uint64_t plansRepeated() const { return repeated_; }
+  /// estimator/com_state samples that did not deserialize (a foreign or broken writer), refused.
+  std::uint64_t malformedStates() const;
 
  private:
   void takePlans();
@@ -60,6 +62,7 @@ class MpcService {
   service::FlowControl flow_{"walk-mpc", 200};
   std::uint64_t repeated_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t malformed_reported_ = 0;
   bool have_out_ = false;
  public:
   /// Fault injection for tests: the process kills itself (SIGKILL) on the first CoM state of an

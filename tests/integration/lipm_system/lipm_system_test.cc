@@ -610,3 +610,79 @@ TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseco
 }
 
 }  // namespace
+
+namespace {
+
+// A foreign participant floods estimator/com_state, under our type name, with samples that do not
+// deserialize (a 3-byte body after the CDR header), every 0.1 ms while a lockstep walk runs:
+// walk-mpc refuses and counts them (its log, and degraded on system/status), the walk is the same
+// as walk-lipm's to 1e-8 m, and every tick is recorded.
+TEST(LipmSystem, MalformedSamplesFromAForeignWriterAreRefusedAndCounted) {
+  const std::string scenario = kSrc + "/deploy/scenarios/canonical-qp.yaml";
+  const std::string out = outDir("foreign-traffic");
+  const std::string ref_csv = out + "/walk-lipm.csv";
+  ASSERT_EQ(run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", ref_csv}, 60, ref_csv + ".txt").exit_code, 0);
+  const auto rows = readCsv(ref_csv);
+  const int domain = 205 + static_cast<int>((getpid() + 11) % 25);
+  auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out + "/run", "--domain", std::to_string(domain)},
+                      out + "/launch.txt");
+  std::uint64_t sent = 0;
+  {
+    walk::dds::Participant foreign("foreign-writer", domain);
+    walk::dds::RawWriter writer(foreign, walk::dds::topics::kComState, walk::dds::MsgType<walk::msg::ComState>::kName,
+                                walk::dds::TopicKind::kState);
+    const std::vector<std::uint8_t> garbage{0x00, 0x01, 0x00, 0x00, 0xde, 0xad, 0xbe};
+    // Up to the end of the run (the launcher exited: a zombie until launch.wait reaps it), at
+    // most 60 s.
+    const auto exited = [&] {
+      std::ifstream stat("/proc/" + std::to_string(launch.pid) + "/stat");
+      std::string pid, comm, state;
+      return !(stat >> pid >> comm >> state) || state == "Z";
+    };
+    // From the walk's start on (README, Known problems: a flood during start-up kept walk-mpc from
+    // becoming ready).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline && !exited() &&
+           walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    for (std::uint64_t n = 0; std::chrono::steady_clock::now() < deadline; ++n) {
+      if (n % 64 == 0 && exited()) break;
+      if (writer.matched() > 0 && writer.write(garbage)) ++sent;
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  }
+  const auto r = launch.wait(60);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  const std::string mpc_log = walk::testing::readFile(out + "/run/logs/walk-mpc.log");
+  ASSERT_NE(mpc_log.find(" malformed com_state samples refused"), std::string::npos) << mpc_log;
+  const auto refused = walk::testing::numberAfter(mpc_log, "malformed com_state samples refused");
+  std::printf("foreign writer: %llu malformed samples sent, walk-mpc refused %llu\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(refused));
+  EXPECT_GT(sent, 1000u) << "the flood never matched the system's readers";
+  EXPECT_GT(refused, 0u);
+  EXPECT_LE(refused, sent);
+  const auto f = walk::mcap::readMcap(out + "/run/run.mcap");
+  bool said = false;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kStatus) continue;
+    walk::msg::ServiceStatus s;
+    if (walk::dds::decodeCdr(m.data, s) && s.who() == "walk-mpc" && s.state() == "degraded" &&
+        s.last_error().find("malformed estimator/com_state samples refused") != std::string::npos)
+      said = true;
+  }
+  EXPECT_TRUE(said) << "walk-mpc did not say degraded with the reason";
+  // The walk did not notice.
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto ev = walk::launcher::evaluateRecording(out + "/run/run.mcap", 0.04);
+  EXPECT_TRUE(ev.survived) << ev.reason;
+  ASSERT_EQ(ev.ticks.at("plant/state").count, 10001u);
+  EXPECT_EQ(ev.ticks.at("plant/state").missing_ticks, 0u);
+  double worst = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    worst = std::max({worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")),
+                      std::fabs(ev.samples.at(5 * k).x(0) - rows[k].at("com_x"))});
+  EXPECT_LT(worst, 1e-8);
+}
+
+}  // namespace

@@ -64,13 +64,15 @@ SCEN="$WORK/long.yaml"
 "$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --realtime \
   --domain "$DOMAIN" --timeout 90 > "$WORK/walk.txt" 2>&1 &
 L=$!; PIDS+=("$L")
-for _ in $(seq 600); do
+# Up to 150 s: walk-launch starts a secure run again when Fast DDS 2.9.1 left a pair unmatched
+# (README, DDS Security), and the failed attempt alone takes the plant's 30 s startup timeout.
+for _ in $(seq 1500); do
   grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" && break
   kill -0 "$L" 2>/dev/null || fail "secure walk ended early: $(tail -n 20 "$WORK/walk.txt")"
   sleep 0.1
 done
 grep -q "walk-launch: t =   [1-9]" "$WORK/walk.txt" ||
-  fail "secure walk did not start within 60 s: $(grep -c 'secure matching incomplete' "$WORK/walk.txt") attempts ended by incomplete secure matching; last lines: $(tail -n 12 "$WORK/walk.txt")"
+  fail "secure walk did not start within 150 s: $(grep -c 'secure matching incomplete' "$WORK/walk.txt") attempts ended by incomplete secure matching; last lines: $(tail -n 12 "$WORK/walk.txt")"
 CTL="$BIN/walkctl"
 # 1. No credentials at all.
 env -u WALK_SECURITY_DIR "$CTL" echo plant/state --domain "$DOMAIN" --count 1 --timeout 3 > "$WORK/anon-echo.txt" 2>&1 &
