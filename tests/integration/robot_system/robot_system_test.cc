@@ -13,6 +13,8 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "../common/harness.hpp"
 #include "com_trajectory.hpp"
 #include "dds/topics.hpp"
@@ -397,6 +399,53 @@ TEST(RobotSystem, BadPlanOnTheWireIsRejectedAndTheWalkGoesOn) {
   const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
   EXPECT_TRUE(e.survived) << e.reason;
   EXPECT_EQ(e.steps_done, 6);
+}
+
+// Physics is the referee of the robot's push limits (README, "Pushes on the robot"): with its
+// footsteps fixed, no controller can bring back a LIPM whose capture point the push sends beyond
+// [xi_min, xi_max] (walk-lipm --viability, an LP over every admissible CoP trajectory). The robot's
+// own limit toward +y follows from its capture point at the push, measured on ground truth of an
+// unpushed walk: f = omega (xi_max - xi) / sqrt(2 g h) (the push's CoM speed change is its
+// impulse over the mass, wherever it hits the trunk). The tracking walk survives the sweep's 6.5%
+// and falls at 1.3 times its physical limit (a multibody robot's angular momentum can add a little
+// to the LIPM's limit, not 30%).
+TEST(RobotSystem, PushLimitsAgreeWithThePhysicalLimit) {
+  const std::string out = outDir("robot-physical-limit");
+  const auto via = run({std::string(WALK_BIN_DIR) + "/walk-lipm", "--viability", "--json"}, 120, out + "/viability.json");
+  ASSERT_EQ(via.exit_code, 0) << via.output;
+  const auto js = nlohmann::json::parse(walk::testing::readFile(out + "/viability.json"));
+  double xi_max = NAN;
+  for (const auto& c : js.at("intervals"))
+    if (c.at("class") == "fixed" && c.at("cop") == "soles") xi_max = c.at("y").at("max").get<double>();
+  ASSERT_TRUE(std::isfinite(xi_max)) << js.dump().substr(0, 400);
+  const double omega = js.at("omega").get<double>();
+  const double unit = js.at("unit_speed").get<double>();
+  // The robot's capture point at 2.5 s, unpushed.
+  const auto base = launch("robot-canonical-tracking.yaml", out + "/base");
+  ASSERT_EQ(base.exit_code, 0) << base.output;
+  const auto b = walk::sim::evaluateRobotRecording(out + "/base/run.mcap");
+  ASSERT_GT(b.ticks.size(), 2500u);
+  const auto& t = b.ticks[2500];
+  ASSERT_NEAR(t.t, 2.5, 1e-9);
+  const double xi = t.com.y() + t.com_vel.y() / omega;
+  const double limit = omega * (xi_max - xi) / unit;
+  std::printf("robot (tracking) capture point at 2.5 s %.4f m, xi_max %.4f m: physical limit toward +y %.2f%% of its "
+              "mass (walk-sweep: 6.5%%)\n", xi, xi_max, 100 * limit);
+  EXPECT_GT(limit, 0.065) << "the sweep's limit beats physics";
+  const auto pushed = [&](double fraction, const std::string& name) {
+    std::ofstream f(out + "/" + name + ".yaml");
+    f << walk::testing::readFile(kSrc + "/deploy/scenarios/robot-canonical-tracking.yaml")
+      << "push: {fraction: " << fraction << ", time: 2.5, direction: 1, model: impulse, drop_height: 0.5, "
+      << "duration: 0.01}\n";
+    f.close();
+    const auto r = run({kSrc + "/deploy/launch.sh", out + "/" + name + ".yaml", "--out", out + "/" + name}, 240,
+                       out + "/" + name + ".txt");
+    return walk::sim::evaluateRobotRecording(out + "/" + name + "/run.mcap");
+  };
+  const auto at_sweep = pushed(0.065, "sweep-limit");
+  EXPECT_TRUE(at_sweep.survived) << at_sweep.reason;
+  const auto beyond = pushed(1.3 * limit, "beyond");
+  EXPECT_FALSE(beyond.survived) << "survived " << 130 * limit << "% toward +y, 1.3 times the physical limit";
 }
 
 // Real time with every process: the plant paced by the wall clock, late commands missed and
