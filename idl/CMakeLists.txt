@@ -47,9 +47,25 @@ add_custom_command(
   COMMENT "embedding walk_types.idl and foxglove_types.idl"
   VERBATIM)
 
-add_library(walk_idl ${WALK_IDL_GEN_SOURCES} ${FOXGLOVE_IDL_GEN_SOURCES} ${WALK_IDL_TEXT_HEADER})
+# walk_msgs, the ROS 2 interface package (.msg files, package.xml, an ament CMakeLists.txt), from
+# walk_types.idl's structs into build/ros2/walk_msgs, and the same definitions in rosbag2's
+# ros2msg form for the recorder's --profile ros2 (one generator, so the two cannot drift).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(WALK_ROS2_DIR ${CMAKE_BINARY_DIR}/ros2)
+set(WALK_ROS2_HEADER ${WALK_IDL_GEN_DIR}/walk_ros2_msgs.hpp)
+add_custom_command(
+  OUTPUT ${WALK_ROS2_HEADER} ${WALK_ROS2_DIR}/walk_msgs/package.xml ${WALK_ROS2_DIR}/walk_msgs/CMakeLists.txt
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/idl_to_ros2.py ${WALK_IDL_FILE} walk::msg walk_msgs
+          ${WALK_ROS2_DIR} ${WALK_ROS2_HEADER} ${PROJECT_VERSION}
+  DEPENDS ${WALK_IDL_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/idl_to_ros2.py
+  COMMENT "walk_msgs (ROS 2 interface package) from walk_types.idl"
+  VERBATIM)
+add_custom_target(walk_msgs_ros2 ALL DEPENDS ${WALK_ROS2_HEADER})
+
+add_library(walk_idl ${WALK_IDL_GEN_SOURCES} ${FOXGLOVE_IDL_GEN_SOURCES} ${WALK_IDL_TEXT_HEADER} ${WALK_ROS2_HEADER})
 # Generated code is third-party style: included as SYSTEM, no project warnings on it.
 target_include_directories(walk_idl SYSTEM PUBLIC ${WALK_IDL_GEN_DIR})
 target_link_libraries(walk_idl PUBLIC fastrtps fastcdr)
 
 install(FILES ${WALK_IDL_FILE} ${FOXGLOVE_IDL_FILE} DESTINATION share/walk/idl)
+install(DIRECTORY ${WALK_ROS2_DIR}/walk_msgs DESTINATION share/walk/ros2)

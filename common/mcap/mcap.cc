@@ -545,6 +545,20 @@ McapFile readMcapBytes(const std::vector<std::uint8_t>& bytes, const std::string
   return out;
 }
 
+void usePlainNames(McapFile& f) {
+  if (f.profile != "ros2") return;
+  const std::string type_prefix = "walk_msgs/msg/";
+  const std::string topic_prefix = "/walk/";
+  std::map<std::uint16_t, bool> ours;  // schema ids of walk_msgs types
+  for (auto& [id, s] : f.schemas) {
+    if (s.name.rfind(type_prefix, 0) != 0) continue;
+    s.name = "walk::msg::" + s.name.substr(type_prefix.size());
+    ours[id] = true;
+  }
+  for (auto& [id, c] : f.channels)
+    if (ours.count(c.schema_id) && c.topic.rfind(topic_prefix, 0) == 0) c.topic = c.topic.substr(topic_prefix.size());
+}
+
 McapFile readMcap(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw McapError("cannot open '" + path + "': " + std::strerror(errno));

@@ -166,6 +166,12 @@ struct McapFile {
 McapFile readMcap(const std::string& path);
 McapFile readMcapBytes(const std::vector<std::uint8_t>& bytes, const std::string& what = "buffer");
 
+/// A recording in rosbag2's profile (header profile "ros2", walk-recorder --profile ros2) names
+/// our topics and types as ROS 2 does: "/walk/plant/state", "walk_msgs/msg/PlantState". This
+/// renames them to the plain names ("plant/state", "walk::msg::PlantState"), so that our tools
+/// read both profiles alike; the payloads are the same CDR. Other files are left unchanged.
+void usePlainNames(McapFile& f);
+
 /// CRC-32 (IEEE 802.3, as zlib), continuing from `crc` (0 to start).
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc = 0);
 

@@ -113,6 +113,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
   for (const auto& path : paths) {
     e.file += (e.file.empty() ? "" : ",") + path;
     mcap::McapFile part = mcap::readMcap(path);
+    mcap::usePlainNames(part);
     e.truncated = e.truncated || part.truncated;
     // Channel ids are per file: renumber this file's channels after the ones seen so far.
     const std::uint16_t offset = static_cast<std::uint16_t>(f.channels.empty() ? 0 : f.channels.rbegin()->first + 1);

@@ -241,6 +241,7 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
         const std::string next = run.path("run-" + std::to_string(++recorder_restarts) + ".mcap");
         launcher::ProcessSpec spec = c.spec;
         spec.argv = {spec.argv.front(), "--domain", std::to_string(run.opt.domain), "--out", next, "--live", "--verbose"};
+        spec.argv.insert(spec.argv.end(), run.opt.recorder_args.begin(), run.opt.recorder_args.end());
         if (run.opt.realtime && topo.rt_priority > 0)
           spec.argv.insert(spec.argv.end(), {"--rt-priority", std::to_string(topo.rt_priority - 10)});
         std::fprintf(stderr, "walk-launch: RECORDER RESTART: %s (pid %d) died (%s); recording to %s\n",
@@ -353,7 +354,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   bool realtime = false, no_record = false, standby = false, secure = false, describe = false;
   std::string security_dir;
-  std::vector<std::string> evaluate_only, wbc_args, plant_args, mpc_args, estimator_args;
+  std::vector<std::string> evaluate_only, wbc_args, plant_args, mpc_args, estimator_args, recorder_args;
   int spin_us = -1;
   int rt_priority = -1;
   double owned_deadline_ms = -1;
@@ -384,6 +385,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60000.0));
   app.add_option("--plant-arg", plant_args,
                  "an extra argument for the plant, repeatable (e.g. --plant-arg=--drop-commands=0.05)");
+  app.add_option("--recorder-arg", recorder_args,
+                 "an extra argument for walk-recorder, repeatable, kept when it is restarted (e.g. "
+                 "--recorder-arg=--profile=ros2: the recording in rosbag2's profile)");
   app.add_option("--mpc-arg", mpc_args,
                  "an extra argument for the primary walk-mpc, repeatable (e.g. --mpc-arg=--corrupt-at=1.0)");
   app.add_option("--estimator-arg", estimator_args,
@@ -444,6 +448,7 @@ int main(int argc, char** argv) {
     lo.wbc_args = wbc_args;
     lo.mpc_args = mpc_args;
     lo.estimator_args = estimator_args;
+    lo.recorder_args = recorder_args;
     const launcher::Topology topo = launcher::makeTopology(sc, lo);
     if (describe) {
       std::printf("%s", launcher::describe(sc, topo).c_str());

@@ -45,6 +45,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     if (sc.push.push.fraction > 0) t.expect += ",injector/perturbation";
     P.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", o.mcap, "--expect", t.expect},
                  Role::Recorder, {}});
+    add(P.back().argv, o.recorder_args);
     priority(P.back(), 10);
     t.require += ",walk-recorder";
   }

@@ -30,6 +30,7 @@ struct LaunchOptions {
   double mpc_die_at = -1;        ///< fault injection: the primary MPC kills itself at this plant time
   bool ros2 = false;             ///< ROS 2 names on the wire
   std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args;  ///< extra arguments
+  std::vector<std::string> recorder_args;  ///< extra arguments of walk-recorder, kept on a restart
 };
 
 struct Topology {

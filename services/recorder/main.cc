@@ -1,4 +1,4 @@
-// walk-recorder --domain D --out FILE.mcap [--duration s] [--topics a,b] [--verbose]
+// walk-recorder --domain D --out FILE.mcap [--duration s] [--topics a,b] [--profile omgidl|ros2] [--verbose]
 #include <csignal>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
   app.add_flag("--live", cfg.live,
                "record the state streams from now on, without the writers' kept history (for a recorder that "
                "joins a running system; walk-launch restarts a killed recorder so)");
+  std::string profile = "omgidl";
+  app.add_option("--profile", profile,
+                 "omgidl (default): our names and OMG IDL schemas, every topic; ros2: rosbag2's profile (topics "
+                 "/walk/..., ros2msg schemas walk_msgs/msg/..., offered_qos_profiles), readable by ros2 bag play; "
+                 "only the walk_msgs types")
+      ->check(CLI::IsMember({"omgidl", "ros2"}));
   walk::service::RealtimeOptions rt;
   app.add_option("--rt-priority", rt.priority,
                  "SCHED_FIFO priority 1..99 with locked memory, so that a loaded machine cannot starve the recording "
@@ -41,6 +47,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
   if (udp_only) setenv("WALK_DDS_NO_SHM", "1", 1);
+  cfg.profile = walk::recorder::parseProfile(profile);
   if (!std::isfinite(cfg.duration_s)) {
     std::cerr << "walk-recorder: --duration must be a finite number of seconds >= 0, got " << cfg.duration_s << "\n";
     return 2;

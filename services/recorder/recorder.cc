@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "dds/msg_json.hpp"
 #include "dds/topics.hpp"
 #include "walk_idl_text.hpp"
+#include "walk_ros2_msgs.hpp"
 
 namespace walk::recorder {
 
@@ -19,7 +21,58 @@ std::int64_t nowNs() {
       .count();
 }
 
+constexpr const char* kPlainTypePrefix = "walk::msg::";
+constexpr const char* kRos2TopicPrefix = "/walk/";
+
+bool isWalkMsgType(const std::string& type_name) {
+  return type_name.rfind(kPlainTypePrefix, 0) == 0 && dds::isKnownType(type_name);
+}
+
+/// "walk::msg::X" -> "X".
+std::string shortName(const std::string& type_name) {
+  return type_name.substr(std::char_traits<char>::length(kPlainTypePrefix));
+}
+
+/// The generated ros2msg definition of walk::msg::X, or nullptr.
+const char* ros2Definition(const std::string& type_name) {
+  const std::string n = shortName(type_name);
+  for (const auto& d : walk::msg::kRos2MsgDefinitions)
+    if (n == d.name) return d.definition;
+  return nullptr;
+}
+
+void appendDuration(std::ostringstream& os, const char* key, double seconds) {
+  // rmw's RMW_DURATION_INFINITE, as rosbag2 writes an unset duration.
+  std::int64_t sec = 9223372036, nsec = 854775807;
+  if (seconds > 0.0 && seconds < 9.2e9) {
+    sec = static_cast<std::int64_t>(seconds);
+    nsec = static_cast<std::int64_t>((seconds - static_cast<double>(sec)) * 1e9 + 0.5);
+    if (nsec >= 1000000000) ++sec, nsec -= 1000000000;
+  }
+  os << "  " << key << ":\n    sec: " << sec << "\n    nsec: " << nsec << "\n";
+}
+
 }  // namespace
+
+const char* to_string(Profile p) { return p == Profile::kRos2 ? "ros2" : "omgidl"; }
+
+Profile parseProfile(const std::string& s) {
+  if (s == "omgidl") return Profile::kOmgIdl;
+  if (s == "ros2") return Profile::kRos2;
+  throw std::invalid_argument("--profile: expected omgidl or ros2, got '" + s + "'");
+}
+
+std::string offeredQosProfilesYaml(const dds::RawTopic& t) {
+  std::ostringstream os;
+  os << "- history: 3\n  depth: 0\n  reliability: " << (t.reliable ? 1 : 2)
+     << "\n  durability: " << (t.transient_local ? 1 : 2) << "\n";
+  appendDuration(os, "deadline", t.deadline_s);
+  appendDuration(os, "lifespan", 0.0);
+  os << "  liveliness: 1\n";
+  appendDuration(os, "liveliness_lease_duration", 0.0);
+  os << "  avoid_ros_namespace_conventions: false\n";
+  return os.str();
+}
 
 Recorder::Recorder(const RecorderConfig& config)
     : config_(config),
@@ -28,7 +81,9 @@ Recorder::Recorder(const RecorderConfig& config)
       monitor_(participant_),
       status_(status_participant_, "walk-recorder") {
   status_.publish(dds::status::kStarting);
-  writer_.open(config_.out);
+  mcap::WriterOptions options;
+  if (config_.profile == Profile::kRos2) options.profile = "ros2";
+  writer_.open(config_.out, options);
   started_ = std::chrono::steady_clock::now();
   last_progress_ = started_;
 }
@@ -59,11 +114,19 @@ bool Recorder::wanted(const std::string& topic) const {
   return config_.topics.empty() || std::find(config_.topics.begin(), config_.topics.end(), topic) != config_.topics.end();
 }
 
+bool Recorder::recordable(const std::string& type_name) const {
+  return config_.profile != Profile::kRos2 || (isWalkMsgType(type_name) && ros2Definition(type_name) != nullptr);
+}
+
 std::uint16_t Recorder::schemaFor(const std::string& type_name) {
   if (!dds::isKnownType(type_name)) return 0;
   auto it = schemas_.find(type_name);
   if (it != schemas_.end()) return it->second;
-  const std::uint16_t id = writer_.addSchema(type_name, "omgidl", walk::msg::kIdlText);
+  const std::uint16_t id =
+      config_.profile == Profile::kRos2
+          ? writer_.addSchema(std::string(walk::msg::kRos2Package) + "/msg/" + shortName(type_name), "ros2msg",
+                              ros2Definition(type_name))
+          : writer_.addSchema(type_name, "omgidl", walk::msg::kIdlText);
   schemas_[type_name] = id;
   return id;
 }
@@ -76,7 +139,8 @@ void Recorder::discover() {
   }
   for (const auto& [topic, unused] : topics) {
     auto rt = dds::rawTopicFor(endpoints, topic);
-    if (!rt) continue;
+    if (!rt || !recordable(rt->type_name)) continue;
+    const dds::RawTopic offered = *rt;
     if (config_.live) {
       const auto kind = dds::kindOfTopic(topic);
       if (kind == dds::TopicKind::kState || kind == dds::TopicKind::kOwnedState) rt->transient_local = false;
@@ -106,7 +170,12 @@ void Recorder::discover() {
         {"dds.keyed", rt->keyed ? "true" : "false"},
         {"dds.ownership", rt->exclusive_ownership ? "exclusive" : "shared"},
     };
-    s.channel = writer_.addChannel(schemaFor(rt->type_name), topic, "cdr", meta);
+    if (config_.profile == Profile::kRos2) {
+      meta = {{"offered_qos_profiles", offeredQosProfilesYaml(offered)}, {"dds.type_name", rt->type_name}};
+      s.channel = writer_.addChannel(schemaFor(rt->type_name), kRos2TopicPrefix + topic, "cdr", meta);
+    } else {
+      s.channel = writer_.addChannel(schemaFor(rt->type_name), topic, "cdr", meta);
+    }
     if (config_.verbose) {
       std::cerr << "walk-recorder: recording " << topic << " (" << rt->type_name << ")\n";
     }

@@ -16,6 +16,30 @@
 
 namespace walk::recorder {
 
+/// How the file names and describes the topics.
+enum class Profile {
+  /// Our own: plain topic names ("plant/state"), schemas `omgidl` (the IDL text) named by the DDS
+  /// type ("walk::msg::PlantState"), every topic of the domain (foreign ones schemaless).
+  kOmgIdl,
+  /// rosbag2's (MCAP profile "ros2", readable by `ros2 bag play`): topics as ROS 2 names them
+  /// ("/walk/plant/state"), schemas `ros2msg` named "walk_msgs/msg/PlantState" holding the
+  /// generated walk_msgs definitions, channel metadata `offered_qos_profiles`. Only the walk::msg
+  /// types are recorded (Foxglove's viz/* types and foreign types have no walk_msgs definition).
+  kRos2,
+};
+
+/// "omgidl" or "ros2".
+const char* to_string(Profile p);
+/// Parses "omgidl" or "ros2"; throws std::invalid_argument naming the value otherwise.
+Profile parseProfile(const std::string& s);
+
+/// rosbag2's `offered_qos_profiles` channel metadata for the writers of `t` (one profile: the
+/// weakest reliability and durability among them, as they were discovered), in the YAML form with
+/// integer policies that rosbag2 up to Iron writes: history 3 (unknown, discovery does not carry
+/// it), depth 0, reliability 1 reliable / 2 best effort, durability 1 transient local / 2 volatile,
+/// liveliness 1 automatic, durations {sec, nsec} with infinity as {9223372036, 854775807}.
+std::string offeredQosProfilesYaml(const dds::RawTopic& t);
+
 struct RecorderConfig {
   int domain = 0;
   std::string out;                   ///< MCAP file path
@@ -33,6 +57,7 @@ struct RecorderConfig {
   /// for the history gets it as repairs while the live samples already arrive, and the live ones
   /// fill the reader's history ahead of the gap (DDS rejects further samples, the stream stalls).
   bool live = false;
+  Profile profile = Profile::kOmgIdl;
 };
 
 /// Records raw CDR samples of every discovered topic (ours and foreign) with log time =
@@ -42,10 +67,10 @@ struct RecorderConfig {
 ///   reads   <every topic on the domain>   raw, QoS matched to the discovered writers
 ///   writes  system/status                 walk::msg::ServiceStatus, who = "walk-recorder"
 ///
-/// Known types (walk::msg::*) get an `omgidl` schema holding the whole walk_types.idl text.
-/// Foreign types get no schema (schema id 0, as the MCAP spec defines for schemaless
-/// channels); their bytes are kept and the DDS type name is in the channel metadata
-/// "dds.type_name".
+/// Profile kOmgIdl (default): known types (walk::msg::*, foxglove::*) get an `omgidl` schema
+/// holding the whole IDL text. Foreign types get no schema (schema id 0, as the MCAP spec defines
+/// for schemaless channels); their bytes are kept and the DDS type name is in the channel metadata
+/// "dds.type_name". Profile kRos2: see Profile. The payloads are the same bytes in both.
 class Recorder {
  public:
   /// Setup-only: creates the participants, opens the file, publishes "starting". Throws
@@ -82,6 +107,8 @@ class Recorder {
   void checkSilentStreams();
   bool wanted(const std::string& topic) const;
   std::uint16_t schemaFor(const std::string& type_name);
+  /// Whether the profile records a topic of this type.
+  bool recordable(const std::string& type_name) const;
   void progress();
 
   RecorderConfig config_;

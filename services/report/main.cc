@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
 #endif
   CLI11_PARSE(app, argc, argv);
   try {
-    const auto f = walk::mcap::readMcap(file);
+    auto f = walk::mcap::readMcap(file);
+    walk::mcap::usePlainNames(f);
     const auto r = walk::report::analyze(f, file);
     std::cout << walk::report::toText(r);
     for (const auto& w : f.warnings) std::cerr << "walk-report: warning: " << w << "\n";

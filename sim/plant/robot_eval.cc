@@ -81,6 +81,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   mcap::McapFile f;
   try {
     f = mcap::readMcap(path);
+    mcap::usePlainNames(f);
   } catch (const mcap::McapError& err) {
     throw std::runtime_error(path + ": not a readable MCAP recording: " + err.what());
   }

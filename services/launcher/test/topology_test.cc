@@ -139,6 +139,14 @@ TEST(Topology, ReducedPlantRealTimeRunsTheChainUnderFifoByRank) {
   for (const auto& p : u.processes) EXPECT_FALSE(has(p, "--rt-priority")) << p.name;
 }
 
+TEST(Topology, RecorderArgumentsGoToTheRecorderOnly) {
+  const auto sc = walk::scenario::parseScenario(kLipm);
+  auto o = options();
+  o.recorder_args = {"--profile=ros2"};
+  const Topology t = makeTopology(sc, o);
+  for (const auto& p : t.processes) EXPECT_EQ(has(p, "--profile=ros2"), p.name == "walk-recorder") << p.name;
+}
+
 TEST(Topology, OptionsThatCannotGoTogetherAreErrors) {
   const auto sc = walk::scenario::parseScenario(kLipm);
   auto o = options();

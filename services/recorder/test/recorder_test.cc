@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -130,6 +131,88 @@ TEST(Recorder, TopicFilter) {
   const auto f = mcap::readMcap(out);
   for (const auto& [id, c] : f.channels) EXPECT_EQ(c.topic, "keep/me");
   std::remove(out.c_str());
+}
+
+TEST(Recorder, Ros2ProfileRecordsTheWalkMsgsTypesUnderRos2Names) {
+  const int domain = dds::uniqueTestDomainId();
+  const std::string out = tempPath("recorder_ros2");
+  dds::Participant pub("pub", domain);
+  dds::Writer<msg::ComState> com(pub, dds::topics::kComState);
+  dds::RawWriter viz(pub, "viz/scene", "foxglove::SceneUpdate");  // a known type without a walk_msgs definition
+  dds::RawWriter foreign(pub, "foreign/x", "foreign::X");
+  RecorderConfig cfg;
+  cfg.domain = domain;
+  cfg.out = out;
+  cfg.profile = Profile::kRos2;
+  {
+    Recorder rec(cfg);
+    rec.start();
+    ASSERT_TRUE(stepUntil(rec, [&] { return com.matched() >= 1; }));
+    msg::ComState s;
+    s.tick(7);
+    s.com_position().z(0.8);
+    s.stance(2);
+    ASSERT_TRUE(com.write(s));
+    ASSERT_TRUE(stepUntil(rec, [&] { return rec.counts()[dds::topics::kComState] == 1; }));
+    rec.step(100ms);
+    EXPECT_EQ(viz.matched(), 0);
+    EXPECT_EQ(foreign.matched(), 0);
+    EXPECT_EQ(rec.counts().size(), 2u);  // estimator/com_state and the recorder's own system/status
+  }
+  auto f = mcap::readMcap(out);
+  EXPECT_EQ(f.profile, "ros2");
+  const mcap::Channel* c = nullptr;
+  for (const auto& [id, ch] : f.channels) {
+    EXPECT_EQ(ch.topic.rfind("/walk/", 0), 0u) << ch.topic;
+    if (ch.topic == "/walk/estimator/com_state") c = &ch;
+  }
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->message_encoding, "cdr");
+  const std::string qos = c->metadata.at("offered_qos_profiles");
+  EXPECT_NE(qos.find("  reliability: 1\n  durability: 1\n"), std::string::npos) << qos;
+  const auto* schema = f.schemaOf(*c);
+  ASSERT_NE(schema, nullptr);
+  EXPECT_EQ(schema->name, "walk_msgs/msg/ComState");
+  EXPECT_EQ(schema->encoding, "ros2msg");
+  const std::string text(schema->data.begin(), schema->data.end());
+  EXPECT_NE(text.find("\nint32 stance"), std::string::npos) << text;
+  EXPECT_NE(text.find(std::string(80, '=') + "\nMSG: walk_msgs/msg/Vec3\n"), std::string::npos) << text;
+
+  // Our tools read it under the plain names; the payload is our CDR.
+  mcap::usePlainNames(f);
+  c = nullptr;
+  for (const auto& [id, ch] : f.channels)
+    if (ch.topic == dds::topics::kComState) c = &ch;
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(f.schemaOf(*c)->name, "walk::msg::ComState");
+  int n = 0;
+  for (const auto& m : f.messages) {
+    if (m.channel_id != c->id) continue;
+    msg::ComState got;
+    ASSERT_TRUE(dds::decodeCdr(m.data, got));
+    EXPECT_EQ(got.tick(), 7u);
+    EXPECT_EQ(got.com_position().z(), 0.8);
+    ++n;
+  }
+  EXPECT_EQ(n, 1);
+  std::remove(out.c_str());
+}
+
+TEST(Recorder, OfferedQosProfilesInRosbag2Form) {
+  dds::RawTopic t;
+  t.reliable = false;
+  t.transient_local = false;
+  t.deadline_s = 0.05;
+  EXPECT_EQ(offeredQosProfilesYaml(t),
+            "- history: 3\n  depth: 0\n  reliability: 2\n  durability: 2\n"
+            "  deadline:\n    sec: 0\n    nsec: 50000000\n"
+            "  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n"
+            "  liveliness: 1\n"
+            "  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
+            "  avoid_ros_namespace_conventions: false\n");
+  EXPECT_EQ(parseProfile("ros2"), Profile::kRos2);
+  EXPECT_EQ(parseProfile("omgidl"), Profile::kOmgIdl);
+  EXPECT_THROW(parseProfile("rosbag"), std::invalid_argument);
 }
 
 }  // namespace
