@@ -9,6 +9,10 @@
 //   writes  walk/command           walk::msg::WalkCommand   RELIABLE TRANSIENT_LOCAL KEEP_LAST 1
 //           injector/perturbation  walk::msg::Perturbation  RELIABLE TRANSIENT_LOCAL KEEP_LAST 1
 //
+// --ros2 (or WALK_DDS_NAMING=ros2, as our processes): the names of a system run with --ros2, as
+// ROS 2 names its DDS entities: topics rt/walk/<topic>, types walk_msgs::msg::dds_::<Type>_, and
+// mpc/com_plan with SHARED ownership (what our writers offer under --ros2). Same CDR, same output.
+//
 // Every sample it receives is one JSON line {"topic": ..., "sample": {...}} with the IDL field
 // names (doubles printed so that they read back to the same bits); what it publishes is one line
 // {"topic": ..., "sent": {...}, "matched_readers": n}. It stops after --max-time, or once no
@@ -109,6 +113,7 @@ json toJson(const walk_msg_WalkCommand& c) {
 
 struct Options {
   int domain = -1;
+  bool ros2 = false;
   std::string config;
   std::string out;
   double max_time = 60.0;
@@ -179,6 +184,46 @@ struct Qos {
   dds_qos_t* q;
 };
 
+/// A topic's name and type on the wire: as in the IDL, or in ROS 2's naming.
+struct WireTopic {
+  WireTopic(const dds_topic_descriptor_t& d, const std::string& topic, bool ros2)
+      : type(ros2 ? rosType(d.m_typename) : d.m_typename),
+        name(ros2 ? "rt/walk/" + topic : topic),
+        // The descriptor under the other type name. Its XTypes type information (which names the
+        // IDL type) is left out: Fast DDS matches by type name alone.
+        desc{d.m_size,
+             d.m_align,
+             ros2 ? (d.m_flagset & ~DDS_TOPIC_XTYPES_METADATA) : d.m_flagset,
+             d.m_nkeys,
+             type.c_str(),
+             d.m_keys,
+             d.m_nops,
+             d.m_ops,
+             d.m_meta,
+             ros2 ? dds_type_meta_ser{nullptr, 0} : d.type_information,
+             ros2 ? dds_type_meta_ser{nullptr, 0} : d.type_mapping,
+             d.restrict_data_representation} {}
+  WireTopic(const WireTopic&) = delete;
+  WireTopic& operator=(const WireTopic&) = delete;
+
+  /// "walk::msg::ComState" -> "walk_msgs::msg::dds_::ComState_".
+  static std::string rosType(const std::string& idl_name) {
+    const std::string prefix = "walk::msg::";
+    if (idl_name.rfind(prefix, 0) != 0) throw std::invalid_argument("not a walk::msg type: " + idl_name);
+    return "walk_msgs::msg::dds_::" + idl_name.substr(prefix.size()) + "_";
+  }
+
+  const std::string type;
+  const std::string name;
+  const dds_topic_descriptor_t desc;
+};
+
+dds_entity_t createTopic(dds_entity_t pp, const WireTopic& t) {
+  const dds_entity_t e = dds_create_topic(pp, &t.desc, t.name.c_str(), nullptr, nullptr);
+  check(e, ("topic " + t.name + " (" + t.type + ")").c_str());
+  return e;
+}
+
 int matchedReaders(dds_entity_t writer) {
   dds_publication_matched_status_t st;
   if (dds_get_publication_matched_status(writer, &st) != DDS_RETCODE_OK) return -1;
@@ -207,17 +252,19 @@ int run(const Options& o) {
   std::cerr << "walk-cyclone-client: participant " << guidString(pp) << " on domain " << o.domain << std::endl;
 
   Qos state_qos(false, 1000);
-  Qos owned_qos(false, 1000, true);
+  Qos owned_qos(false, 1000, !o.ros2);  // under --ros2 our writers offer SHARED ownership
   Qos cmd_qos(true, 1);
-  const dds_entity_t t_com = dds_create_topic(pp, &walk_msg_ComState_desc, "estimator/com_state", nullptr, nullptr);
-  check(t_com, "topic estimator/com_state");
-  const dds_entity_t t_plan = dds_create_topic(pp, &walk_msg_ComPlan_desc, "mpc/com_plan", nullptr, nullptr);
-  check(t_plan, "topic mpc/com_plan");
-  const dds_entity_t t_cmd = dds_create_topic(pp, &walk_msg_WalkCommand_desc, "walk/command", nullptr, nullptr);
-  check(t_cmd, "topic walk/command");
-  const dds_entity_t t_pert =
-      dds_create_topic(pp, &walk_msg_Perturbation_desc, "injector/perturbation", nullptr, nullptr);
-  check(t_pert, "topic injector/perturbation");
+  const WireTopic w_com(walk_msg_ComState_desc, "estimator/com_state", o.ros2);
+  const WireTopic w_plan(walk_msg_ComPlan_desc, "mpc/com_plan", o.ros2);
+  const WireTopic w_walk(walk_msg_WalkCommand_desc, "walk/command", o.ros2);
+  const WireTopic w_push(walk_msg_Perturbation_desc, "injector/perturbation", o.ros2);
+  const dds_entity_t t_com = createTopic(pp, w_com);
+  const dds_entity_t t_plan = createTopic(pp, w_plan);
+  const dds_entity_t t_cmd = createTopic(pp, w_walk);
+  const dds_entity_t t_pert = createTopic(pp, w_push);
+  std::cerr << "walk-cyclone-client: topics " << w_com.name << " (" << w_com.type << "), " << w_plan.name << " ("
+            << w_plan.type << "), " << w_walk.name << " (" << w_walk.type << "), " << w_push.name << " ("
+            << w_push.type << ")" << std::endl;
 
   const dds_entity_t r_com = dds_create_reader(pp, t_com, state_qos.q, nullptr);
   check(r_com, "reader estimator/com_state");
@@ -330,6 +377,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (default: env WALK_DOMAIN_ID, else 0)")->check(CLI::Range(0, 232));
   app.add_option("--config", o.config, "Cyclone DDS XML configuration (default: env CYCLONEDDS_URI, else " WALK_CYCLONE_CONFIG ")");
   app.add_option("--out", o.out, "JSON lines output file (default: stdout)");
+  app.add_flag("--ros2", o.ros2,
+               "ROS 2 names on the wire, for a system run with --ros2: topics rt/walk/..., types "
+               "walk_msgs::msg::dds_::..._ (default: env WALK_DDS_NAMING=ros2)");
   app.add_option("--max-time", o.max_time, "stop after this many seconds")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   app.add_option("--idle-exit", o.idle_exit, "stop when no sample came for this many seconds")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   app.add_option("--push-at", o.push_at, "publish a perturbation once the CoM state time reaches this [s] (< 0: never)")->capture_default_str();
@@ -351,6 +401,12 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {
+    if (const char* naming = std::getenv("WALK_DDS_NAMING"); naming != nullptr && !o.ros2) {
+      const std::string n = naming;
+      if (n == "ros2") o.ros2 = true;
+      else if (!n.empty() && n != "dds")
+        throw std::invalid_argument("WALK_DDS_NAMING: expected dds or ros2, got '" + n + "'");
+    }
     if (o.domain < 0) {
       const char* env = std::getenv("WALK_DOMAIN_ID");
       o.domain = 0;

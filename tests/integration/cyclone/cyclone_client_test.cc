@@ -90,9 +90,11 @@ std::vector<T> recorded(const walk::mcap::McapFile& f, const std::string& topic)
   return out;
 }
 
-TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
-  const std::string out = outDir("cyclone-client");
-  const int domain = 110 + static_cast<int>(getpid() % 30);
+/// The system in real time (with ROS 2 names on the wire if `ros2`: walk-launch --ros2 and
+/// walk-cyclone-client --ros2), the client receiving and commanding it; checks below.
+void clientAgainstSystem(bool ros2) {
+  const std::string out = outDir(ros2 ? "cyclone-client-ros2" : "cyclone-client");
+  const int domain = walk::dds::uniqueTestDomainId();
   // 11 s in real time: the scenario's 2 steps end at 3.0 s, then it stands until the client's
   // push (applied at ~3.8 s) and walk command (first lift-off at ~5.0 s, 3 steps of 0.15 m).
   const std::string scenario = out + "/scenario.yaml";
@@ -101,9 +103,10 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
     f << "name: cyclone-client\nduration: 11.0\nmpc: {scheme: qp}\nplant: {type: lipm, mode: realtime}\n"
       << "walk: {steps: 2, step_length: " << kScenarioStepLength << ", start_time: 1.5, end_time: 11.0}\n";
   }
-  auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out, "--realtime", "--domain",
-                       std::to_string(domain)},
-                      out + "/launch.txt");
+  std::vector<std::string> launch_argv = {kSrc + "/deploy/launch.sh", scenario, "--out", out, "--realtime", "--domain",
+                                         std::to_string(domain)};
+  if (ros2) launch_argv.push_back("--ros2");
+  auto launch = start(launch_argv, out + "/launch.txt");
   ASSERT_GT(waitForPid(out + "/pids.txt", "walk-lipm-plant", 30), 0) << walk::testing::readFile(out + "/launch.txt");
   // The shipped loopback configuration, with Cyclone's own trace of what it configured.
   const std::string config = out + "/walk_cyclone_traced.xml";
@@ -116,20 +119,24 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
     std::ofstream(config) << xml;
   }
   const std::string jsonl = out + "/cyclone.jsonl";
-  auto client = start({kBin + "/walk-cyclone-client", "--domain", std::to_string(domain), "--config", config, "--out", jsonl,
-                       "--push-at", std::to_string(kPushAt), "--push-impulse", std::to_string(kPushImpulse),
-                       "--walk-at", std::to_string(kWalkAt), "--steps", std::to_string(kSteps), "--step-length",
-                       std::to_string(kStepLength), "--walk-rest", "10", "--max-time", "60", "--idle-exit", "3"},
-                      out + "/cyclone.txt");
+  std::vector<std::string> client_argv = {
+      kBin + "/walk-cyclone-client", "--domain", std::to_string(domain), "--config", config, "--out", jsonl,
+      "--push-at", std::to_string(kPushAt), "--push-impulse", std::to_string(kPushImpulse), "--walk-at",
+      std::to_string(kWalkAt), "--steps", std::to_string(kSteps), "--step-length", std::to_string(kStepLength),
+      "--walk-rest", "10", "--max-time", "60", "--idle-exit", "3"};
+  if (ros2) client_argv.push_back("--ros2");
+  auto client = start(client_argv, out + "/cyclone.txt");
 
-  // What the Cyclone participant announces, seen from a Fast DDS participant: loopback only.
+  // What the Cyclone participant announces, seen from a Fast DDS participant (plain naming, so it
+  // sees the names on the wire): loopback only, and its endpoints' topic and type names.
   std::vector<std::string> unicast, multicast;
   std::string cyclone_guid;
+  std::map<std::string, std::string> cyclone_endpoints;  // topic -> type name
   {
     walk::dds::Participant probe("cyclone-probe", domain);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     const std::regex guid_re("participant ([0-9a-f.]+) on domain");
-    while (std::chrono::steady_clock::now() < deadline && unicast.empty()) {
+    while (std::chrono::steady_clock::now() < deadline && (unicast.empty() || cyclone_endpoints.size() < 4)) {
       std::smatch m;
       const std::string log = walk::testing::readFile(out + "/cyclone.txt");
       if (cyclone_guid.empty() && std::regex_search(log, m, guid_re)) cyclone_guid = fastDdsPrefix(m[1]);
@@ -139,10 +146,22 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
           unicast = p.unicast_locators;
           multicast = p.multicast_locators;
         }
+        for (const auto& e : probe.endpoints())
+          if (e.participant_guid.rfind(cyclone_guid, 0) == 0) cyclone_endpoints[e.topic] = e.type_name;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
+  const std::map<std::string, std::string> want_endpoints =
+      ros2 ? std::map<std::string, std::string>{{"rt/walk/estimator/com_state", "walk_msgs::msg::dds_::ComState_"},
+                                                {"rt/walk/mpc/com_plan", "walk_msgs::msg::dds_::ComPlan_"},
+                                                {"rt/walk/walk/command", "walk_msgs::msg::dds_::WalkCommand_"},
+                                                {"rt/walk/injector/perturbation", "walk_msgs::msg::dds_::Perturbation_"}}
+           : std::map<std::string, std::string>{{"estimator/com_state", "walk::msg::ComState"},
+                                                {"mpc/com_plan", "walk::msg::ComPlan"},
+                                                {"walk/command", "walk::msg::WalkCommand"},
+                                                {"injector/perturbation", "walk::msg::Perturbation"}};
+  EXPECT_EQ(cyclone_endpoints, want_endpoints) << "the Cyclone client's endpoints as Fast DDS discovered them";
 
   const auto c = client.wait(90);
   const auto r = launch.wait(90);
@@ -315,5 +334,11 @@ TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) {
   std::printf("walk command: plan %u with %d new steps from t = %.1f s, CoM x %.4f -> %.4f m (feet at %.2f m)\n",
               plan.plan_id(), kSteps, start, x_at_start, final_x, feet_x);
 }
+
+TEST(CycloneClient, ReceivesWhatTheRecorderSawAndCommandsTheSystem) { clientAgainstSystem(false); }
+
+// The same against a system with ROS 2 names on the wire (walk-launch --ros2): the client under
+// ROS 2 names (rt/walk/..., walk_msgs::msg::dds_::..._, SHARED ownership of mpc/com_plan).
+TEST(CycloneClient, Ros2NamingReceivesAndCommandsASystemRunWithRos2) { clientAgainstSystem(true); }
 
 }  // namespace
