@@ -69,3 +69,10 @@ target_link_libraries(walk_idl PUBLIC fastrtps fastcdr)
 
 install(FILES ${WALK_IDL_FILE} ${FOXGLOVE_IDL_FILE} DESTINATION share/walk/idl)
 install(DIRECTORY ${WALK_ROS2_DIR}/walk_msgs DESTINATION share/walk/ros2)
+
+if(WALK_BUILD_TESTS)
+  add_test(NAME idl_to_ros2_generator
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test/idl_to_ros2_test.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/idl_to_ros2.py)
+  set_tests_properties(idl_to_ros2_generator PROPERTIES TIMEOUT 60 LABELS "unit;ros2")
+endif()

@@ -1,31 +1,25 @@
 // A ROS 2 node (Foxglove's @foxglove/ros2, the only ROS 2 implementation installable here) on a
 // running walk started with --ros2: it must see our topics as ROS 2 topics of the right types and
-// decode the CoM state with a ROS 2 message definition of ComState written from idl/walk_types.idl.
-// usage: node ros2_check.js DOMAIN SECONDS
+// decode the CoM state with the generated walk_msgs definitions (build/ros2/walk_msgs/msg, made from
+// idl/walk_types.idl by idl/idl_to_ros2.py).
+// usage: node ros2_check.js DOMAIN SECONDS MSG_DIR
 "use strict";
+const fs = require("fs");
+const path = require("path");
 const { RosNode } = require("@foxglove/ros2");
 const { UdpSocketNode } = require("@foxglove/ros2/nodejs");
 const { parse } = require("@foxglove/rosmsg");
 
-const COM_STATE = `
-uint64 tick
-float64 time
-Vec3 com_position
-Vec3 com_velocity
-Vec3 com_acceleration
-Vec3 cop
-int32 stance
-float64 quality
-================================================================================
-MSG: walk_msgs/Vec3
-float64 x
-float64 y
-float64 z
-`;
+// ComState as rosbag2 would store it: ComState.msg, then the one message it uses.
+function comStateDefinition(dir) {
+  const read = (n) => fs.readFileSync(path.join(dir, n + ".msg"), "utf8");
+  return read("ComState") + "=".repeat(80) + "\nMSG: walk_msgs/msg/Vec3\n" + read("Vec3");
+}
 
 async function main() {
   const domainId = Number(process.argv[2]);
   const seconds = Number(process.argv[3] || 20);
+  const COM_STATE = comStateDefinition(process.argv[4]);
   const node = new RosNode({ name: "walk_ros2_check", domainId, udpSocketCreate: UdpSocketNode.Create,
                              addresses: ["127.0.0.1"] });
   await node.start();

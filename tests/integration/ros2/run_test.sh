@@ -31,7 +31,7 @@ timeout 120 unshare -n bash -c '
   "$BIN/walk-launch" "$ROOT/deploy/scenarios/canonical-qp.yaml" --realtime --ros2 --no-record --domain "$DOMAIN" \
     --out "$WORK/run" > "$WORK/launch.log" 2>&1 &
   L=$!
-  NODE_PATH="$NPM_DIR/node_modules" node "$SRC/ros2_check.js" "$DOMAIN" 30
+  NODE_PATH="$NPM_DIR/node_modules" node "$SRC/ros2_check.js" "$DOMAIN" 30 "$BIN/../ros2/walk_msgs/msg"
   RC=$?
   # Our own tools: with --ros2 they see the plain names, without it the ROS 2 wire names. Each
   # listing is retried until the topic shows (discovery takes longer on a loaded machine).
