@@ -227,6 +227,8 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
       e.transient_local = data.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
       const auto& dl = data.m_qos.m_deadline.period;
       if (dl != eprosima::fastrtps::c_TimeInfinite) e.deadline_s = dl.to_ns() * 1e-9;
+      const auto& lease = data.m_qos.m_liveliness.lease_duration;
+      if (lease != eprosima::fastrtps::c_TimeInfinite) e.lease_s = lease.to_ns() * 1e-9;
       endpoints[guid] = std::move(e);
     }
     changed();

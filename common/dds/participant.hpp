@@ -56,6 +56,7 @@ struct DiscoveredEndpoint {
   bool reliable = false;             ///< RELIABLE (else BEST_EFFORT)
   bool transient_local = false;      ///< durability TRANSIENT_LOCAL or stronger (else VOLATILE)
   double deadline_s = 0.0;           ///< DEADLINE period [s]; 0 = infinite (none)
+  double lease_s = 0.0;              ///< LIVELINESS lease duration [s]; 0 = infinite
 };
 
 /// One participant seen by discovery, with the locators it announced ("UDPv4:127.0.0.1:7410",

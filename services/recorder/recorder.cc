@@ -62,15 +62,17 @@ Profile parseProfile(const std::string& s) {
   throw std::invalid_argument("--profile: expected omgidl or ros2, got '" + s + "'");
 }
 
-std::string offeredQosProfilesYaml(const dds::RawTopic& t) {
+std::string offeredQosProfilesYaml(const std::vector<dds::DiscoveredEndpoint>& writers) {
   std::ostringstream os;
-  os << "- history: 3\n  depth: 0\n  reliability: " << (t.reliable ? 1 : 2)
-     << "\n  durability: " << (t.transient_local ? 1 : 2) << "\n";
-  appendDuration(os, "deadline", t.deadline_s);
-  appendDuration(os, "lifespan", 0.0);
-  os << "  liveliness: 1\n";
-  appendDuration(os, "liveliness_lease_duration", 0.0);
-  os << "  avoid_ros_namespace_conventions: false\n";
+  for (const auto& w : writers) {
+    os << "- history: 3\n  depth: 0\n  reliability: " << (w.reliable ? 1 : 2)
+       << "\n  durability: " << (w.transient_local ? 1 : 2) << "\n";
+    appendDuration(os, "deadline", w.deadline_s);
+    appendDuration(os, "lifespan", 0.0);
+    os << "  liveliness: 1\n";
+    appendDuration(os, "liveliness_lease_duration", w.lease_s);
+    os << "  avoid_ros_namespace_conventions: false\n";
+  }
   return os.str();
 }
 
@@ -140,7 +142,6 @@ void Recorder::discover() {
   for (const auto& [topic, unused] : topics) {
     auto rt = dds::rawTopicFor(endpoints, topic);
     if (!rt || !recordable(rt->type_name)) continue;
-    const dds::RawTopic offered = *rt;
     if (config_.live) {
       const auto kind = dds::kindOfTopic(topic);
       if (kind == dds::TopicKind::kState || kind == dds::TopicKind::kOwnedState) rt->transient_local = false;
@@ -171,7 +172,10 @@ void Recorder::discover() {
         {"dds.ownership", rt->exclusive_ownership ? "exclusive" : "shared"},
     };
     if (config_.profile == Profile::kRos2) {
-      meta = {{"offered_qos_profiles", offeredQosProfilesYaml(offered)}, {"dds.type_name", rt->type_name}};
+      std::vector<dds::DiscoveredEndpoint> writers;
+      for (const auto& e : endpoints)
+        if (e.is_writer && e.topic == topic && e.type_name == rt->type_name) writers.push_back(e);
+      meta = {{"offered_qos_profiles", offeredQosProfilesYaml(writers)}, {"dds.type_name", rt->type_name}};
       s.channel = writer_.addChannel(schemaFor(rt->type_name), kRos2TopicPrefix + topic, "cdr", meta);
     } else {
       s.channel = writer_.addChannel(schemaFor(rt->type_name), topic, "cdr", meta);

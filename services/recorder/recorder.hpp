@@ -33,12 +33,12 @@ const char* to_string(Profile p);
 /// Parses "omgidl" or "ros2"; throws std::invalid_argument naming the value otherwise.
 Profile parseProfile(const std::string& s);
 
-/// rosbag2's `offered_qos_profiles` channel metadata for the writers of `t` (one profile: the
-/// weakest reliability and durability among them, as they were discovered), in the YAML form with
-/// integer policies that rosbag2 up to Iron writes: history 3 (unknown, discovery does not carry
-/// it), depth 0, reliability 1 reliable / 2 best effort, durability 1 transient local / 2 volatile,
-/// liveliness 1 automatic, durations {sec, nsec} with infinity as {9223372036, 854775807}.
-std::string offeredQosProfilesYaml(const dds::RawTopic& t);
+/// rosbag2's `offered_qos_profiles` channel metadata: one profile per writer of the topic as
+/// discovery reports it, in the YAML form with integer policies that rosbag2 up to Iron writes:
+/// history 3 (unknown: discovery does not carry it) and depth 0, reliability 1 reliable / 2 best
+/// effort, durability 1 transient local / 2 volatile, liveliness 1 automatic (ours), durations
+/// {sec, nsec} with infinity as rmw's {9223372036, 854775807}; lifespan infinite.
+std::string offeredQosProfilesYaml(const std::vector<dds::DiscoveredEndpoint>& writers);
 
 struct RecorderConfig {
   int domain = 0;

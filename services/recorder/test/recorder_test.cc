@@ -199,17 +199,21 @@ TEST(Recorder, Ros2ProfileRecordsTheWalkMsgsTypesUnderRos2Names) {
 }
 
 TEST(Recorder, OfferedQosProfilesInRosbag2Form) {
-  dds::RawTopic t;
-  t.reliable = false;
-  t.transient_local = false;
-  t.deadline_s = 0.05;
-  EXPECT_EQ(offeredQosProfilesYaml(t),
+  dds::DiscoveredEndpoint a, b;
+  a.reliable = false;
+  a.transient_local = false;
+  b.reliable = true;
+  b.transient_local = true;
+  b.deadline_s = 0.05;
+  b.lease_s = 5.0;
+  const std::string infinite = "    sec: 9223372036\n    nsec: 854775807\n";
+  EXPECT_EQ(offeredQosProfilesYaml({a, b}),
             "- history: 3\n  depth: 0\n  reliability: 2\n  durability: 2\n"
-            "  deadline:\n    sec: 0\n    nsec: 50000000\n"
-            "  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n"
-            "  liveliness: 1\n"
-            "  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
-            "  avoid_ros_namespace_conventions: false\n");
+            "  deadline:\n" + infinite + "  lifespan:\n" + infinite + "  liveliness: 1\n"
+            "  liveliness_lease_duration:\n" + infinite + "  avoid_ros_namespace_conventions: false\n"
+            "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n"
+            "  deadline:\n    sec: 0\n    nsec: 50000000\n  lifespan:\n" + infinite + "  liveliness: 1\n"
+            "  liveliness_lease_duration:\n    sec: 5\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n");
   EXPECT_EQ(parseProfile("ros2"), Profile::kRos2);
   EXPECT_EQ(parseProfile("omgidl"), Profile::kOmgIdl);
   EXPECT_THROW(parseProfile("rosbag"), std::invalid_argument);

@@ -193,6 +193,10 @@ function main() {
       fail(`${c.topic}: offered_qos_profiles ${JSON.stringify(q)}`);
     } else if (!q.includes("reliability: 1\n") || !q.includes("durability: 1\n")) {
       fail(`${c.topic}: offered QoS not RELIABLE TRANSIENT_LOCAL as our writers offer: ${JSON.stringify(q)}`);
+    } else if (c.topic === "/walk/mpc/com_plan" &&
+               !q.includes("  deadline:\n    sec: 0\n    nsec: 50000000\n  lifespan:") ||
+               c.topic === "/walk/mpc/com_plan" && !q.includes("  liveliness_lease_duration:\n    sec: 5\n    nsec: 0\n")) {
+      fail(`${c.topic}: not the 50 ms deadline and 5 s lease of deploy/qos/walk_qos.xml: ${JSON.stringify(q)}`);
     }
   }
   const fileReaders = new Map();
