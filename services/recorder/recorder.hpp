@@ -24,7 +24,8 @@ enum class Profile {
   /// rosbag2's (MCAP profile "ros2", readable by `ros2 bag play`): topics as ROS 2 names them
   /// ("/walk/plant/state"), schemas `ros2msg` named "walk_msgs/msg/PlantState" holding the
   /// generated walk_msgs definitions, channel metadata `offered_qos_profiles`. Only the walk::msg
-  /// types are recorded (Foxglove's viz/* types and foreign types have no walk_msgs definition).
+  /// types are recorded (Foxglove's types, viz/scene and viz/tf, and foreign types have no
+  /// walk_msgs definition).
   kRos2,
 };
 
@@ -37,7 +38,8 @@ Profile parseProfile(const std::string& s);
 /// discovery reports it, in the YAML form with integer policies that rosbag2 up to Iron writes:
 /// history 3 (unknown: discovery does not carry it) and depth 0, reliability 1 reliable / 2 best
 /// effort, durability 1 transient local / 2 volatile, liveliness 1 automatic (ours), durations
-/// {sec, nsec} with infinity as rmw's {9223372036, 854775807}; lifespan infinite.
+/// {sec, nsec} with infinity as rmw's {9223372036, 854775807}; lifespan infinite. Setup-only (once
+/// per new channel).
 std::string offeredQosProfilesYaml(const std::vector<dds::DiscoveredEndpoint>& writers);
 
 struct RecorderConfig {
