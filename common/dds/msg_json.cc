@@ -114,7 +114,9 @@ void to_json(json& j, const JointCommand& v) {
            {"com_jerk", v.com_jerk()},
            {"hold", v.hold()},
            {"model_cop", v.model_cop()},
-           {"model_lipm_cop", v.model_lipm_cop()}};
+           {"model_lipm_cop", v.model_lipm_cop()},
+           {"model_cop_uncorrected", v.model_cop_uncorrected()},
+           {"com_correction", v.com_correction()}};
 }
 
 void to_json(json& j, const Perturbation& v) {

@@ -18,15 +18,17 @@ add_library(walk_robot
   robot_config.cc
   robot_model.cc
   wbc.cc
-  cop_tracking.cc)
+  cop_tracking.cc
+  dynamics_filter.cc)
 walk_warnings(walk_robot)
 target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_include_directories(walk_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(walk_robot PUBLIC Eigen3::Eigen PRIVATE walk_simbody ${urdfdom_LIBRARIES} yaml-cpp)
+target_link_libraries(walk_robot PUBLIC Eigen3::Eigen walk_lipm PRIVATE walk_simbody ${urdfdom_LIBRARIES} yaml-cpp)
 target_compile_definitions(walk_robot PRIVATE WALK_MODELS_DIR="${PROJECT_SOURCE_DIR}/sim/models")
 
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_robot_test
     SOURCES test/robot_description_test.cc test/robot_model_test.cc test/cop_tracking_test.cc
+            test/dynamics_filter_test.cc
     LIBS walk_robot)
 endif()

@@ -119,6 +119,16 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
     if (n != 6)
       throw ModelError("WholeBodyController: " + std::to_string(n) + " joints move a sole, CoP tracking needs 6");
   }
+  if (settings.dynamics_filter.enabled) {
+    lipm::LipmParams lipm;
+    lipm.gravity = settings.gravity;
+    lipm.com_height = settings.dynamics_filter.com_height;
+    filter_ = std::make_unique<DynamicsFilter>(settings.dynamics_filter, lipm, settings.dt);
+    WbcSettings la = settings;
+    la.dynamics_filter.enabled = false;
+    la.stabilizer = false;
+    lookahead_ = std::make_unique<WholeBodyController>(config, la);
+  }
   reset(model_.startConfiguration());
 }
 
@@ -140,11 +150,69 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
   }
   first_ = true;
   cop_tracking_.reset();
+  if (filter_) {
+    filter_->reset();
+    lookahead_->reset(q);
+    computeNominal();
+  }
   swing_turn_[0].setZero();
   swing_turn_[1].setZero();
 }
 
-void WholeBodyController::setPlan(const FootstepPlan& plan) { plan_ = plan; }
+void WholeBodyController::setPlan(const FootstepPlan& plan) {
+  plan_ = plan;
+  if (lookahead_) {
+    lookahead_->setPlan(plan);
+    computeNominal();
+  }
+}
+
+Eigen::Vector2d WholeBodyController::plannedCop(double t, double transfer, double final_transfer) const {
+  const FootTarget l = target(Side::Left, t), r = target(Side::Right, t);
+  if (!l.in_contact) return r.position.head<2>();
+  if (!r.in_contact) return l.position.head<2>();
+  // Double support: the last touchdown before t and the next lift-off after it.
+  double t_prev = -1.0, t_next = -1.0;
+  Side landed = Side::Left, lifting = Side::Left;
+  for (const Footstep& s : plan_.steps) {
+    if (s.touchdown_time <= t && (t_prev < 0.0 || s.touchdown_time > t_prev)) {
+      t_prev = s.touchdown_time;
+      landed = s.side;
+    }
+    if (s.liftoff_time > t && (t_next < 0.0 || s.liftoff_time < t_next)) {
+      t_next = s.liftoff_time;
+      lifting = s.side;
+    }
+  }
+  const Eigen::Vector2d middle = 0.5 * (l.position + r.position).head<2>();
+  const auto other = [](Side s) { return s == Side::Left ? Side::Right : Side::Left; };
+  // Before: the stance of the single support that ended at t_prev (the foot that did not land);
+  // after: the stance of the one that starts at t_next (the foot that does not lift).
+  const Eigen::Vector2d before = t_prev >= 0.0 ? target(other(landed), t_prev).position.head<2>() : middle;
+  const Eigen::Vector2d after = t_next >= 0.0 ? target(other(lifting), t_next).position.head<2>() : middle;
+  double alpha = 0.0;
+  if (t_prev >= 0.0 && t_next >= 0.0)
+    alpha = (t - t_prev) / (t_next - t_prev);
+  else if (t_next >= 0.0)
+    alpha = (t - (t_next - transfer)) / transfer;
+  else if (t_prev >= 0.0)
+    alpha = (t - t_prev) / final_transfer;
+  alpha = std::clamp(alpha, 0.0, 1.0);
+  return (1.0 - alpha) * before + alpha * after;
+}
+
+void WholeBodyController::computeNominal() {
+  // The footstep plan's CoP reference to 3 s past its last touchdown, tracked by the filter's
+  // preview controller: the CoM the lookahead evaluates the swing feet with.
+  double end = 0.0;
+  for (const Footstep& s : plan_.steps) end = std::max(end, s.touchdown_time);
+  end += 3.0;
+  const DynamicsFilterSettings& fs = filter_->settings();
+  const double period = fs.period;
+  std::vector<Eigen::Vector2d> cop(static_cast<std::size_t>(std::ceil(end / period)) + 1);
+  for (std::size_t i = 0; i < cop.size(); ++i) cop[i] = plannedCop(static_cast<double>(i) * period, fs.transfer, fs.final_transfer);
+  nominal_ = filter_->track(cop);
+}
 
 void WholeBodyController::save(Snapshot& s) const {
   s.q_ik = q_ik_;
@@ -152,6 +220,11 @@ void WholeBodyController::save(Snapshot& s) const {
   s.v_prev = v_prev_;
   s.com_filtered = com_filtered_;
   s.first = first_;
+  if (filter_) {
+    if (!s.lookahead) s.lookahead = std::make_unique<Snapshot>();
+    lookahead_->save(*s.lookahead);
+    filter_->save(s.filter);
+  }
 }
 
 void WholeBodyController::restore(const Snapshot& s) {
@@ -160,6 +233,10 @@ void WholeBodyController::restore(const Snapshot& s) {
   v_prev_ = s.v_prev;
   com_filtered_ = s.com_filtered;
   first_ = s.first;
+  if (filter_ && s.lookahead) {
+    lookahead_->restore(*s.lookahead);
+    filter_->restore(s.filter);
+  }
 }
 
 FootTarget WholeBodyController::target(Side side, double t) const {
@@ -179,6 +256,30 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     const double alpha = dt / (settings_.stabilizer_filter_time + dt);
     com_filtered_ += alpha * (in.measured_com - com_filtered_);
     ref.position.head<2>() += settings_.stabilizer_gain * (in.com.position.head<2>() - com_filtered_.head<2>());
+  }
+  // Dynamics filter: the whole model's CoP error of the planned motion `preview` ahead, and the
+  // CoM correction that answers the errors of the preview window.
+  if (filter_) {
+    Eigen::Vector2d e = Eigen::Vector2d::Zero();
+    if (in.lookahead_valid) {
+      // The planned motion `preview` ahead: the footstep plan's swing feet and the nominal CoM
+      // there, moved by the reference's offset from the nominal CoM now.
+      const double tau = in.time + filter_->settings().preview;
+      lipm::State nx, ny, tx, ty;
+      nominal_.at(in.time, nx, ny);
+      nominal_.at(tau, tx, ty);
+      lookahead_in_.time = tau;
+      lookahead_in_.com.position = Eigen::Vector3d(tx(0) + in.com.position.x() - nx(0),
+                                                   ty(0) + in.com.position.y() - ny(0), in.com.position.z());
+      lookahead_in_.com.velocity = Eigen::Vector3d(tx(1), ty(1), 0.0);
+      lookahead_in_.com.acceleration = Eigen::Vector3d(tx(2), ty(2), 0.0);
+      const WbcOutput& lo = lookahead_->step(lookahead_in_);
+      e = (lo.model_cop - lo.model_lipm_cop).head<2>();
+    }
+    out_.com_correction = filter_->tick(e);
+    ref.position.head<2>() += out_.com_correction.position;
+    ref.velocity.head<2>() += out_.com_correction.velocity;
+    ref.acceleration.head<2>() += out_.com_correction.acceleration;
   }
   const FootTarget ft[2] = {target(Side::Left, in.time), target(Side::Right, in.time)};
   in_contact_[0] = ft[0].in_contact;
@@ -241,6 +342,9 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   Eigen::Vector3d zmp;
   zmp.head<2>() = c.head<2>() - (c.z() - ground_z) / force.z() * force.head<2>();
   zmp.z() = ground_z;
+  // With the dynamics filter the whole model's CoP is the plan's cart-table CoP, not the
+  // corrected reference's: the contact wrenches go there.
+  zmp.head<2>() -= out_.com_correction.cop;
   double share[2] = {0.0, 0.0};
   if (ft[0].in_contact && ft[1].in_contact) {
     const Eigen::Vector2d a = ft[0].position.head<2>(), b = ft[1].position.head<2>();
@@ -272,10 +376,13 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     const RobotModel::Cop cop = model_.wholeBodyCop(vd_, ground_z);
     out_.model_cop = cop.whole;
     out_.model_lipm_cop = cop.lipm;
+    out_.model_lipm_cop.head<2>() -= out_.com_correction.cop;
   } catch (const ModelError&) {
     // A reference accelerating down faster than gravity has no CoP: keep the last one, counted.
     ++out_.model_cop_undefined;
   }
+  out_.model_cop_uncorrected = out_.model_cop;
+  if (filter_) out_.model_cop_uncorrected.head<2>() = out_.model_lipm_cop.head<2>() + filter_->errorNow();
   for (int j = 0; j < nj; ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
   integrate(q_ik_, v_ik_, dt);
   return out_;

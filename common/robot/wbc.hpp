@@ -15,7 +15,10 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <memory>
+
 #include "robot/cop_tracking.hpp"
+#include "robot/dynamics_filter.hpp"
 #include "robot/robot_config.hpp"
 #include "robot/robot_model.hpp"
 
@@ -64,6 +67,10 @@ struct WbcSettings {
   /// CoP tracking (trackCop after step): gains of the ankle admittance and foot force-difference
   /// control that make the contact CoP follow a desired CoP.
   CopTrackingSettings cop;
+  /// Dynamics filter (DynamicsFilter): the planned motion is evaluated `preview` ahead by a
+  /// second controller (the lookahead, WbcInput::lookahead_com) and the whole model's CoP error
+  /// there corrects the CoM reference.
+  DynamicsFilterSettings dynamics_filter;
 };
 
 /// Measured state for one tick (RobotModel conventions for the base).
@@ -73,6 +80,9 @@ struct WbcInput {
   Eigen::VectorXd v;       ///< nv
   ComReference com;
   Eigen::Vector3d measured_com = Eigen::Vector3d::Zero();  ///< used by the stabilizer only
+  /// Dynamics filter only: a plan is followed (the filter evaluates the planned motion ahead);
+  /// otherwise it takes a zero error.
+  bool lookahead_valid = false;
 };
 
 struct WbcOutput {
@@ -84,8 +94,14 @@ struct WbcOutput {
   /// CoP of the whole model moving along the reference (q, v and the acceleration of this tick):
   /// the paper's Fig. 2 "CoP evaluated with the whole dynamical model" (RobotModel::wholeBodyCop).
   Eigen::Vector3d model_cop = Eigen::Vector3d::Zero();
-  /// The approximation (1) on the same motion's CoM (its difference from model_cop is Fig. 2's).
+  /// The approximation (1) on the same motion's CoM (its difference from model_cop is Fig. 2's);
+  /// with the dynamics filter, on that CoM less the filter's correction: the cart-table CoP of
+  /// the plan, which the whole model's CoP should meet.
   Eigen::Vector3d model_lipm_cop = Eigen::Vector3d::Zero();
+  /// Dynamics filter: the whole model's CoP the uncorrected motion has at this tick, as the
+  /// lookahead evaluated it `preview` earlier (model_lipm_cop + that error); model_cop otherwise.
+  Eigen::Vector3d model_cop_uncorrected = Eigen::Vector3d::Zero();
+  ComCorrection com_correction;  ///< the dynamics filter's CoM correction at this tick (zero when off)
   long model_cop_undefined = 0;  ///< ticks whose reference needed no upward force (model_cop kept)
   double ik_error = 0.0;       ///< norm of the task error of the reference configuration
 };
@@ -131,18 +147,30 @@ class WholeBodyController {
   const WbcOutput& trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
                             const Eigen::Vector3d torque[2], const Eigen::Quaterniond& imu_orientation);
   const CopTrackingOutput& copTracking() const { return cop_tracking_.output(); }
+  /// The dynamics filter (nullptr when off) and its lookahead controller.
+  const DynamicsFilter* dynamicsFilter() const { return filter_.get(); }
+  const WholeBodyController* lookahead() const { return lookahead_.get(); }
 
   const RobotModel& model() const { return model_; }
   const WbcOutput& output() const { return out_; }
   const Eigen::VectorXd& referenceConfiguration() const { return q_ik_; }
   const WbcSettings& settings() const { return settings_; }
   FootTarget target(Side side, double t) const;
+  /// The CoP reference of the footstep plan at t (x, y) [m]: the stance sole's centre in single
+  /// support; in double support moving linearly from the support before to the support after
+  /// (the middle of the feet when standing before the first and after the last step, the
+  /// transfers there taking `transfer` and `final_transfer` seconds).
+  Eigen::Vector2d plannedCop(double t, double transfer, double final_transfer) const;
+  /// Dynamics filter: the nominal CoM of the footstep plan (empty when the filter is off).
+  const NominalCom& nominalCom() const { return nominal_; }
 
   /// What step() changes, to undo a step computed ahead of its input (walk-wbc's pipeline).
   struct Snapshot {
     Eigen::VectorXd q_ik, v_ik, v_prev;
     Eigen::Vector3d com_filtered = Eigen::Vector3d::Zero();
     bool first = true;
+    std::unique_ptr<Snapshot> lookahead;  // the dynamics filter's lookahead controller
+    DynamicsFilter::State filter;
   };
   /// Loop-safe once `s` has been sized by a first save (no allocation).
   void save(Snapshot& s) const;
@@ -175,6 +203,11 @@ class WholeBodyController {
   Eigen::Matrix3d imu_in_trunk_ = Eigen::Matrix3d::Identity();  // trunk <- IMU
   Eigen::Matrix<double, 6, 1> swing_turn_[2];    // swing foot twist back by the trunk's turn (trackCop)
   double swing_fade_ = 0.1;                      // [s] its fade once the foot is down
+  std::unique_ptr<WholeBodyController> lookahead_;  // dynamics filter: the plan `preview` ahead
+  std::unique_ptr<DynamicsFilter> filter_;
+  WbcInput lookahead_in_;
+  NominalCom nominal_;                           // dynamics filter: the footstep plan's nominal CoM
+  void computeNominal();
 };
 
 }  // namespace walk::robot

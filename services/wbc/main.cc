@@ -69,12 +69,25 @@ int main(int argc, char** argv) {
   app.add_option("--cop-max-com-offset", o.settings.cop.max_com_offset, "CoP tracking: largest CoM offset [m]")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
+  bool no_dynamics_filter = false;
+  app.add_flag("--no-dynamics-filter", no_dynamics_filter,
+               "leave out the dynamics filter (default on: the whole model's CoP error of the planned motion, "
+               "evaluated --dynamics-filter-preview ahead, corrects the CoM reference by preview control)");
+  app.add_option("--dynamics-filter-preview", o.settings.dynamics_filter.preview,
+                 "dynamics filter: how far ahead the planned motion is evaluated [s] (a multiple of 5 ms)")
+      ->check(CLI::Range(0.005, 1.5))
+      ->capture_default_str();
+  app.add_option("--dynamics-filter-rq", o.settings.dynamics_filter.r_over_q,
+                 "dynamics filter: R/Q of its preview controller")
+      ->check(CLI::Range(1e-12, 1.0))
+      ->capture_default_str();
   bool no_pipeline = false;
   app.add_flag("--no-pipeline", no_pipeline,
                "compute each command only once its tick's state has arrived (default: between MPC ticks, the next "
                "command is computed while the plant steps; it does not depend on the state)");
   CLI11_PARSE(app, argc, argv);
   o.pipeline = !no_pipeline;
+  o.settings.dynamics_filter.enabled = !no_dynamics_filter;
   o.cop_tracking = cop_tracking == "on";
   o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {

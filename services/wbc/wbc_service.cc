@@ -112,6 +112,14 @@ reference::ReferenceParams referenceParams(const WbcServiceOptions& o) {
   return p;
 }
 
+robot::WbcSettings wbcSettings(const WbcServiceOptions& o) {
+  robot::WbcSettings w = o.settings;
+  w.dt = service::kPlantDt;
+  w.gravity = o.scenario.mpc.lipm.gravity;
+  w.dynamics_filter.com_height = o.scenario.mpc.lipm.com_height;
+  return w;
+}
+
 // An infinite wait: while the MPC is alive.
 constexpr double kWhileAlive = std::numeric_limits<double>::infinity();
 
@@ -120,7 +128,7 @@ constexpr double kWhileAlive = std::numeric_limits<double>::infinity();
 WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
     : opt_(std::move(options)),
       period_ticks_(service::ticksPerControl(opt_.scenario.mpc.control_period)),
-      wbc_(configFor(opt_.robot_config), opt_.settings),
+      wbc_(configFor(opt_.robot_config), wbcSettings(opt_)),
       generator_(referenceParams(opt_)),
       state_reader_(participant, dds::topics::kPlantState, 4096),
       plan_reader_(participant, dds::topics::kComPlan, 4096),
@@ -431,6 +439,8 @@ void WbcService::applyCopTracking(const msg::PlantState& s) {
 
 void WbcService::computeCommand(std::uint64_t k, double t, const reference::ReferenceState& r) {
   in_.time = t;
+  // The dynamics filter evaluates the footstep plan ahead only while a plan is followed.
+  in_.lookahead_valid = r.mode == reference::ReferenceMode::kTracking || r.mode == reference::ReferenceMode::kPlanLate;
   in_.com.position = Eigen::Vector3d(r.x(0), r.y(0), r.z);
   in_.com.velocity = Eigen::Vector3d(r.x(1), r.y(1), 0.0);
   in_.com.acceleration = Eigen::Vector3d(r.x(2), r.y(2), 0.0);
@@ -450,6 +460,12 @@ void WbcService::computeCommand(std::uint64_t k, double t, const reference::Refe
   cmd_.model_lipm_cop().x(out.model_lipm_cop.x());
   cmd_.model_lipm_cop().y(out.model_lipm_cop.y());
   cmd_.model_lipm_cop().z(out.model_lipm_cop.z());
+  cmd_.model_cop_uncorrected().x(out.model_cop_uncorrected.x());
+  cmd_.model_cop_uncorrected().y(out.model_cop_uncorrected.y());
+  cmd_.model_cop_uncorrected().z(out.model_cop_uncorrected.z());
+  cmd_.com_correction().x(out.com_correction.position.x());
+  cmd_.com_correction().y(out.com_correction.position.y());
+  cmd_.com_correction().z(0.0);
 }
 
 void WbcService::publishCommand(std::uint64_t k, double t, steady_clock::time_point t0) {

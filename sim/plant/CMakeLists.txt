@@ -18,6 +18,7 @@ if(WALK_BUILD_TESTS)
   walk_gtest(walk_plant_test SOURCES test/plant_test.cc LIBS walk_plant LABELS sim)
   walk_gtest(walk_in_process_test SOURCES test/walk_in_process_test.cc LIBS walk_plant LABELS sim)
   walk_gtest(walk_cop_tracking_plant_test SOURCES test/cop_tracking_test.cc LIBS walk_plant LABELS sim)
+  walk_gtest(walk_dynamics_filter_test SOURCES test/dynamics_filter_test.cc LIBS walk_plant LABELS sim)
 endif()
 
 # walk-robot-eval: evaluation of a robot run's recording (true support, Fig. 2, estimator).

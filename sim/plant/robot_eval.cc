@@ -65,7 +65,9 @@ std::string RobotEvaluation::toJson() const {
      << ",\"max_model_cop_vs_lipm_x\":" << max_model_cop_vs_lipm_x << ",\"max_model_cop_vs_lipm_x_time\":"
      << max_model_cop_vs_lipm_x_time << ",\"max_model_cop_vs_lipm_y\":" << max_model_cop_vs_lipm_y
      << ",\"max_model_cop_vs_lipm_y_time\":" << max_model_cop_vs_lipm_y_time
-     << ",\"rms_model_cop_vs_lipm\":" << rms_model_cop_vs_lipm << ",\"model_cop_ticks\":" << model_cop_ticks
+     << ",\"rms_model_cop_vs_lipm\":" << rms_model_cop_vs_lipm
+     << ",\"max_uncorrected_cop_vs_lipm_x\":" << max_uncorrected_cop_vs_lipm_x
+     << ",\"max_uncorrected_cop_vs_lipm_y\":" << max_uncorrected_cop_vs_lipm_y << ",\"model_cop_ticks\":" << model_cop_ticks
      << ",\"rms_com_position\":" << rms_com_position << ",\"rms_com_velocity\":" << rms_com_velocity
      << ",\"max_com_position\":" << max_com_position << ",\"max_com_velocity\":" << max_com_velocity
      << ",\"final_com_speed\":" << final_com_speed << ",\"steps_planned\":" << steps_planned << ",\"steps_done\":" << steps_done << ",\"final_left\":["
@@ -132,6 +134,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
         r.have_model_cop = true;
         r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());
         r.model_lipm_cop = Eigen::Vector2d(c.model_lipm_cop().x(), c.model_lipm_cop().y());
+        r.model_cop_uncorrected = Eigen::Vector2d(c.model_cop_uncorrected().x(), c.model_cop_uncorrected().y());
       }
     } else if (topic == dds::topics::kFootstepPlan) {
       msg::FootstepPlan p;
@@ -237,6 +240,9 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     }
     if (!r.in_impact && r.have_model_cop && r.t >= start_transient) {
       const Eigen::Vector2d dm = r.model_cop - r.model_lipm_cop;
+      const Eigen::Vector2d du = r.model_cop_uncorrected - r.model_lipm_cop;
+      e.max_uncorrected_cop_vs_lipm_x = std::max(e.max_uncorrected_cop_vs_lipm_x, std::fabs(du.x()));
+      e.max_uncorrected_cop_vs_lipm_y = std::max(e.max_uncorrected_cop_vs_lipm_y, std::fabs(du.y()));
       const double mm = dm.cwiseAbs().maxCoeff();
       sm += dm.squaredNorm();
       ++e.model_cop_ticks;
@@ -328,13 +334,14 @@ void plotFig2(const RobotEvaluation& e, const std::string& png, const std::strin
       ax.title = title + (col == 0 ? ": reference motion, whole model vs (1), " : ": robot, contact forces vs MPC plan, ") + (lat ? "lateral (y)" : "sagittal (x)");
       if (col == 0 && e.model_cop_ticks > 0) {
         char max[64];
-        std::snprintf(max, sizeof max, ", max difference %.1f cm",
-                      100.0 * (lat ? e.max_model_cop_vs_lipm_y : e.max_model_cop_vs_lipm_x));
+        std::snprintf(max, sizeof max, ", max difference %.1f cm (uncorrected %.1f cm)",
+                      100.0 * (lat ? e.max_model_cop_vs_lipm_y : e.max_model_cop_vs_lipm_x),
+                      100.0 * (lat ? e.max_uncorrected_cop_vs_lipm_y : e.max_uncorrected_cop_vs_lipm_x));
         ax.title += max;
       }
       ax.xlabel = "time [s]";
       ax.ylabel = lat ? "y [m]" : "x [m]";
-      plot::Series com, a, b, lo, hi;
+      plot::Series com, a, b, u, lo, hi;
       for (const auto& r : e.ticks) {
         com.x.push_back(r.t);
         com.y.push_back(r.com(c));
@@ -347,6 +354,8 @@ void plotFig2(const RobotEvaluation& e, const std::string& png, const std::strin
           a.y.push_back(r.model_lipm_cop(c));
           b.x.push_back(r.t);
           b.y.push_back(r.model_cop(c));
+          u.x.push_back(r.t);
+          u.y.push_back(r.model_cop_uncorrected(c));
         }
         if (col == 1) {
           if (r.have_plan) {
@@ -360,17 +369,22 @@ void plotFig2(const RobotEvaluation& e, const std::string& png, const std::strin
       com.label = "CoM (multibody, ground truth)";
       com.color = {0.05, 0.2, 0.7};
       com.width_px = 3.5;
-      a.label = col == 0 ? "CoP by (1) on the reference CoM" : "CoP (LIPM, MPC plan)";
+      a.label = col == 0 ? "CoP by (1) on the planned CoM" : "CoP (LIPM, MPC plan)";
       a.color = {0.1, 0.6, 0.1};
       a.width_px = 1.0;
       b.label = col == 0 ? "CoP (whole model, reference motion)" : "CoP (contact forces, ground truth)";
       b.color = {0.8, 0.1, 0.1};
       b.width_px = 1.0;
+      u.label = "CoP (whole model, without the dynamics filter)";
+      u.color = {0.95, 0.6, 0.1};
+      u.width_px = 1.0;
+      u.dashed = true;
       lo.label = "support (feet)";
       lo.color = hi.color = {0.1, 0.1, 0.1};
       lo.dashed = hi.dashed = true;
       ax.series.push_back(lo);
       ax.series.push_back(hi);
+      if (col == 0) ax.series.push_back(u);
       ax.series.push_back(a);
       ax.series.push_back(b);
       ax.series.push_back(com);

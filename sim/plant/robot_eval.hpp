@@ -35,6 +35,9 @@ struct RobotTick {
   Eigen::Vector2d model_cop = Eigen::Vector2d::Zero();
   /// Cart-table CoP of the same reference's CoM motion (the LIPM evaluated on what the model does).
   Eigen::Vector2d model_lipm_cop = Eigen::Vector2d::Zero();
+  /// walk-wbc's dynamics filter: the whole model's CoP the uncorrected motion has (= model_cop
+  /// when the filter is off).
+  Eigen::Vector2d model_cop_uncorrected = Eigen::Vector2d::Zero();
   Eigen::Vector3d est_com = Eigen::Vector3d::Zero(), est_vel = Eigen::Vector3d::Zero();
   Eigen::Vector2d est_cop = Eigen::Vector2d::Zero();
   Eigen::Vector2d bound_min = Eigen::Vector2d::Zero(), bound_max = Eigen::Vector2d::Zero();  ///< plan's box
@@ -67,6 +70,8 @@ struct RobotEvaluation {
   double max_model_cop_vs_lipm_x = 0, max_model_cop_vs_lipm_x_time = 0;
   double max_model_cop_vs_lipm_y = 0, max_model_cop_vs_lipm_y_time = 0;
   double rms_model_cop_vs_lipm = 0;
+  /// The same difference for the uncorrected motion (the dynamics filter's "without"), per axis.
+  double max_uncorrected_cop_vs_lipm_x = 0, max_uncorrected_cop_vs_lipm_y = 0;
   std::uint64_t model_cop_ticks = 0;   ///< ticks compared
   double rms_com_position = 0;          ///< [m] estimator vs ground truth, outside impacts
   double rms_com_velocity = 0;          ///< [m/s]

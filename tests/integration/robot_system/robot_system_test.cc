@@ -69,27 +69,28 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   ASSERT_EQ(e.ticks.size(), 10001u);
   // Every tick after the start transient has the whole model's CoP of the controller's reference.
   EXPECT_GE(e.model_cop_ticks, 9900u);
-  // The whole model's CoP stays within a swing leg's reach of (1) (measured 3.7-4.8 cm; a
-  // reference that shakes, e.g. integrating a plan's jerk from the wrong state, gives 20 cm).
-  EXPECT_LT(e.max_model_cop_vs_lipm, 0.06);
-  // Laterally, the axis of the paper's Figs. 1 and 2 and of its "always less than 2 cm": measured
-  // 0.9 (tracking), 2.3 (preview, 120 ms after the last touchdown, where its plan reacts to the
-  // landing) and 1.4 cm (qp). Sagittally the swing leg's forward swing gives 3.7-4.8 cm.
-  // Lockstep runs are repeatable (LockstepRunsAreRepeatable), so these are the README's numbers
-  // with 5 mm of margin, not a statistical bound.
-  const std::map<std::string, double> lateral_max = {{"tracking", 0.009}, {"preview", 0.023}, {"qp", 0.014}};
-  EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.005);
-  // Sagittally the swing leg: 3.7-4.8 cm, not within the paper's 2 cm (README).
-  EXPECT_GT(e.max_model_cop_vs_lipm_x, 0.02);
-  EXPECT_LT(e.max_model_cop_vs_lipm_x, 0.048 + 0.005);
-  // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 10.5 /
-  // 6.8 / 9.5 cm, RMS 3.9 / 1.9 / 2.8 cm). What the CoP inset has to absorb; 1 cm and 5 mm of margin.
-  const std::map<std::string, double> contact_max = {{"tracking", 0.105}, {"preview", 0.068}, {"qp", 0.095}};
-  const std::map<std::string, double> contact_rms = {{"tracking", 0.039}, {"preview", 0.019}, {"qp", 0.028}};
+  // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
+  // the whole model's CoP of the motion followed against (1) of the plan. Without it (the
+  // lookahead's uncorrected motion, same run) the swing leg gives 4.3-4.9 cm sagittally; with it
+  // (README, Fig. 2): x 0.81 / 1.56 / 1.34 cm, y 1.04 / 2.73 / 0.55 cm (tracking / preview / qp;
+  // preview's lateral peak is its plan's reaction to the last landing, which no lookahead of the
+  // footstep plan foresees). Lockstep runs are repeatable (LockstepRunsAreRepeatable), so these
+  // are the README's numbers with 3 mm of margin, not a statistical bound.
+  EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.03);
+  const std::map<std::string, double> sagittal_max = {{"tracking", 0.0081}, {"preview", 0.0156}, {"qp", 0.0134}};
+  const std::map<std::string, double> lateral_max = {{"tracking", 0.0104}, {"preview", 0.0273}, {"qp", 0.0055}};
+  EXPECT_LT(e.max_model_cop_vs_lipm_x, sagittal_max.at(scheme) + 0.003);
+  EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.003);
+  EXPECT_LT(e.max_model_cop_vs_lipm, 0.03);
+  // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 20.2 /
+  // 8.8 / 23.7 cm at early touchdowns, RMS 3.1 / 1.7 / 2.7 cm). What the CoP inset has to absorb;
+  // 1 cm and 5 mm of margin.
+  const std::map<std::string, double> contact_max = {{"tracking", 0.202}, {"preview", 0.088}, {"qp", 0.237}};
+  const std::map<std::string, double> contact_rms = {{"tracking", 0.031}, {"preview", 0.017}, {"qp", 0.027}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // The smallest CoP margin in the true support (README: tracking 0.01 mm, preview 12.5 mm, qp
-  // 5.4 mm), the tracking walk's edge contact within walk-robot-eval's 0.5 mm edge tolerance.
+  // 9.3 mm), the tracking walk's edge contact within walk-robot-eval's 0.5 mm edge tolerance.
   const std::map<std::string, double> margin_min = {{"tracking", -5e-4}, {"preview", 0.010}, {"qp", 0.004}};
   EXPECT_GT(e.min_support_margin, margin_min.at(scheme));
   EXPECT_FALSE(e.fell);
@@ -107,6 +108,23 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
 // qp feeds back the model's CoM acceleration on the robot (scenario mpc.acceleration: auto); with
 // the measured one its QP starts infeasible and the robot falls (common/lipm/mpc.hpp).
 INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp"));
+
+// walk-wbc --no-dynamics-filter: the reference motion is the plan's, and the whole model's CoP
+// leaves (1) by the swing leg's 3.7 cm sagittally (README, Fig. 2 without the filter); the
+// published "uncorrected" CoP is then the whole model's own.
+TEST(RobotSystem, WithoutTheDynamicsFilterTheSwingLegMovesTheCopFromTheCartTablesOne) {
+  const std::string out = outDir("robot-no-dynamics-filter");
+  const auto r = launch("robot-canonical-qp.yaml", out, {"--wbc-arg=--no-dynamics-filter"});
+  ASSERT_FALSE(r.timed_out) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  std::printf("qp without the dynamics filter: Fig. 2 max x %.4f m, y %.4f m\n", e.max_model_cop_vs_lipm_x,
+              e.max_model_cop_vs_lipm_y);
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6);
+  EXPECT_GT(e.max_model_cop_vs_lipm_x, 0.03);  // measured 3.70 cm
+  EXPECT_LT(e.max_model_cop_vs_lipm_x, 0.045);
+  EXPECT_DOUBLE_EQ(e.max_uncorrected_cop_vs_lipm_x, e.max_model_cop_vs_lipm_x);
+}
 
 // The estimator works from encoders, IMU and ankle sensors only; ground truth judges it.
 TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
