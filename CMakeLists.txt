@@ -34,7 +34,7 @@ foreach(dir
     idl
     services/mpc services/state_estimator services/footstep_planner services/wbc
     services/perturbation_injector services/recorder services/walkctl services/report
-    services/launcher services/sweep services/viz
+    services/launcher services/sweep services/viz services/foxglove_bridge
     sim sim/lipm_plant sim/plant sim/models
     tests/integration tests/bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "dds/types.hpp"
+#include "walk_idl_text.hpp"
 
 namespace walk::msg {
 
@@ -298,6 +299,8 @@ const std::vector<std::string>& knownTypeNames() {
 }
 
 bool isKnownType(const std::string& type_name) { return decoders().count(type_name) != 0; }
+
+const char* omgidlSchema(const std::string& type_name) { return isKnownType(type_name) ? walk::msg::kIdlText : nullptr; }
 
 std::optional<nlohmann::json> decodeToJson(const std::string& type_name, const std::uint8_t* data, std::size_t size) {
   auto it = decoders().find(type_name);

@@ -60,6 +60,11 @@ namespace walk::dds {
 const std::vector<std::string>& knownTypeNames();
 bool isKnownType(const std::string& type_name);
 
+/// The schema of a known type for MCAP and the Foxglove WebSocket protocol (schema encoding
+/// "omgidl", message encoding "cdr"): the text of walk_types.idl and foxglove_types.idl, which is
+/// self-contained for every type of either module. nullptr for a type we have no IDL for.
+const char* omgidlSchema(const std::string& type_name);
+
 /// Decodes a serialized sample (encapsulation header included) of a known type to JSON;
 /// nullopt if the type is unknown or the bytes do not decode.
 std::optional<nlohmann::json> decodeToJson(const std::string& type_name, const std::uint8_t* data, std::size_t size);

@@ -38,6 +38,14 @@ struct RawTopic {
 /// the weakest reliability and durability among them. nullopt if no writer is known.
 std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpoints, const std::string& topic);
 
+/// `t` read BEST_EFFORT and VOLATILE: a reader that never holds a writer back (lockstep flow
+/// control and reliable repairs wait for reliable readers only) and asks for no kept history.
+inline RawTopic passiveTopic(RawTopic t) {
+  t.reliable = false;
+  t.transient_local = false;
+  return t;
+}
+
 /// Subscribes to any topic by name and type name with a pass-through type support that copies
 /// the serialized payload. A participant that uses a type name raw cannot use it typed too.
 /// Not copyable or movable; the participant must outlive it.

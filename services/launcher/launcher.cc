@@ -11,7 +11,10 @@
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -37,6 +40,7 @@ const char* toString(Role r) {
     case Role::Injector: return "injector";
     case Role::Controller: return "controller";
     case Role::Viz: return "viz";
+    case Role::Bridge: return "bridge";
     case Role::Plant: return "plant";
     case Role::Tool: return "tool";
   }
@@ -183,6 +187,27 @@ void cleanSharedMemory(int domain) {
     const auto age = now - fs::last_write_time(e.path(), ec);
     if (!ec && age > std::chrono::seconds(10)) fs::remove(e.path(), ec);
   }
+}
+
+bool tcpPortFree(const std::string& address, int port, std::string& why) {
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (inet_pton(AF_INET, address.c_str(), &sa.sin_addr) != 1) {
+    why = "'" + address + "' is not an IPv4 address";
+    return false;
+  }
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    why = std::strerror(errno);
+    return false;
+  }
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);  // as the bridge does
+  const bool ok = ::bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa) == 0 && ::listen(fd, 1) == 0;
+  if (!ok) why = std::strerror(errno);
+  ::close(fd);
+  return ok;
 }
 
 }  // namespace walk::launcher

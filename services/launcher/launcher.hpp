@@ -12,7 +12,7 @@
 namespace walk::launcher {
 
 /// What a process is to the run (the supervision policy is keyed on it, see topology.hpp).
-enum class Role { Recorder, Planner, Estimator, Mpc, Injector, Controller, Viz, Plant, Tool };
+enum class Role { Recorder, Planner, Estimator, Mpc, Injector, Controller, Viz, Bridge, Plant, Tool };
 const char* toString(Role r);
 
 struct ProcessSpec {
@@ -48,5 +48,9 @@ int reapOne(std::vector<Child>& children);
 /// (fastrtps_port<P>, P in [7400 + 250 domain, 7400 + 250 domain + 249], RTPS's port mapping)
 /// that no live process maps or holds open go whatever their age.
 void cleanSharedMemory(int domain = -1);
+
+/// Whether a TCP server could listen on `address`:`port` now (binds a socket and closes it);
+/// false with the reason in `why` (e.g. "Address already in use"). For a clear error before a run.
+bool tcpPortFree(const std::string& address, int port, std::string& why);
 
 }  // namespace walk::launcher

@@ -255,6 +255,9 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
           std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s) and there is no standby; the whole-body "
                        "controller brings the robot to rest\n", c.spec.name.c_str(), c.pid, c.describe().c_str());
           run.mpc_lost = true;
+        } else if (c.spec.role == launcher::Role::Bridge) {
+          std::fprintf(stderr, "walk-launch: DEGRADED: %s (pid %d) died (%s); the walk goes on without live Foxglove "
+                       "(see logs/%s.log)\n", c.spec.name.c_str(), c.pid, c.describe().c_str(), c.spec.name.c_str());
         } else {
           // Their last samples are TRANSIENT_LOCAL and already delivered: the plan (and a pending
           // push) stay in force; the walk goes on without replanning.
@@ -419,6 +422,16 @@ int main(int argc, char** argv) {
   app.add_flag("--ros2", ros2,
                "ROS 2 names on the wire for every process (WALK_DDS_NAMING=ros2): topics rt/walk/..., types "
                "walk_msgs::msg::dds_::..._; not with --standby (ROS 2 readers need shared ownership)");
+  std::string foxglove, foxglove_address = "127.0.0.1";
+  auto* foxglove_opt =
+      app.add_option("--foxglove", foxglove,
+                     "also run walk-foxglove-bridge: every topic of the run, live, to Foxglove over its WebSocket "
+                     "protocol (Open connection -> Foxglove WebSocket -> ws://localhost:PORT); PORT defaults to 8765, 0 "
+                     "takes any free port (logged in logs/walk-foxglove-bridge.log). Give it after the scenario")
+          ->expected(0, 1);
+  app.add_option("--foxglove-address", foxglove_address,
+                 "with --foxglove: the address the bridge listens on (default 127.0.0.1: this machine only)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   return service::runMain("walk-launch", [&]() -> int {
@@ -440,6 +453,18 @@ int main(int argc, char** argv) {
     lo.owned_deadline_ms = owned_deadline_ms;
     lo.mpc_die_at = mpc_die_at;
     lo.ros2 = ros2;
+    if (foxglove_opt->count() > 0) {
+      std::size_t used = 0;
+      int port = -1;
+      try {
+        port = foxglove.empty() ? 8765 : std::stoi(foxglove, &used);
+      } catch (const std::exception&) {
+      }
+      if (!foxglove.empty() && (used != foxglove.size() || port < 0 || port > 65535))
+        throw std::invalid_argument("--foxglove '" + foxglove + "': not a TCP port (0..65535)");
+      lo.foxglove_port = port;
+      lo.foxglove_address = foxglove_address;
+    }
     lo.plant_args = plant_args;
     lo.wbc_args = wbc_args;
     lo.mpc_args = mpc_args;
@@ -448,6 +473,13 @@ int main(int argc, char** argv) {
     if (describe) {
       std::printf("%s", launcher::describe(sc, topo).c_str());
       return 0;
+    }
+    if (lo.foxglove_port > 0 && !evaluate_only.size()) {
+      std::string why;
+      if (!launcher::tcpPortFree(lo.foxglove_address, lo.foxglove_port, why))
+        throw std::invalid_argument("--foxglove " + std::to_string(lo.foxglove_port) + ": cannot listen on " +
+                                    lo.foxglove_address + ":" + std::to_string(lo.foxglove_port) + ": " + why +
+                                    " (another bridge running? choose another port)");
     }
     fs::create_directories(fs::path(out) / "logs");
     RunContext run{sc, topo, lo, out, timeout, standby && mpc_die_at >= 0 ? mpc_die_at : -1.0, false, false, {}};

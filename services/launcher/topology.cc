@@ -15,6 +15,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   if (o.ros2 && o.standby)
     throw std::invalid_argument("--ros2 and --standby: a hot standby needs exclusive ownership, which ROS 2 readers "
                                 "cannot match");
+  if (o.foxglove_port > 65535) throw std::invalid_argument("--foxglove " + std::to_string(o.foxglove_port) + ": not a TCP port (0..65535)");
   Topology t;
   t.robot = sc.plant.type == "robot";
   // Measured (README, "Real time on a loaded machine"): on the robot, SCHED_FIFO made the pushed
@@ -87,6 +88,15 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     P.push_back({"walk-viz", {exe("walk-viz"), "--domain", dom, "--scenario", scen}, Role::Viz, {}});
     t.require += ",walk-viz";
   }
+  // The Foxglove bridge only reads (state streams BEST_EFFORT) and joins a running system: not
+  // required, the plant does not wait for it, and its death does not end the walk.
+  if (o.foxglove_port >= 0) {
+    P.push_back({"walk-foxglove-bridge",
+                 {exe("walk-foxglove-bridge"), "--domain", dom, "--port", std::to_string(o.foxglove_port), "--address",
+                  o.foxglove_address, "--verbose"},
+                 Role::Bridge,
+                 {}});
+  }
   const std::string plant = t.robot ? "walk-plant" : "walk-lipm-plant";
   P.push_back({plant, {exe(plant), "--domain", dom, "--scenario", scen, "--require", t.require}, Role::Plant, {}});
   if (o.realtime) P.back().argv.push_back("--realtime");
@@ -140,7 +150,8 @@ OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool
   switch (role) {
     case Role::Recorder: return OnDeath::Restart;
     case Role::Planner:
-    case Role::Injector: return OnDeath::Degrade;
+    case Role::Injector:
+    case Role::Bridge: return OnDeath::Degrade;
     case Role::Mpc: return robot ? OnDeath::Degrade : OnDeath::FailRun;
     default: return OnDeath::FailRun;
   }

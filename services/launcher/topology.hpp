@@ -29,6 +29,8 @@ struct LaunchOptions {
   double owned_deadline_ms = -1; ///< mpc/com_plan's DDS deadline; -1: 20 in real time, else the QoS file's
   double mpc_die_at = -1;        ///< fault injection: the primary MPC kills itself at this plant time
   bool ros2 = false;             ///< ROS 2 names on the wire
+  int foxglove_port = -1;        ///< walk-foxglove-bridge on this TCP port (0: any free one); -1: no bridge
+  std::string foxglove_address = "127.0.0.1";  ///< the bridge's listening address (loopback by default)
   std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args;  ///< extra arguments
 };
 
@@ -70,6 +72,7 @@ const char* toString(OnDeath d);
 ///   injector    Degrade        Degrade        its push request likewise
 ///   mpc         FailOver if the other MPC lives, else Degrade on the robot (the controller
 ///               brings it to rest), else FailRun
+///   bridge      Degrade        Degrade        walk-foxglove-bridge only reads: the walk goes on
 ///   others      FailRun        FailRun
 ///
 /// `run_failing`: the run is already failing (then nothing is restarted or degraded).

@@ -8,7 +8,6 @@
 
 #include "dds/msg_json.hpp"
 #include "dds/topics.hpp"
-#include "walk_idl_text.hpp"
 
 namespace walk::recorder {
 
@@ -60,10 +59,11 @@ bool Recorder::wanted(const std::string& topic) const {
 }
 
 std::uint16_t Recorder::schemaFor(const std::string& type_name) {
-  if (!dds::isKnownType(type_name)) return 0;
+  const char* schema = dds::omgidlSchema(type_name);
+  if (schema == nullptr) return 0;
   auto it = schemas_.find(type_name);
   if (it != schemas_.end()) return it->second;
-  const std::uint16_t id = writer_.addSchema(type_name, "omgidl", walk::msg::kIdlText);
+  const std::uint16_t id = writer_.addSchema(type_name, "omgidl", schema);
   schemas_[type_name] = id;
   return id;
 }

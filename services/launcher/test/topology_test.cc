@@ -165,6 +165,28 @@ TEST(Topology, DescribeStartsWithTheLineScriptsParse) {
   EXPECT_NE(d.find("\nenv WALK_DDS_SPIN_US=500\n"), std::string::npos) << d;
 }
 
+TEST(Topology, FoxgloveBridgeIsStartedOnlyWhenAskedListensOnLoopbackAndIsNotWaitedFor) {
+  const auto sc = walk::scenario::parseScenario(kRobotPushed);
+  const Topology off = makeTopology(sc, options());
+  const auto off_names = names(off);
+  EXPECT_EQ(std::count(off_names.begin(), off_names.end(), "walk-foxglove-bridge"), 0);
+  LaunchOptions o = options();
+  o.foxglove_port = 8765;
+  const Topology on = makeTopology(sc, o);
+  const auto& b = find(on, "walk-foxglove-bridge");
+  EXPECT_EQ(b.role, Role::Bridge);
+  EXPECT_EQ(b.argv.front(), "/opt/walk/bin/walk-foxglove-bridge");
+  EXPECT_EQ(arg(b, "--port"), "8765");
+  EXPECT_EQ(arg(b, "--address"), "127.0.0.1");
+  EXPECT_EQ(arg(b, "--domain"), "42");
+  // It joins a running system: the plant does not wait for it, and it starts before the plant.
+  EXPECT_EQ(on.require.find("walk-foxglove-bridge"), std::string::npos) << on.require;
+  EXPECT_EQ(on.require, off.require);
+  EXPECT_EQ(on.plant().role, Role::Plant);
+  o.foxglove_port = 70000;
+  EXPECT_THROW(makeTopology(sc, o), std::invalid_argument);
+}
+
 TEST(Supervision, TheTableOfDeaths) {
   const bool clean = true, dirty = false, partner = true, alone = false, robot = true, lipm = false;
   EXPECT_EQ(onDeath(Role::Plant, clean, alone, robot, false), OnDeath::Finish);
@@ -176,6 +198,9 @@ TEST(Supervision, TheTableOfDeaths) {
   EXPECT_EQ(onDeath(Role::Mpc, dirty, partner, lipm, false), OnDeath::FailOver);
   EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, robot, false), OnDeath::Degrade);  // the controller rests
   EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, lipm, false), OnDeath::FailRun);   // nothing holds the LIPM
+  // The Foxglove bridge only reads: the walk goes on without it, on either plant.
+  EXPECT_EQ(onDeath(Role::Bridge, dirty, alone, robot, false), OnDeath::Degrade);
+  EXPECT_EQ(onDeath(Role::Bridge, clean, alone, lipm, false), OnDeath::Degrade);
   for (const Role r : {Role::Estimator, Role::Controller, Role::Viz, Role::Tool}) {
     EXPECT_EQ(onDeath(r, dirty, alone, robot, false), OnDeath::FailRun) << toString(r);
     EXPECT_EQ(onDeath(r, clean, alone, robot, false), OnDeath::FailRun) << toString(r);  // early exit
