@@ -53,13 +53,8 @@ void Bridge::discover() {
   for (const auto& e : endpoints)
     if (e.is_writer && wanted(e.topic)) topics.insert(e.topic);
   for (const auto& topic : topics) {
-    {
-      std::lock_guard<std::mutex> lock(streams_mutex_);
-      if (std::any_of(streams_.begin(), streams_.end(), [&](const auto& s) { return s->stats.topic == topic; }))
-        continue;
-    }
-    if (skipped_.count(topic) != 0) continue;
-    auto rt = dds::rawTopicFor(endpoints, topic);
+    if (channels_.count(topic) != 0 || skipped_.count(topic) != 0) continue;
+    const auto rt = dds::rawTopicFor(endpoints, topic);
     if (!rt) continue;
     const char* schema = dds::omgidlSchema(rt->type_name);
     if (schema == nullptr) {
@@ -68,32 +63,63 @@ void Bridge::discover() {
                 << "): no IDL for this type, so no schema a client could decode it with" << std::endl;
       continue;
     }
-    // Plans, commands and status: KEEP_LAST 1 writers, which never wait for a reader, and a late
-    // client wants their latest sample. Everything else passively: the loop never waits for it.
-    const auto kind = dds::kindOfTopic(topic);
-    const bool latched = kind == dds::TopicKind::kPlan;
-    if (kind != dds::TopicKind::kPlan && kind != dds::TopicKind::kStatus) *rt = dds::passiveTopic(*rt);
-    auto s = std::make_unique<Stream>();
-    s->reader = std::make_unique<dds::RawReader>(participant_, *rt, config_.reader_queue, 100);
-    s->latched = latched;
-    s->stats.topic = topic;
-    s->stats.type_name = rt->type_name;
-    s->stats.channel = next_channel_++;
-    ChannelInfo ch;
-    ch.id = s->stats.channel;
-    ch.topic = topic;
-    ch.encoding = "cdr";
-    ch.schema_name = rt->type_name;
-    ch.schema = schema;
-    ch.schema_encoding = "omgidl";
-    {
+    Channel c;
+    c.info.id = next_channel_++;
+    c.info.topic = topic;
+    c.info.encoding = "cdr";
+    c.info.schema_name = rt->type_name;
+    c.info.schema = schema;
+    c.info.schema_encoding = "omgidl";
+    c.type_name = rt->type_name;
+    c.latched = dds::kindOfTopic(topic) == dds::TopicKind::kPlan;
+    c.totals.topic = topic;
+    c.totals.type_name = rt->type_name;
+    c.totals.channel = c.info.id;
+    server_.advertise(c.info);
+    if (config_.verbose)
+      std::cerr << "walk-foxglove-bridge: channel " << c.info.id << ": " << topic << " (" << rt->type_name << ")"
+                << std::endl;
+    channels_.emplace(topic, std::move(c));
+  }
+}
+
+void Bridge::syncSubscriptions() {
+  const auto wanted_ids = server_.subscribedChannels();
+  const auto subscribed = [&](std::uint32_t id) { return std::binary_search(wanted_ids.begin(), wanted_ids.end(), id); };
+  std::vector<dds::DiscoveredEndpoint> endpoints;
+  for (auto& [topic, c] : channels_) {
+    if (subscribed(c.info.id) && c.stream == nullptr) {
+      if (endpoints.empty()) endpoints = monitor_.endpoints();
+      auto rt = dds::rawTopicFor(endpoints, topic);
+      if (!rt) continue;  // its writers are gone; it is read once they are back
+      // Plans, commands and status: KEEP_LAST 1 writers, which never wait for a reader, and the
+      // client wants their latest sample (TRANSIENT_LOCAL). Everything else passively: no writer
+      // of the loop ever waits for the bridge.
+      const auto kind = dds::kindOfTopic(topic);
+      if (kind != dds::TopicKind::kPlan && kind != dds::TopicKind::kStatus) *rt = dds::passiveTopic(*rt);
+      auto s = std::make_unique<Stream>();
+      s->reader = std::make_unique<dds::RawReader>(participant_, *rt, config_.reader_queue, 100);
+      s->latched = c.latched;
+      s->stats = c.totals;
+      s->dropped_before = c.totals.dropped;
+      c.stream = s.get();
       std::lock_guard<std::mutex> lock(streams_mutex_);
       streams_.push_back(std::move(s));
+      if (config_.verbose)
+        std::cerr << "walk-foxglove-bridge: reading " << topic << " (" << (rt->reliable ? "reliable" : "best effort")
+                  << ")" << std::endl;
+    } else if (!subscribed(c.info.id) && c.stream != nullptr) {
+      std::unique_ptr<Stream> gone;
+      {
+        std::lock_guard<std::mutex> lock(streams_mutex_);
+        const auto it = std::find_if(streams_.begin(), streams_.end(), [&](const auto& s) { return s.get() == c.stream; });
+        gone = std::move(*it);
+        streams_.erase(it);
+      }
+      c.totals = gone->stats;
+      c.stream = nullptr;
+      if (config_.verbose) std::cerr << "walk-foxglove-bridge: no client wants " << topic << " any more" << std::endl;
     }
-    server_.advertise(ch);
-    if (config_.verbose)
-      std::cerr << "walk-foxglove-bridge: channel " << ch.id << ": " << topic << " (" << rt->type_name << ", "
-                << (rt->reliable ? "reliable" : "best effort") << ")" << std::endl;
   }
 }
 
@@ -110,7 +136,7 @@ void Bridge::pump() {
       if (s->latched) server_.setLatched(ch, t, sample.payload.data(), sample.payload.size());
       if (subscribed) server_.broadcast(ch, t, sample.payload.data(), sample.payload.size());
     }
-    s->stats.dropped = s->reader->dropped();
+    s->stats.dropped = s->dropped_before + s->reader->dropped();
   }
 }
 
@@ -136,6 +162,7 @@ void Bridge::step(std::chrono::milliseconds wait) {
     seen_generation_ = gen;
     discover();
   }
+  syncSubscriptions();
   progress();
 }
 
@@ -157,7 +184,7 @@ void Bridge::finish() {
 std::vector<TopicStats> Bridge::topics() const {
   std::lock_guard<std::mutex> lock(streams_mutex_);
   std::vector<TopicStats> out;
-  for (const auto& s : streams_) out.push_back(s->stats);
+  for (const auto& [topic, c] : channels_) out.push_back(c.stream != nullptr ? c.stream->stats : c.totals);
   return out;
 }
 

@@ -1,10 +1,13 @@
 #pragma once
 // walk-foxglove-bridge: every topic of a running system, live, to Foxglove over its WebSocket
 // protocol (foxglove.websocket.v1): one channel per topic, the serialized CDR samples forwarded
-// as they are, with the omgidl schema the recorder writes into MCAP.
+// as they are, with the omgidl schema the recorder writes into MCAP. Channels are advertised from
+// discovery alone; a topic is read from DDS only while some client is subscribed to it, so a
+// bridge without clients adds no reader to any writer.
 //
 // Topics
-//   reads   <every topic on the domain with a type we have IDL for>, discovered at run time:
+//   reads   <every topic on the domain with a type we have IDL for>, discovered at run time, while
+//           a client subscribes to it:
 //             state streams (plant/*, estimator/com_state, mpc/com_plan, wbc/joint_command,
 //             viz/*) BEST_EFFORT, VOLATILE: no writer ever waits for the bridge (lockstep flow
 //             control and reliable repairs wait for reliable readers only);
@@ -60,9 +63,10 @@ class Bridge {
 
   /// Starts the server's thread and publishes "ready". Setup-only.
   void start();
-  /// One pass of the caller's thread: subscribes to newly discovered topics and advertises them,
-  /// publishes the status, prints progress. Waits up to `wait` for discovery changes.
-  void step(std::chrono::milliseconds wait = std::chrono::milliseconds(100));
+  /// One pass of the caller's thread: advertises newly discovered topics, creates the DDS reader
+  /// of every channel a client subscribed to and removes those nobody wants any more, publishes
+  /// the status, prints progress. Waits up to `wait` for discovery changes.
+  void step(std::chrono::milliseconds wait = std::chrono::milliseconds(20));
   /// Stops the server (clients are told it goes away), publishes "done". Idempotent.
   void finish();
 
@@ -71,13 +75,24 @@ class Bridge {
   ServerStats serverStats() const { return server_.stats(); }
 
  private:
+  /// A channel read from DDS (while subscribed).
   struct Stream {
     std::unique_ptr<dds::RawReader> reader;
     TopicStats stats;
     bool latched = false;  ///< plans: the newest sample goes to every new subscription at once
+    std::uint64_t dropped_before = 0;  ///< of the channel's earlier readers
+  };
+  /// An advertised channel.
+  struct Channel {
+    ChannelInfo info;
+    std::string type_name;
+    bool latched = false;
+    Stream* stream = nullptr;  ///< in streams_ while some client is subscribed
+    TopicStats totals;         ///< of its earlier streams
   };
 
   void discover();
+  void syncSubscriptions();
   void pump();  // the server's thread
   bool wanted(const std::string& topic) const;
   void progress();
@@ -89,8 +104,9 @@ class Bridge {
   dds::StatusPublisher status_;
   FoxgloveServer server_;
   mutable std::mutex streams_mutex_;
-  std::vector<std::unique_ptr<Stream>> streams_;
-  std::map<std::string, std::string> skipped_;  // topic -> type name without IDL here
+  std::vector<std::unique_ptr<Stream>> streams_;  // read by the pump under streams_mutex_
+  std::map<std::string, Channel> channels_;       // by topic; the caller's thread only
+  std::map<std::string, std::string> skipped_;    // topic -> type name without IDL here
   std::uint32_t next_channel_ = 1;
   std::uint64_t seen_generation_ = ~0ull;
   std::chrono::steady_clock::time_point started_, last_progress_;

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     std::cerr << "walk-foxglove-bridge: listening on ws://" << cfg.server.address << ":" << bridge.port()
               << " (domain " << cfg.domain << ")" << std::endl;
     bridge.start();
-    while (!walk::service::stopRequested()) bridge.step(std::chrono::milliseconds(100));
+    while (!walk::service::stopRequested()) bridge.step();
     bridge.finish();
     return 0;
   });

@@ -69,6 +69,7 @@ struct FoxgloveServer::Impl {
   std::map<std::uint32_t, ChannelInfo> channels;
   std::map<std::uint32_t, Latched> latched;
   std::uint64_t connections = 0, refused = 0, sent = 0, dropped = 0;
+  std::atomic<std::uint64_t> pump_errors{0};
 
   void sendText(Hdl h, const json& j) {
     websocketpp::lib::error_code ec;
@@ -89,7 +90,8 @@ struct FoxgloveServer::Impl {
       return;
     }
     putLe(frame, 1, sub, 4);
-    con->send(frame.data(), frame.size(), websocketpp::frame::opcode::binary);
+    // A connection that is closing (a client that just left) refuses: not an error of the server.
+    if (con->send(frame.data(), frame.size(), websocketpp::frame::opcode::binary)) return;
     ++c.sent;
     ++sent;
   }
@@ -205,7 +207,11 @@ struct FoxgloveServer::Impl {
     timer->expires_after(settings.pump_period);
     timer->async_wait([this](const asio::error_code& ec) {
       if (ec || stopping.load()) return;
-      if (pump) pump();
+      try {
+        if (pump) pump();
+      } catch (const std::exception&) {
+        ++pump_errors;
+      }
       armTimer();
     });
   }
@@ -254,10 +260,14 @@ void FoxgloveServer::start(std::function<void()> pump) {
   s.running = true;
   s.armTimer();
   s.thread = std::thread([&s] {
-    try {
-      s.ws.run();
-    } catch (const std::exception&) {
-      // A failing pump or handler ends the server, not the process: the bridge's step() sees it.
+    // A handler that throws (a connection gone between two calls) costs that event only.
+    while (!s.stopping.load()) {
+      try {
+        s.ws.run();
+        break;
+      } catch (const std::exception&) {
+        ++s.pump_errors;
+      }
     }
   });
 }
@@ -318,6 +328,17 @@ void FoxgloveServer::broadcast(std::uint32_t channel, std::uint64_t receive_time
     }
 }
 
+std::vector<std::uint32_t> FoxgloveServer::subscribedChannels() const {
+  const auto& s = *impl_;
+  std::lock_guard<std::recursive_mutex> lock(s.mutex);
+  std::vector<std::uint32_t> out;
+  for (const auto& [h, c] : s.clients)
+    for (const auto& [sub, ch] : c.subscriptions) out.push_back(ch);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 bool FoxgloveServer::hasSubscribers(std::uint32_t channel) const {
   const auto& s = *impl_;
   std::lock_guard<std::recursive_mutex> lock(s.mutex);
@@ -342,6 +363,7 @@ ServerStats FoxgloveServer::stats() const {
   out.refused = s.refused;
   out.sent = s.sent;
   out.dropped = s.dropped;
+  out.pump_errors = s.pump_errors.load();
   for (const auto& [h, c] : s.clients)
     out.clients.push_back(ClientStats{c.remote, c.sent, c.dropped, static_cast<int>(c.subscriptions.size())});
   return out;

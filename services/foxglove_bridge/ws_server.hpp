@@ -54,6 +54,7 @@ struct ServerStats {
   std::uint64_t refused = 0;      ///< handshakes without the subprotocol
   std::uint64_t sent = 0;         ///< messages sent to all clients
   std::uint64_t dropped = 0;      ///< messages dropped for slow clients, all clients
+  std::uint64_t pump_errors = 0;  ///< exceptions in the pump or a handler (each caught, the server goes on)
   std::vector<ClientStats> clients;  ///< the connected ones
 };
 
@@ -81,6 +82,8 @@ class FoxgloveServer {
   /// 0x01, subscription id u32 LE, `receive_time_ns` u64 LE, `payload`). A client whose queue is
   /// over the limit does not get it (counted). Pump only.
   void broadcast(std::uint32_t channel, std::uint64_t receive_time_ns, const std::uint8_t* payload, std::size_t size);
+  /// The channels some client is subscribed to, sorted. Any thread.
+  std::vector<std::uint32_t> subscribedChannels() const;
   /// True if some client is subscribed to `channel`. Pump only.
   bool hasSubscribers(std::uint32_t channel) const;
   /// Sets the message a new subscription to `channel` gets at once (the latest plan of a topic

@@ -429,6 +429,9 @@ int main(int argc, char** argv) {
                      "protocol (Open connection -> Foxglove WebSocket -> ws://localhost:PORT); PORT defaults to 8765, 0 "
                      "takes any free port (logged in logs/walk-foxglove-bridge.log). Give it after the scenario")
           ->expected(0, 1);
+  std::vector<std::string> bridge_args;
+  app.add_option("--foxglove-arg", bridge_args,
+                 "an extra argument for walk-foxglove-bridge, repeatable (e.g. --foxglove-arg=--client-queue-mb=0.5)");
   app.add_option("--foxglove-address", foxglove_address,
                  "with --foxglove: the address the bridge listens on (default 127.0.0.1: this machine only)")
       ->capture_default_str();
@@ -464,6 +467,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--foxglove '" + foxglove + "': not a TCP port (0..65535)");
       lo.foxglove_port = port;
       lo.foxglove_address = foxglove_address;
+      lo.bridge_args = bridge_args;
     }
     lo.plant_args = plant_args;
     lo.wbc_args = wbc_args;

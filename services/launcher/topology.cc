@@ -96,6 +96,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
                   o.foxglove_address, "--verbose"},
                  Role::Bridge,
                  {}});
+    add(P.back().argv, o.bridge_args);
   }
   const std::string plant = t.robot ? "walk-plant" : "walk-lipm-plant";
   P.push_back({plant, {exe(plant), "--domain", dom, "--scenario", scen, "--require", t.require}, Role::Plant, {}});

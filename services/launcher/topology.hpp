@@ -31,7 +31,7 @@ struct LaunchOptions {
   bool ros2 = false;             ///< ROS 2 names on the wire
   int foxglove_port = -1;        ///< walk-foxglove-bridge on this TCP port (0: any free one); -1: no bridge
   std::string foxglove_address = "127.0.0.1";  ///< the bridge's listening address (loopback by default)
-  std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args;  ///< extra arguments
+  std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args, bridge_args;  ///< extra arguments
 };
 
 struct Topology {
