@@ -12,6 +12,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libcairo2-dev
   libglpk-dev
+  libwebsocketpp-dev libasio-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
   iproute2 openssl procps psmisc util-linux python3
