@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Does the live Foxglove bridge slow the 1 kHz loop? Lockstep wall time per tick of one walk in
-# three set-ups, interleaved, RUNS times each:
+# four set-ups, interleaved, RUNS times each:
 #   none  no bridge
+#   idle  walk-launch --foxglove 0, no client
 #   fast  walk-launch --foxglove 0 and a client that subscribes to every channel and reads all
 #   slow  walk-launch --foxglove 0, a client that subscribes to every channel and stops reading,
 #         and a client that subscribes to every channel and disconnects mid-run three times
@@ -33,7 +34,9 @@ run() {  # run SETUP I
   PIDS=("$L")
   if [ "$setup" != none ]; then
     if bridge_port "$d/logs/walk-foxglove-bridge.log" "$L"; then
-      if [ "$setup" = fast ]; then
+      if [ "$setup" = idle ]; then
+        :
+      elif [ "$setup" = fast ]; then
         nice -n 19 node "$SRC/clients.js" fast "$PORT" > "$d.fast.out" 2>&1 & PIDS+=($!)
       else
         nice -n 19 node "$SRC/clients.js" slow "$PORT" > "$d.slow.out" 2>&1 & PIDS+=($!)
@@ -55,7 +58,7 @@ run() {  # run SETUP I
 }
 echo "setup run  walk-plant                      per tick"
 for i in $(seq "$RUNS"); do
-  for setup in none fast slow; do run "$setup" "$i"; done
+  for setup in none idle fast slow; do run "$setup" "$i"; done
 done
-echo "medians (us per tick): none $(median < "$OUT/none.us"), fast client $(median < "$OUT/fast.us"), slow + disconnecting clients $(median < "$OUT/slow.us")"
+echo "medians (us per tick): none $(median < "$OUT/none.us"), idle bridge $(median < "$OUT/idle.us"), fast client $(median < "$OUT/fast.us"), slow + disconnecting clients $(median < "$OUT/slow.us")"
 echo "output: $OUT"

@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
     bridge.start();
     while (!walk::service::stopRequested()) bridge.step();
     bridge.finish();
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    std::fprintf(stderr, "walk-foxglove-bridge: %.2f CPU s (all threads)\n", cpu);
     return 0;
   });
 }

@@ -203,8 +203,19 @@ struct FoxgloveServer::Impl {
     for (const auto& id : ids) it->second.subscriptions.erase(id.get<std::uint32_t>());
   }
 
+  bool anySubscription() const {
+    std::lock_guard<std::recursive_mutex> lock(mutex);
+    for (const auto& [h, c] : clients)
+      if (!c.subscriptions.empty()) return true;
+    return false;
+  }
+
   void armTimer() {
-    timer->expires_after(settings.pump_period);
+    // Nobody subscribed: nothing to send, so the thread wakes rarely (it shares the cores with the
+    // loop); the first pump after a subscription comes within 50 ms.
+    timer->expires_after(anySubscription() ? settings.pump_period
+                                           : std::max<std::chrono::microseconds>(settings.pump_period,
+                                                                                 std::chrono::milliseconds(50)));
     timer->async_wait([this](const asio::error_code& ec) {
       if (ec || stopping.load()) return;
       try {

@@ -1,6 +1,7 @@
 # Sourced by the live bridge tests: installs Foxglove's WebSocket client and OMG IDL decoders
 # (package.json in $SRC) into $WORK/npm once from the npm registry, and sets NPM_DIR. Node and
 # npm are part of the project's dependencies (deploy/install-deps.sh): missing, the test fails.
+: "${WORK:?npm_setup.sh needs WORK, the work folder}" "${SRC:?npm_setup.sh needs SRC, the folder of package.json}"
 for c in node npm; do
   command -v "$c" >/dev/null || { echo "FAIL: $c not installed (deploy/install-deps.sh installs it)"; exit 1; }
 done
