@@ -428,10 +428,12 @@ int main(int argc, char** argv) {
                      "also run walk-foxglove-bridge: every topic of the run, live, to Foxglove over its WebSocket "
                      "protocol (Open connection -> Foxglove WebSocket -> ws://localhost:PORT); PORT defaults to 8765, 0 "
                      "takes any free port (logged in logs/walk-foxglove-bridge.log). Give it after the scenario")
-          ->expected(0, 1);
+          ->expected(0, 1)
+          ->type_name("[PORT]");
   std::vector<std::string> bridge_args;
   app.add_option("--foxglove-arg", bridge_args,
-                 "an extra argument for walk-foxglove-bridge, repeatable (e.g. --foxglove-arg=--client-queue-mb=0.5)");
+                 "an extra argument for walk-foxglove-bridge, repeatable (e.g. --foxglove-arg=--client-queue-mb=0.5)")
+      ->allow_extra_args(false);
   app.add_option("--foxglove-address", foxglove_address,
                  "with --foxglove: the address the bridge listens on (default 127.0.0.1: this machine only)")
       ->capture_default_str();
