@@ -54,7 +54,8 @@ run() {  # run SETUP I
   echo "$us" >> "$OUT/$setup.us"
   local extra=""
   [ -f "$d/logs/walk-foxglove-bridge.log" ] && extra=$(grep "connections, .* messages sent" "$d/logs/walk-foxglove-bridge.log" | tail -1 | sed 's/^walk-foxglove-bridge: //')
-  printf "%-5s %2d  %-32s %8s us/tick  exit %s  %s\n" "$setup" "$i" "$line" "$us" "$rc" "$extra"
+  printf "%-5s %2d  %-32s %8s us/tick  exit %s  load %s  %s\n" "$setup" "$i" "$line" "$us" "$rc" \
+    "$(cut -d' ' -f1 /proc/loadavg)" "$extra"
 }
 echo "setup run  walk-plant                      per tick"
 for i in $(seq "$RUNS"); do
