@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Does the live Foxglove bridge slow the 1 kHz loop? Lockstep wall time per tick of one walk in
-# four set-ups, interleaved, RUNS times each:
+# five set-ups, interleaved, RUNS times each:
 #   none  no bridge
 #   idle  walk-launch --foxglove 0, no client
+#   view  walk-launch --foxglove 0 and a client of the 3D scene and the CoM state only (viz/scene,
+#         viz/tf, estimator/com_state), as a Foxglove layout with a 3D panel and a plot
 #   fast  walk-launch --foxglove 0 and a client that subscribes to every channel and reads all
 #   slow  walk-launch --foxglove 0, a client that subscribes to every channel and stops reading,
 #         and a client that subscribes to every channel and disconnects mid-run three times
@@ -12,7 +14,7 @@
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 BIN="${WALK_BUILD_DIR:-$ROOT/build}/bin"
-if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,11p' "$0"; exit 0; fi
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then sed -n '2,13p' "$0"; exit 0; fi
 RUNS="${1:-3}"
 SCEN="${2:-$ROOT/deploy/scenarios/robot-canonical-qp.yaml}"
 [[ "$RUNS" =~ ^[1-9][0-9]*$ ]] || { echo "bench-bridge.sh: RUNS must be a positive integer, got '$RUNS'" >&2; exit 2; }
@@ -36,6 +38,9 @@ run() {  # run SETUP I
     if bridge_port "$d/logs/walk-foxglove-bridge.log" "$L"; then
       if [ "$setup" = idle ]; then
         :
+      elif [ "$setup" = view ]; then
+        nice -n 19 node "$SRC/clients.js" view "$PORT" viz/scene,viz/tf,estimator/com_state > "$d.view.out" 2>&1 &
+        PIDS+=($!)
       elif [ "$setup" = fast ]; then
         nice -n 19 node "$SRC/clients.js" fast "$PORT" > "$d.fast.out" 2>&1 & PIDS+=($!)
       else
@@ -59,7 +64,7 @@ run() {  # run SETUP I
 }
 echo "setup run  walk-plant                      per tick"
 for i in $(seq "$RUNS"); do
-  for setup in none idle fast slow; do run "$setup" "$i"; done
+  for setup in none idle view fast slow; do run "$setup" "$i"; done
 done
-echo "medians (us per tick): none $(median < "$OUT/none.us"), idle bridge $(median < "$OUT/idle.us"), fast client $(median < "$OUT/fast.us"), slow + disconnecting clients $(median < "$OUT/slow.us")"
+echo "medians (us per tick): none $(median < "$OUT/none.us"), idle bridge $(median < "$OUT/idle.us"), scene and CoM client $(median < "$OUT/view.us"), fast client $(median < "$OUT/fast.us"), slow + disconnecting clients $(median < "$OUT/slow.us")"
 echo "output: $OUT"

@@ -15,6 +15,9 @@
 //             their writers never block), so a late client still gets the footstep plan
 //   writes  system/status   ServiceStatus, who = "walk-foxglove-bridge"
 //
+// Transport: UDP on loopback unless --shm (a shared-memory writer pushes under a lock the
+// reader's thread takes too, and the bridge runs at low priority).
+//
 // Threads: Fast DDS's listeners only move samples into each reader's bounded mailbox (the oldest
 // dropped when full); the WebSocket server's own thread takes them every pump period and sends
 // them to the subscribed clients, each with a bounded queue (a slow client loses messages,

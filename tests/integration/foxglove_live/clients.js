@@ -4,6 +4,8 @@
 //                                    server goes away
 //   node clients.js fast PORT        subscribes to every channel and reads everything (a well-
 //                                    behaved client, for comparison); ends when the server goes away
+//   node clients.js view PORT TOPICS subscribes to these topics only (comma separated) and reads
+//                                    everything, like a Foxglove layout showing a few panels
 //   node clients.js drop PORT N K    K times: connects, subscribes to every channel, and after N
 //                                    messages disconnects mid-run (abruptly, then cleanly, in turn)
 // Each prints one JSON line of what it did; exit 1 if it could not do it.
@@ -59,6 +61,25 @@ if (mode === "slow") {
     console.log(JSON.stringify({ fast: "closed by the server", received, channels: channels.size }));
     process.exit(received > 0 ? 0 : 1);
   });
+} else if (mode === "view") {
+  const state = connect(port);
+  const topics = (nArg || "").split(",");
+  const subscribed = new Set();
+  let received = 0;
+  const sub = () => {
+    for (const ch of state.channels.values()) {
+      if (!topics.includes(ch.topic) || subscribed.has(ch.id)) continue;
+      subscribed.add(ch.id);
+      state.client.subscribe(ch.id);
+    }
+  };
+  state.client.on("advertise", sub);
+  state.client.on("message", () => received++);
+  state.client.on("error", () => {});
+  state.client.on("close", () => {
+    console.log(JSON.stringify({ view: "closed by the server", received, channels: subscribed.size }));
+    process.exit(received > 0 ? 0 : 1);
+  });
 } else if (mode === "drop") {
   const n = Number(nArg), k = Number(kArg);
   let done = 0;
@@ -85,6 +106,6 @@ if (mode === "slow") {
   };
   once();
 } else {
-  console.log("usage: node clients.js slow PORT | fast PORT | drop PORT N K");
+  console.log("usage: node clients.js slow PORT | fast PORT | view PORT TOPICS | drop PORT N K");
   process.exit(2);
 }
