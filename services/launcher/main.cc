@@ -117,6 +117,31 @@ void awaitAuthenticated(const dds::Participant& participant, const std::string& 
 }
 
 
+/// The port of `--foxglove [PORT]`: 8765 without a value. Throws std::invalid_argument.
+int foxglovePort(const std::string& arg) {
+  if (arg.empty()) return 8765;
+  std::size_t used = 0;
+  int port = -1;
+  try {
+    port = std::stoi(arg, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != arg.size() || port < 0 || port > 65535)
+    throw std::invalid_argument("--foxglove '" + arg + "': not a TCP port (0..65535)");
+  return port;
+}
+
+/// A bridge that cannot have its port is a configuration error before anything starts (not a
+/// degraded run later). Port 0 is any free one.
+void requireFoxglovePortFree(const launcher::LaunchOptions& lo) {
+  if (lo.foxglove_port <= 0) return;
+  std::string why;
+  if (!launcher::tcpPortFree(lo.foxglove_address, lo.foxglove_port, why))
+    throw std::invalid_argument("--foxglove " + std::to_string(lo.foxglove_port) + ": cannot listen on " +
+                                lo.foxglove_address + ":" + std::to_string(lo.foxglove_port) + ": " + why +
+                                " (another bridge running? choose another port)");
+}
+
 /// One run: what it was started with and what happened to it.
 struct RunContext {
   const scenario::Scenario& sc;
@@ -459,15 +484,7 @@ int main(int argc, char** argv) {
     lo.mpc_die_at = mpc_die_at;
     lo.ros2 = ros2;
     if (foxglove_opt->count() > 0) {
-      std::size_t used = 0;
-      int port = -1;
-      try {
-        port = foxglove.empty() ? 8765 : std::stoi(foxglove, &used);
-      } catch (const std::exception&) {
-      }
-      if (!foxglove.empty() && (used != foxglove.size() || port < 0 || port > 65535))
-        throw std::invalid_argument("--foxglove '" + foxglove + "': not a TCP port (0..65535)");
-      lo.foxglove_port = port;
+      lo.foxglove_port = foxglovePort(foxglove);
       lo.foxglove_address = foxglove_address;
       lo.bridge_args = bridge_args;
     }
@@ -480,13 +497,7 @@ int main(int argc, char** argv) {
       std::printf("%s", launcher::describe(sc, topo).c_str());
       return 0;
     }
-    if (lo.foxglove_port > 0 && !evaluate_only.size()) {
-      std::string why;
-      if (!launcher::tcpPortFree(lo.foxglove_address, lo.foxglove_port, why))
-        throw std::invalid_argument("--foxglove " + std::to_string(lo.foxglove_port) + ": cannot listen on " +
-                                    lo.foxglove_address + ":" + std::to_string(lo.foxglove_port) + ": " + why +
-                                    " (another bridge running? choose another port)");
-    }
+    if (evaluate_only.empty()) requireFoxglovePortFree(lo);
     fs::create_directories(fs::path(out) / "logs");
     RunContext run{sc, topo, lo, out, timeout, standby && mpc_die_at >= 0 ? mpc_die_at : -1.0, false, false, {}};
     if (!evaluate_only.empty()) return evaluateRun(run, evaluate_only, false);
