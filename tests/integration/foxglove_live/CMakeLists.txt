@@ -12,8 +12,9 @@ add_test(NAME foxglove_bridge_lockstep
           ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tests)
 set_tests_properties(foxglove_bridge_lockstep PROPERTIES TIMEOUT 600 LABELS "integration;foxglove;robot")
 
-# The bridge alone: the protocol's refusals and status answers, a port in use, SIGTERM.
+# The bridge alone: the protocol's refusals and status answers, a port in use, SIGTERM; a walk
+# whose bridge is killed goes on.
 add_test(NAME foxglove_bridge_protocol
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_protocol_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/work-protocol
           ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(foxglove_bridge_protocol PROPERTIES TIMEOUT 120 LABELS "integration;foxglove")
+set_tests_properties(foxglove_bridge_protocol PROPERTIES TIMEOUT 300 LABELS "integration;foxglove")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # walk-foxglove-bridge alone (no walk): the protocol's refusals and status answers (protocol_check.js),
 # a second bridge on a port in use fails naming it, walk-launch --foxglove on a port in use is a
-# configuration error (exit 2) before anything starts, and SIGTERM stops the bridge cleanly.
+# configuration error (exit 2) before anything starts, SIGTERM stops the bridge cleanly, and a
+# real-time walk whose bridge is killed (SIGKILL) goes on and survives (supervision: degrade).
 # usage: run_protocol_test.sh BIN_DIR WORK_DIR SCRIPT_DIR SOURCE_DIR
 set -u
 BIN=$1
@@ -32,5 +33,23 @@ wait "$B"
 RC=$?
 trap - EXIT
 [ $RC -eq 0 ] || { echo "FAIL: the bridge exited $RC on SIGTERM"; FAIL=1; }
+# A bridge that dies during a run degrades it: the walk goes on and survives.
+rm -rf "$WORK/killed"
+"$BIN/walk-launch" "$ROOT/deploy/scenarios/canonical-qp.yaml" --realtime --foxglove 0 --domain "$DOMAIN" \
+  --out "$WORK/killed" > "$WORK/killed.log" 2>&1 &
+L=$!
+trap 'kill -INT "$L" 2>/dev/null; wait "$L" 2>/dev/null' EXIT
+if bridge_port "$WORK/killed/logs/walk-foxglove-bridge.log" "$L"; then
+  BPID=$(awk '$1 == "walk-foxglove-bridge" {print $2}' "$WORK/killed/pids.txt" | tail -1)
+  sleep 2
+  [ -n "$BPID" ] && kill -KILL "$BPID"
+else
+  echo "FAIL: the bridge of the walk did not start"; FAIL=1
+fi
+wait "$L"
+RC=$?
+trap - EXIT
+grep -q "DEGRADED: walk-foxglove-bridge (pid $BPID) died (killed by signal 9" "$WORK/killed.log" && [ $RC -eq 0 ] || {
+  echo "FAIL: the walk whose bridge was killed: exit $RC"; tail -5 "$WORK/killed.log"; FAIL=1; }
 [ $FAIL -eq 0 ] && echo PASS
 exit $FAIL
