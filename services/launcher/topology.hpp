@@ -32,6 +32,7 @@ struct LaunchOptions {
   int foxglove_port = -1;        ///< walk-foxglove-bridge on this TCP port (0: any free one); -1: no bridge
   std::string foxglove_address = "127.0.0.1";  ///< the bridge's listening address (loopback by default)
   std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args, bridge_args;  ///< extra arguments
+  std::vector<std::string> recorder_args;  ///< extra arguments of walk-recorder, kept on a restart
 };
 
 struct Topology {
