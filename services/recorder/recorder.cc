@@ -9,7 +9,6 @@
 
 #include "dds/msg_json.hpp"
 #include "dds/topics.hpp"
-#include "walk_idl_text.hpp"
 #include "walk_ros2_msgs.hpp"
 
 namespace walk::recorder {
@@ -121,14 +120,15 @@ bool Recorder::recordable(const std::string& type_name) const {
 }
 
 std::uint16_t Recorder::schemaFor(const std::string& type_name) {
-  if (!dds::isKnownType(type_name)) return 0;
+  const char* schema = dds::omgidlSchema(type_name);
+  if (schema == nullptr) return 0;
   auto it = schemas_.find(type_name);
   if (it != schemas_.end()) return it->second;
   const std::uint16_t id =
       config_.profile == Profile::kRos2
           ? writer_.addSchema(std::string(walk::msg::kRos2Package) + "/msg/" + shortName(type_name), "ros2msg",
                               ros2Definition(type_name))
-          : writer_.addSchema(type_name, "omgidl", walk::msg::kIdlText);
+          : writer_.addSchema(type_name, "omgidl", schema);
   schemas_[type_name] = id;
   return id;
 }
