@@ -95,7 +95,15 @@ int VizService::step(std::chrono::milliseconds timeout) {
   while (plan_reader_.take(raw)) plan_raw_ = std::move(raw);
   std::uint64_t tick = 0;
   while (state_reader_.take(raw)) {
-    if (peekTick(raw.payload, tick)) states_[static_cast<std::size_t>(tick % states_.size())] = std::move(raw);
+    if (!peekTick(raw.payload, tick)) continue;
+    const std::uint64_t slot = tick / settings_.period_ticks;
+    HeldState& h = states_[static_cast<std::size_t>(slot % states_.size())];
+    if (!h.valid || h.slot != slot || tick < h.tick) {
+      h.raw = std::move(raw);
+      h.tick = tick;
+      h.slot = slot;
+      h.valid = true;
+    }
   }
   int scenes = 0;
   bool any = truth_reader_.waitForSample(raw, timeout);
@@ -119,11 +127,11 @@ void VizService::publish(const msg::GroundTruth& truth) {
   in_.truth = truth;
   // The encoders of the same tick if they are here, else the newest earlier ones held.
   in_.state.reset();
-  std::uint64_t tick = 0;
-  for (std::size_t back = 0; back < states_.size() && back <= truth.tick(); ++back) {
-    const auto& s = states_[static_cast<std::size_t>((truth.tick() - back) % states_.size())];
+  const std::uint64_t slot = truth.tick() / settings_.period_ticks;
+  for (std::uint64_t back = 0; back < states_.size() && back <= slot; ++back) {
+    const HeldState& h = states_[static_cast<std::size_t>((slot - back) % states_.size())];
     msg::PlantState decoded;
-    if (peekTick(s.payload, tick) && tick == truth.tick() - back && dds::decodeCdr(s.payload, decoded)) {
+    if (h.valid && h.slot == slot - back && h.tick <= truth.tick() && dds::decodeCdr(h.raw.payload, decoded)) {
       in_.state = std::move(decoded);
       break;
     }

@@ -72,9 +72,18 @@ class VizService {
   dds::StatusPublisher status_;
 
   SceneInputs in_;
-  /// Serialized states of the last ticks, by tick modulo the ring size, so a scene poses the
-  /// robot with the encoders of its own ground-truth tick even when the state stream is read ahead.
-  std::array<dds::RawSample, 64> states_;
+  /// Serialized states, one per scene slot (tick / period_ticks) of the last 64 slots (the
+  /// slot's earliest state that came), so a scene poses the robot with the encoders of its own
+  /// ground-truth tick, or the newest earlier ones, even when walk-viz runs up to 64 slots (1.28 s
+  /// at the default 20 ticks) behind the stream: a ring of single ticks was overwritten after
+  /// 64 ms, and a late walk-viz (nice 19 on a loaded machine) drew scenes without the robot.
+  struct HeldState {
+    dds::RawSample raw;
+    std::uint64_t tick = 0;
+    std::uint64_t slot = 0;
+    bool valid = false;
+  };
+  std::array<HeldState, 64> states_;
   dds::RawSample com_raw_, plan_raw_;  ///< the newest of each, decoded at the next scene
   std::optional<std::uint64_t> last_slot_;
   std::uint64_t published_ = 0;
