@@ -230,15 +230,24 @@ void Recorder::checkSilentStreams() {
   for (const auto& [topic, s] : streams_)
     if (topic != dds::topics::kStatus && s.count > most) most = s.count, busiest = topic;
   if (most < 300) return;
-  silent_checked_ = true;
   std::string silent;
   for (const auto& t : config_.expect) {
     const auto it = streams_.find(t);
     if (it == streams_.end() || it->second.count == 0) silent += (silent.empty() ? "" : ", ") + t;
   }
-  if (silent.empty()) return;
+  if (silent.empty()) {
+    silent_checked_ = true;
+    return;
+  }
+  // A writer discovered late (its match with this reader can come after the chain is running;
+  // TRANSIENT_LOCAL writers then replay what the reader missed) is not a silent channel: judge
+  // only what is still empty 2 s of wall time after it was first seen empty.
+  const auto now = std::chrono::steady_clock::now();
+  if (!silent_since_) silent_since_ = now;
+  if (now - *silent_since_ < std::chrono::seconds(2)) return;
+  silent_checked_ = true;
   const std::string msg = "nothing received on " + silent + " while " + busiest + " has " + std::to_string(most) +
-                          " samples (the writer never reached this reader)";
+                          " samples, 2 s after it was first seen empty (the writer never reached this reader)";
   const bool secure = !participant_.securityIdentity().empty();
   std::cerr << "walk-recorder: " << (secure ? "error: secure matching incomplete: " : "warning: ") << msg << std::endl;
   status_.publishError(secure ? dds::status::kFailed : dds::status::kDegraded,

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -122,6 +123,8 @@ class Recorder {
   std::map<std::string, Stream> streams_;  // by topic
   bool announced_ready_ = false;
   bool silent_checked_ = false;  ///< checkSilentStreams() has judged the run once
+  /// When checkSilentStreams() first saw an expected stream still empty (it judges 2 s later).
+  std::optional<std::chrono::steady_clock::time_point> silent_since_;
   void announceWhenReady();
   std::map<std::string, std::uint16_t> schemas_;
   std::uint64_t seen_generation_ = ~0ull;
