@@ -77,8 +77,12 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     P.push_back({"walk-wbc", {exe("walk-wbc"), "--domain", dom, "--scenario", scen}, Role::Controller, {}});
     // Real time: an MPC tick's plan may be late by mpc/com_plan's deadline; with a standby, by the
     // ownership hand-over too, which must not look like a dead MPC.
+    // Real time: the dynamics filter off (its lookahead doubles the controller's tick, 94 -> 182 us,
+    // and on this 2-core machine a real-time hot-standby run fell with it; --wbc-arg=--dynamics-filter
+    // turns it on).
     if (o.realtime)
-      P.back().argv.insert(P.back().argv.end(), {"--plan-deadline", o.standby ? "0.15" : "0.05", "--plan-wait", "0.0005"});
+      P.back().argv.insert(P.back().argv.end(), {"--plan-deadline", o.standby ? "0.15" : "0.05", "--plan-wait", "0.0005",
+                                                 "--no-dynamics-filter"});
     priority(P.back(), 1);
     add(P.back().argv, o.wbc_args);
     t.require += ",walk-wbc";

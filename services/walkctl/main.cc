@@ -200,6 +200,18 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
               << " s\n";
     return 2;
   }
+  // A reader whose endpoint discovery comes only after the write (seen on a loaded machine: the
+  // plant's perturbation reader matched after walkctl had gone, the recorder's before, and the
+  // push was never applied) gets the sample from this writer's history (TRANSIENT_LOCAL) as long
+  // as the writer lives: stay 1.5 s more (at most --wait), and wait for whoever matched meanwhile.
+  {
+    const int acked = writer.matched();
+    const auto until = std::chrono::steady_clock::now() + std::min<std::chrono::milliseconds>(ms(wait), 1500ms);
+    while (!g_stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+    if (writer.matched() > acked && !writer.waitForAcknowledgments(ms(wait)))
+      std::cerr << "walkctl " << what << ": a reader of '" << topic << "' matched late and did not acknowledge within "
+                << wait << " s\n";
+  }
   std::cout << nlohmann::json(sample).dump() << std::endl;
   return 0;
 }

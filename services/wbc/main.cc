@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-dynamics-filter", no_dynamics_filter,
                "leave out the dynamics filter (default on: the whole model's CoP error of the planned motion, "
                "evaluated --dynamics-filter-preview ahead, corrects the CoM reference by preview control)");
+  bool dynamics_filter = false;
+  app.add_flag("--dynamics-filter", dynamics_filter,
+               "the dynamics filter on even where --no-dynamics-filter is also given (walk-launch --realtime gives it)");
   app.add_option("--dynamics-filter-preview", o.settings.dynamics_filter.preview,
                  "dynamics filter: how far ahead the planned motion is evaluated [s] (a multiple of 5 ms)")
       ->check(CLI::Range(0.005, 1.5))
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
                "command is computed while the plant steps; it does not depend on the state)");
   CLI11_PARSE(app, argc, argv);
   o.pipeline = !no_pipeline;
-  o.settings.dynamics_filter.enabled = !no_dynamics_filter;
+  o.settings.dynamics_filter.enabled = dynamics_filter || !no_dynamics_filter;
   o.cop_tracking = cop_tracking == "on";
   o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {

@@ -64,6 +64,7 @@ TEST(Topology, RobotLockstepRunStartsTheChainWithTheRecorderFirstAndThePlantLast
                                                 "walk-injector", "walk-wbc", "walk-viz", "walk-plant"}));
   EXPECT_EQ(t.plant().role, Role::Plant);
   EXPECT_EQ(find(t, "walk-wbc").role, Role::Controller);
+  EXPECT_FALSE(has(find(t, "walk-wbc"), "--no-dynamics-filter"));  // lockstep: the filter on
   EXPECT_EQ(t.plant().argv.front(), "/opt/walk/bin/walk-plant");
   // The plant waits for every service it started; the recorder subscribes to every stream of a
   // pushed robot run before it is ready.
@@ -105,6 +106,7 @@ TEST(Topology, RobotRealTimeWithStandbyUsesNormalSchedulingAndTheShortPlanDeadli
   for (const char* n : {"walk-estimator", "walk-mpc", "walk-mpc-standby", "walk-plant"})
     EXPECT_TRUE(has(find(t, n), "--realtime")) << n;
   EXPECT_EQ(arg(find(t, "walk-wbc"), "--plan-deadline"), "0.15");
+  EXPECT_TRUE(has(find(t, "walk-wbc"), "--no-dynamics-filter"));  // real time: off (README)
   EXPECT_NE(t.require.find("walk-mpc-standby"), std::string::npos);
   for (const auto& p : t.processes) EXPECT_FALSE(has(p, "--rt-priority")) << p.name;
 }
