@@ -95,10 +95,12 @@ Limits barLimits(const BarChart& b) {
   }
   double lo = 0.0, hi = 0.0;
   for (const BarSeries& s : b.series) {
-    for (const double v : s.values) {
-      if (!std::isfinite(v)) continue;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+    for (const auto* vs : {&s.values, &s.markers}) {
+      for (const double v : *vs) {
+        if (!std::isfinite(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
     }
   }
   std::tie(l.y0, l.y1) = widen(lo, hi);
@@ -362,6 +364,11 @@ void drawBars(cairo_t* cr, const Rect& area, const BarChart& b) {
                                   std::to_string(b.series[k].values.size()) +
                                   " values for " + std::to_string(b.groups.size()) + " groups");
     }
+    if (!b.series[k].markers.empty() && b.series[k].markers.size() != b.groups.size()) {
+      throw std::invalid_argument("walk::plot: bar series " + std::to_string(k) + " ('" + b.series[k].label +
+                                  "') has " + std::to_string(b.series[k].markers.size()) + " markers for " +
+                                  std::to_string(b.groups.size()) + " groups");
+    }
   }
   const Mapper m{area, barLimits(b)};
   drawFrame(cr, m, true, false);
@@ -385,6 +392,15 @@ void drawBars(cairo_t* cr, const Rect& area, const BarChart& b) {
         cairo_rectangle(cr, x0 + 0.5, std::min(y0, y1), x1 - x0 - 1.0, std::abs(y1 - y0));
         cairo_fill(cr);
       }
+      if (!s.markers.empty() && std::isfinite(s.markers[i])) {
+        const double ym = std::round(m.py(s.markers[i])) + 0.5;
+        cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+        cairo_set_line_width(cr, 3.0);
+        cairo_move_to(cr, x0 - 1.0, ym);
+        cairo_line_to(cr, x1 + 1.0, ym);
+        cairo_stroke(cr);
+      }
       if (b.show_values) {
         cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
         const double yv = std::isfinite(v) ? m.py(v) : m.py(base);
@@ -407,6 +423,10 @@ void drawBars(cairo_t* cr, const Rect& area, const BarChart& b) {
     for (const BarSeries& s : b.series) {
       if (!s.label.empty()) entries.push_back({s.label, s.color, 1.0, false, true});
     }
+    bool markers = false;
+    for (const BarSeries& s : b.series)
+      for (const double v : s.markers) markers = markers || std::isfinite(v);
+    if (markers && !b.marker_label.empty()) entries.push_back({b.marker_label, colors::kBlack, 3.0, false, false});
     drawLegend(cr, area, entries, LegendPosition::UpperRight);
   }
 }

@@ -56,6 +56,9 @@ struct BarSeries {
   std::string label;
   Color color = colors::kBlue;
   std::vector<double> values;  // one per group; NaN: no bar
+  // Empty, or one per group (NaN: none): a thick black line across the bar's slot at that value
+  // (e.g. a limit the bar is measured against).
+  std::vector<double> markers = {};
 };
 
 // Grouped bars: groups along x, one bar per series inside each group.
@@ -66,6 +69,7 @@ struct BarChart {
   std::optional<std::pair<double, double>> ylim;  // default: [min(0, data), max(0, data) + 10 %]
   bool legend = true;
   bool show_values = true;      // value printed above each bar
+  std::string marker_label;     // legend entry of the series' markers (none when empty)
   std::string value_format = "%.3g";  // printf format of one double
 };
 

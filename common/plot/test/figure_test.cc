@@ -393,6 +393,27 @@ TEST(Figure, BarChartWithTwoSeriesAndNaN) {
   EXPECT_THROW(f.save(path), std::invalid_argument);
 }
 
+TEST(Figure, BarMarkersDrawALineAcrossTheSlotAndWidenTheLimits) {
+  Figure f(400, 300);
+  BarChart& b = f.barChart();
+  b.groups = {"+y", "-y"};
+  b.series.push_back({"survived", colors::kBlue, {1.0, 0.5}, {3.0, kNaN}});
+  b.marker_label = "limit";
+  b.show_values = false;
+  const std::string path = outPath("bar-markers");
+  f.save(path);
+  const Image img(path);
+  // The default limits reach the marker (3.0 + 10 %), and the marker is black across the slot.
+  EXPECT_GT(f.yToPixel(2.9), img.height() * 0.05);
+  const Rgb m = img.at(f.xToPixel(0.3), f.yToPixel(3.0));
+  EXPECT_LT(m.r + m.g + m.b, 0.3);
+  EXPECT_TRUE(white(img.at(f.xToPixel(0.5), f.yToPixel(2.3))));  // between bar and marker
+  const Rgb none = img.at(f.xToPixel(1.15), f.yToPixel(3.0));      // NaN: no marker (a grid line)
+  EXPECT_GT(none.r + none.g + none.b, 2.0);
+  b.series[0].markers.pop_back();
+  EXPECT_THROW(f.save(path), std::invalid_argument);
+}
+
 TEST(Figure, UnwritablePathThrowsNamingIt) {
   Figure f(200, 150);
   f.axes().series.push_back(horizontal(0.5, 0.0, 1.0, colors::kRed, 2.0));
