@@ -138,6 +138,18 @@ int runOnce(const std::string& bin, const scenario::Scenario& sc, const std::str
                     dir + "/launch.txt");
 }
 
+// The line of a run's logs that says a process rejected the push (e.g. a plant that takes side
+// pushes only), or "" if none did: such a run was not pushed and must not count.
+std::string pushRejected(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir + "/logs", ec)) {
+    std::ifstream f(e.path());
+    for (std::string line; std::getline(f, line);)
+      if (line.find("perturbation") != std::string::npos && line.find("rejected") != std::string::npos) return line;
+  }
+  return "";
+}
+
 // Ground-truth CoM (x, y) position and velocity of a finished run at time t: the robot's
 // ticks.csv (walk-launch writes it on the robot), else the recording's plant ticks.
 std::array<double, 5> groundTruthAt(const std::string& dir, double t) {
@@ -410,6 +422,9 @@ int main(int argc, char** argv) {
           const int rc = runOnce(bin, sc, dir, timeout);
           if (service::stopRequested()) break;
           if (!keep) fs::remove(dir + "/run.mcap");
+          if (const std::string why = pushRejected(dir); !why.empty())
+            throw std::runtime_error(c.label() + " " + pct(*f) + ": the push was not applied (" + why + "), see " + dir +
+                                     "/logs; the sweep stops rather than count an unpushed run");
           // A run that failed (a process died or the run timed out, e.g. the integrator stuck after a
           // violent fall) counts as not survived; its folder keeps the logs.
           std::lock_guard<std::mutex> lock(mu);
@@ -420,6 +435,7 @@ int main(int argc, char** argv) {
                        rc == 0 ? "survived" : rc == 4 ? "fell" : ("run failed (exit " + std::to_string(rc) + ")").c_str(),
                        runs_done, estimate());
         }
+        if (service::stopRequested()) break;
         std::lock_guard<std::mutex> lock(mu);
         c.wall_s = secondsSince(c0);
         const auto o = c.search.outcome();
