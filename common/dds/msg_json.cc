@@ -41,6 +41,8 @@ void to_json(json& j, const GroundTruth& v) {
            {"com_velocity", v.com_velocity()},
            {"cop", v.cop()},
            {"normal_force", v.normal_force()},
+           {"normal_force_left", v.normal_force_left()},
+           {"normal_force_right", v.normal_force_right()},
            {"fall", v.fall()},
            {"trunk_tilt", v.trunk_tilt()}};
 }
@@ -102,7 +104,9 @@ void to_json(json& j, const ComPlan& v) {
            {"next_com_velocity", v.next_com_velocity()},
            {"next_com_acceleration", v.next_com_acceleration()},
            {"control_period", v.control_period()},
-           {"horizon", v.horizon()}};
+           {"horizon", v.horizon()},
+           {"footstep_plan_id", v.footstep_plan_id()},
+           {"footsteps", v.footsteps()}};
 }
 
 void to_json(json& j, const JointCommand& v) {

@@ -183,12 +183,34 @@ void AdaptiveMpc::setSchedule(const SupportSchedule& s) {
   plan_.next_single_support = ss_nominal_.size() > 1 ? ss_nominal_[1] : 0.0;
   planned_.clear();
   for (const auto& f : st) planned_.push_back({f.x, f.y});
+  landed_.assign(st.size(), {0.0, 0.0});
   for (int j = 0; j < 3; ++j)
     if (j < plan_.steps) plan_.footholds[static_cast<std::size_t>(j)] = planned_[static_cast<std::size_t>(j)];
   for (auto& v : sx_) v->resetWarmStart();
   for (auto& v : sy_) v->resetWarmStart();
   last_jx_ = last_jy_ = 0.0;
   have_ = true;
+}
+
+void AdaptiveMpc::adaptedFootsteps(std::vector<Footstep>& out) const {
+  out.resize(steps_.size());
+  const auto cur = static_cast<std::size_t>(std::max(plan_.current_step, 0));
+  double next_liftoff = plan_.liftoff;
+  for (std::size_t c = 0; c < steps_.size(); ++c) {
+    Footstep& f = out[c];
+    f = steps_[c];
+    f.x = planned_[c][0];
+    f.y = planned_[c][1];
+    if (c < cur) {
+      f.liftoff_time = landed_[c][0];
+      f.touchdown_time = landed_[c][1];
+      continue;
+    }
+    const double d = c == cur ? plan_.single_support : c == cur + 1 ? plan_.next_single_support : ss_nominal_[c];
+    f.liftoff_time = next_liftoff;
+    f.touchdown_time = next_liftoff + d;
+    next_liftoff = f.touchdown_time + ds_;
+  }
 }
 
 Box AdaptiveMpc::doubleSupportBox() const {
@@ -374,6 +396,7 @@ void AdaptiveMpc::step(std::int64_t tick, const State& xs, const State& ys, Outp
     const auto c = static_cast<std::size_t>(plan_.current_step);
     (steps_[c].side == Stance::Left ? plan_.left : plan_.right) = planned_[c];
     const double td = plan_.touchdown();
+    landed_[c] = {plan_.liftoff, td};
     ++plan_.current_step;
     plan_.liftoff = td + ds_;
     plan_.single_support = plan_.next_single_support;

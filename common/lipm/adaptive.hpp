@@ -105,6 +105,12 @@ class AdaptiveMpc {
   /// Real-time safe. Support box of both feet now on the ground.
   Box doubleSupportBox() const;
   const AdaptivePlan& plan() const { return plan_; }
+  /// Real-time safe once `out` holds the walk's step count (no allocation then). The walk as
+  /// adapted after the last step(): the steps already taken where and when they landed, the
+  /// current and the next one at the chosen footholds and durations, the later ones at their
+  /// planned footholds with the walk's durations, chained after the adapted ones (double
+  /// support unchanged). Sides and yaws are the walk's.
+  void adaptedFootsteps(std::vector<Footstep>& out) const;
   /// Real-time safe. The last solution of an axis (v = [y, F]) and the grid phase it was for.
   const Eigen::VectorXd& solution(Axis a) const { return a == Axis::X ? best_x_ : best_y_; }
   double firstInterval() const { return T0_; }
@@ -137,6 +143,7 @@ class AdaptiveMpc {
   bool have_ = false;
   AdaptivePlan plan_;
   std::vector<std::array<double, 2>> planned_;  ///< per walk step: the last chosen foothold
+  std::vector<std::array<double, 2>> landed_;   ///< per step taken: its lift-off and touchdown times
   double T0_ = 0;
   double last_jx_ = 0, last_jy_ = 0;
 };

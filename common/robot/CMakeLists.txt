@@ -29,6 +29,6 @@ target_compile_definitions(walk_robot PRIVATE WALK_MODELS_DIR="${PROJECT_SOURCE_
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_robot_test
     SOURCES test/robot_description_test.cc test/robot_model_test.cc test/cop_tracking_test.cc
-            test/dynamics_filter_test.cc
+            test/dynamics_filter_test.cc test/swing_replan_test.cc
     LIBS walk_robot)
 endif()

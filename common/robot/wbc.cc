@@ -51,16 +51,66 @@ FootTarget footTarget(const FootstepPlan& plan, Side side, const Eigen::Vector3d
       const double dbump = 192 * std::pow(u * (1 - u), 2) * (1 - 2 * u) / span;
       const Eigen::Vector3d p0 = f.position;
       const double y0 = f.yaw;
+      const double ddsig = 60 * u * (1 - u) * (1 - 2 * u) / (span * span);
+      const double w = u * (1 - u), dw = 1 - 2 * u;
+      const double ddbump = (384 * w * dw * dw - 384 * w * w) / (span * span);
       f.position = p0 + sig * (s.position - p0);
       f.position.z() += height * bump;
       f.velocity = dsig * (s.position - p0);
       f.velocity.z() += height * dbump;
+      f.acceleration = ddsig * (s.position - p0);
+      f.acceleration.z() += height * ddbump;
       f.yaw = y0 + sig * (s.yaw - y0);
       f.yaw_rate = dsig * (s.yaw - y0);
+      f.yaw_acceleration = ddsig * (s.yaw - y0);
       f.in_contact = false;
     }
     break;
   }
+  return f;
+}
+
+Quintic Quintic::between(double t0, double t1, double p0, double v0, double a0, double p1, double v1, double a1) {
+  Quintic q;
+  q.t0 = t0;
+  q.T = std::max(t1 - t0, 1e-6);
+  const double T = q.T;
+  // p(tau) = p0 + v0 T tau + a0 T^2 tau^2 / 2 + c3 tau^3 + c4 tau^4 + c5 tau^5; the end
+  // conditions on p, T p' and T^2 p'' at tau = 1 give c3..c5.
+  const double h0 = p1 - p0 - v0 * T - 0.5 * a0 * T * T;
+  const double h1 = v1 * T - v0 * T - a0 * T * T;
+  const double h2 = a1 * T * T - a0 * T * T;
+  q.c[0] = p0;
+  q.c[1] = v0 * T;
+  q.c[2] = 0.5 * a0 * T * T;
+  q.c[3] = 10 * h0 - 4 * h1 + 0.5 * h2;
+  q.c[4] = -15 * h0 + 7 * h1 - h2;
+  q.c[5] = 6 * h0 - 3 * h1 + 0.5 * h2;
+  return q;
+}
+
+void Quintic::at(double t, double& p, double& v, double& a) const {
+  const double tau = std::clamp((t - t0) / T, 0.0, 1.0);
+  p = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
+  v = (c[1] + tau * (2 * c[2] + tau * (3 * c[3] + tau * (4 * c[4] + tau * 5 * c[5])))) / T;
+  a = (2 * c[2] + tau * (6 * c[3] + tau * (12 * c[4] + tau * 20 * c[5]))) / (T * T);
+  if (t > t0 + T) v = a = 0.0;  // held at its end (every use ends at rest)
+}
+
+FootTarget SwingReplan::at(double t) const {
+  FootTarget f;
+  x.at(t, f.position.x(), f.velocity.x(), f.acceleration.x());
+  y.at(t, f.position.y(), f.velocity.y(), f.acceleration.y());
+  yaw.at(t, f.yaw, f.yaw_rate, f.yaw_acceleration);
+  double s = 0, ds = 0, dds = 0;
+  phase.at(t, s, ds, dds);
+  s = std::clamp(s, 0.0, 1.0);
+  const double w = s * (1 - s), dw = 1 - 2 * s;
+  const double b = 64 * w * w * w, db = 192 * w * w * dw, ddb = 384 * w * dw * dw - 384 * w * w;
+  f.position.z() = height * b;
+  f.velocity.z() = height * db * ds;
+  f.acceleration.z() = height * (ddb * ds * ds + db * dds);
+  f.in_contact = t >= t1;
   return f;
 }
 
@@ -157,9 +207,66 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
   }
   swing_turn_[0].setZero();
   swing_turn_[1].setZero();
+  replan_[0].active = replan_[1].active = false;
+}
+
+bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cutoff) {
+  if (filter_ || plan.steps.size() != plan_.steps.size()) return false;
+  for (std::size_t i = 0; i < plan.steps.size(); ++i)
+    if (plan.steps[i].side != plan_.steps[i].side) return false;
+  // The feet in the air now, on the plan in force, and their state on it.
+  FootTarget now[2];
+  int swing[2] = {-1, -1};
+  for (int s = 0; s < 2; ++s) {
+    now[s] = target(static_cast<Side>(s), t);
+    if (now[s].in_contact) continue;
+    for (std::size_t i = 0; i < plan_.steps.size(); ++i) {
+      const Footstep& f = plan_.steps[i];
+      if (static_cast<int>(f.side) == s && t > f.liftoff_time && t < f.touchdown_time) swing[s] = static_cast<int>(i);
+    }
+  }
+  FootstepPlan& old = replan_old_;
+  old.steps = plan_.steps;   // same sizes once sized: no allocation
+  plan_.steps = plan.steps;
+  for (int s = 0; s < 2; ++s) {
+    if (swing[s] < 0) continue;
+    const auto i = static_cast<std::size_t>(swing[s]);
+    const Footstep& was = old.steps[i];
+    Footstep& f = plan_.steps[i];
+    f.liftoff_time = was.liftoff_time;  // it has lifted
+    const bool moved = (f.position - was.position).norm() > 1e-9 || std::fabs(f.yaw - was.yaw) > 1e-12 ||
+                       std::fabs(f.touchdown_time - was.touchdown_time) > 1e-9;
+    if (t >= was.touchdown_time - cutoff) {
+      f = was;  // too close to the ground to change
+      continue;
+    }
+    if (!moved) continue;
+    f.touchdown_time = std::max(f.touchdown_time, t + cutoff);
+    SwingReplan& r = replan_[s];
+    // The bump's phase now: on a re-planned swing its own; on the plan's, (t - lift-off) / span.
+    double s0 = 0, ds0 = 0, dds0 = 0;
+    if (r.active && t >= r.t0 && t < r.t1) {
+      r.phase.at(t, s0, ds0, dds0);
+    } else {
+      const double span = was.touchdown_time - was.liftoff_time;
+      s0 = (t - was.liftoff_time) / span;
+      ds0 = 1.0 / span;
+    }
+    const FootTarget& c = now[s];
+    r.t0 = t;
+    r.t1 = f.touchdown_time;
+    r.height = settings_.swing_height;
+    r.x = Quintic::between(t, r.t1, c.position.x(), c.velocity.x(), c.acceleration.x(), f.position.x(), 0, 0);
+    r.y = Quintic::between(t, r.t1, c.position.y(), c.velocity.y(), c.acceleration.y(), f.position.y(), 0, 0);
+    r.yaw = Quintic::between(t, r.t1, c.yaw, c.yaw_rate, c.yaw_acceleration, f.yaw, 0, 0);
+    r.phase = Quintic::between(t, r.t1, s0, ds0, dds0, 1.0, (1.0 - s0) / (r.t1 - t), 0.0);
+    r.active = true;
+  }
+  return true;
 }
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) {
+  replan_[0].active = replan_[1].active = false;
   plan_ = plan;
   if (lookahead_) {
     lookahead_->setPlan(plan);
@@ -241,6 +348,8 @@ void WholeBodyController::restore(const Snapshot& s) {
 
 FootTarget WholeBodyController::target(Side side, double t) const {
   const int s = static_cast<int>(side);
+  const SwingReplan& r = replan_[s];
+  if (r.active && t >= r.t0 && t < r.t1) return r.at(t);
   return footTarget(plan_, side, initial_[s], initial_yaw_[s], t, settings_.swing_height);
 }
 

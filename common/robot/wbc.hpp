@@ -110,9 +110,34 @@ struct WbcOutput {
 struct FootTarget {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   double yaw_rate = 0.0;
+  double yaw_acceleration = 0.0;
   bool in_contact = true;
+};
+
+/// A quintic on [t0, t0 + T] from a position, velocity and acceleration at t0 to another at the
+/// end; held at its end state after. Loop-safe.
+struct Quintic {
+  double t0 = 0.0, T = 1.0;
+  double c[6] = {0, 0, 0, 0, 0, 0};  ///< in tau = (t - t0) / T
+  static Quintic between(double t0, double t1, double p0, double v0, double a0, double p1, double v1, double a1);
+  void at(double t, double& p, double& v, double& a) const;
+};
+
+/// A swing re-planned in flight (WholeBodyController::replan): x, y and yaw by quintics from the
+/// reference's position, velocity and acceleration at the re-plan to the new foothold at rest at
+/// the new touchdown; the height by the plan's bump h b(s) on a re-timed phase s(t), a quintic
+/// from the phase's value, rate and acceleration at the re-plan to s = 1 at the new touchdown
+/// (b' and b'' vanish at s = 1, so the foot lands at rest). Continuous in position, velocity and
+/// acceleration at the re-plan.
+struct SwingReplan {
+  bool active = false;
+  double t0 = 0.0, t1 = 0.0;    ///< [s] re-plan and new touchdown
+  Quintic x, y, yaw, phase;
+  double height = 0.0;
+  FootTarget at(double t) const;
 };
 
 /// Target of one foot at time t: on the ground at its last landing (or `initial`), or on the
@@ -127,6 +152,17 @@ class WholeBodyController {
   /// Starts the reference configuration at the measured q (nq); feet targets start there.
   void reset(const Eigen::VectorXd& q);
   void setPlan(const FootstepPlan& plan);
+  /// Loop-safe once the plan has the same step count (no allocation): the footstep plan as
+  /// changed in flight at time t (the adaptive scheme: `plan` has the same steps in the same
+  /// order, sides unchanged; footholds and times moved). A foot in the air at t whose step moved
+  /// is re-targeted (SwingReplan), keeping its lift-off; within `cutoff` of its touchdown it
+  /// keeps the step it is on, and a touchdown is never moved closer than `cutoff` to t. Steps not
+  /// yet lifted are taken as they are. Returns false (plan unchanged) if the plan does not match
+  /// the one in force (count or sides) or the dynamics filter is on (its lookahead follows a
+  /// fixed plan).
+  bool replan(const FootstepPlan& plan, double t, double cutoff = 0.03);
+  const FootstepPlan& plan() const { return plan_; }
+  const SwingReplan& swingReplan(Side side) const { return replan_[static_cast<int>(side)]; }
   /// One control tick. Throws std::invalid_argument on wrong input sizes (setup mistake).
   const WbcOutput& step(const WbcInput& input);
   /// After step: the feed-forward torques again, with the contact wrenches the ankle sensors
@@ -207,6 +243,8 @@ class WholeBodyController {
   std::unique_ptr<DynamicsFilter> filter_;
   WbcInput lookahead_in_;
   NominalCom nominal_;                           // dynamics filter: the footstep plan's nominal CoM
+  SwingReplan replan_[2];                        // a swing re-targeted in flight, per foot
+  FootstepPlan replan_old_;                      // replan's copy of the plan it replaces
   void computeNominal();
 };
 

@@ -116,6 +116,21 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
       hs.cop_x(h.cop_x[i]);
       hs.cop_y(h.cop_y[i]);
     }
+    if (const lipm::AdaptiveMpc* a = mpc_.adaptive()) {
+      // The walk as adapted: the whole-body controller lands the feet there and then.
+      a->adaptedFootsteps(adapted_);
+      out_.footstep_plan_id(plan_id_);
+      auto& fs = out_.footsteps();
+      fs.resize(adapted_.size());
+      for (std::size_t i = 0; i < adapted_.size(); ++i) {
+        const lipm::Footstep& f = adapted_[i];
+        fs[i].side(f.side == lipm::Stance::Left ? msg::SIDE_LEFT : msg::SIDE_RIGHT);
+        fs[i].position(vec3(f.x, f.y, 0.0));
+        fs[i].yaw(f.yaw);
+        fs[i].liftoff_time(f.liftoff_time);
+        fs[i].touchdown_time(f.touchdown_time);
+      }
+    }
   }
   out_.tick(s.tick());
   out_.time(s.time());

@@ -1,10 +1,11 @@
 #pragma once
-// walk-mpc: one of the three schemes (tracking, preview, qp) every control period.
+// walk-mpc: one of the schemes (the paper's tracking, preview, qp; adaptive) every control period.
 //
 // Topics
 //   reads   estimator/com_state    ComState      every tick; answers ticks k = 0 mod period
 //           planner/footstep_plan  FootstepPlan  latest (replans when a new plan id arrives)
-//   writes  mpc/com_plan           ComPlan       one per control period, tick = the state's tick
+//   writes  mpc/com_plan           ComPlan       one per control period, tick = the state's tick;
+//                                                adaptive: with the adapted footsteps and timing
 //           system/status          ServiceStatus
 //
 // mpc/com_plan has EXCLUSIVE ownership: a hot standby (a second walk-mpc with a lower
@@ -56,6 +57,7 @@ class MpcService {
   std::uint32_t plan_id_ = 0;
   lipm::MpcResult result_;
   msg::ComPlan out_;
+  std::vector<lipm::Footstep> adapted_;  ///< adaptive: the adapted walk of the last step
   msg::ComState last_state_;
   bool have_state_ = false;
   std::uint64_t published_ = 0;

@@ -24,6 +24,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--acceleration-filter", rs.acceleration_filter, "CoM acceleration low-pass time constant [s]")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--contact-on", rs.contact_on,
+                 "touchdown: a foot is in contact once its ankle sensor's vertical force (plus the foot's weight) "
+                 "exceeds this [N]")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--contact-off", rs.contact_off, "lift-off: a foot in contact leaves it below this [N] (< --contact-on)")
+      ->check(CLI::Range(0.5, 10000.0))
+      ->capture_default_str();
   bool realtime = false;
   app.add_flag("--realtime", realtime,
                "the plant runs by the wall clock: no flow-control waits for slow readers (in lockstep, every 1000 "
@@ -33,6 +41,10 @@ int main(int argc, char** argv) {
                  "fault injection for tests: the CoM state at this plant time [s] goes out with a NaN position "
                  "(default: never)");
   CLI11_PARSE(app, argc, argv);
+  if (!(rs.contact_off < rs.contact_on)) {
+    std::fprintf(stderr, "walk-estimator: --contact-off (%g N) must be below --contact-on (%g N)\n", rs.contact_off, rs.contact_on);
+    return 2;
+  }
   return walk::service::runMain("walk-estimator", [&] {
     walk::service::installStopHandlers();
     walk::service::applyRealtimeOptions("walk-estimator", common);

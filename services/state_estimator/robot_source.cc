@@ -154,7 +154,8 @@ std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& 
   out.com_acceleration(service::vec3(com_acc_.x(), com_acc_.y(), com_acc_.z()));
   if (force.z() > 1.0) out.cop(service::vec3(-moment.y() / force.z(), moment.x() / force.z(), 0.0));
   else out.cop(service::vec3(com_.x(), com_.y(), 0.0));
-  out.stance(contact[0] && contact[1] ? 2 : contact[0] ? 0 : contact[1] ? 1 : 2);
+  for (int i = 0; i < 2; ++i) touch_[i] = touch_[i] ? fz[i] > st_.touch_off : fz[i] > st_.touch_on;
+  out.stance(touch_[0] && touch_[1] ? 2 : touch_[0] ? 0 : touch_[1] ? 1 : 2);
   return "";
 }
 

@@ -14,7 +14,8 @@
 //                     filtered (position predicted with the filtered velocity);
 //   CoM acceleration  sum of the ground reactions (ankle forces plus the feet's weight) / m - g,
 //                     low-pass filtered;
-//   CoP               moment of the ground reactions about the origin / vertical force.
+//   CoP               moment of the ground reactions about the origin / vertical force;
+//   stance            touchdowns and lift-offs from the same forces, with lighter thresholds.
 // Setup-only: constructor. Loop-safe: operator() (no allocation once sized).
 
 #include <string>
@@ -30,6 +31,12 @@ namespace walk::estimator {
 struct RobotSourceSettings {
   double contact_on = 60.0;      ///< [N] ankle vertical force above which a foot is in contact
   double contact_off = 30.0;     ///< [N] below which it is not
+  /// Touchdown and lift-off as published (ComState.stance): a foot touches the ground once its
+  /// vertical force (ankle sensor plus the foot's weight: about 0-5 N in the air, its inertia)
+  /// exceeds touch_on, and leaves it below touch_off. Lighter than the anchoring's thresholds
+  /// above: a touchdown is seen within a few ms of the first load, before the foot carries weight.
+  double touch_on = 10.0;        ///< [N]
+  double touch_off = 5.0;        ///< [N]
   double position_filter = 0.0;  ///< [s] time constant of the CoM position correction (0: none)
   double velocity_filter = 0.002;///< [s] CoM velocity low-pass (0: none)
   double acceleration_filter = 0.005;  ///< [s] CoM acceleration low-pass (0: none)
@@ -60,6 +67,7 @@ class RobotComSource {
   Eigen::Matrix<double, 6, Eigen::Dynamic> jf_;
   Eigen::Vector3d anchor_[2];
   bool contact_[2] = {true, true};
+  bool touch_[2] = {true, true};   // touching the ground (ComState.stance)
   bool first_ = true;
   double last_time_ = 0.0;
   Eigen::Vector3d base_ = Eigen::Vector3d::Zero(), base_vel_ = Eigen::Vector3d::Zero();

@@ -113,11 +113,11 @@ int main(int argc, char** argv) {
       throw;
     }
     std::fprintf(stderr,
-                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans); "
-                 "whole-body step median %.1f us\n",
+                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans; "
+                 "%llu plans moved the footsteps); whole-body step median %.1f us\n",
                  static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
                  static_cast<unsigned long long>(wbc.aheadUndone()), static_cast<unsigned long long>(wbc.latePlans()),
-                 wbc.medianComputeUs());
+                 static_cast<unsigned long long>(wbc.adaptedPlans()), wbc.medianComputeUs());
     wbc.status().publish(walk::dds::status::kDone);
     wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
     return 0;

@@ -55,32 +55,37 @@ void toReferencePlan(const msg::ComPlan& p, reference::ComPlan& out) {
     out.horizon[i].acceleration = v3(h.com_acceleration());
   }
 }
-robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p) {
-  robot::FootstepPlan out;
+std::string toRobotSteps(const std::vector<msg::Footstep>& steps, const char* what, robot::FootstepPlan& out) {
+  out.steps.resize(steps.size());
   double last[2] = {-1e9, -1e9};
-  for (std::size_t i = 0; i < p.footsteps().size(); ++i) {
-    const auto& f = p.footsteps()[i];
-    std::ostringstream where;
-    where << "footstep_plan " << p.plan_id() << " step " << i << ": ";
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const auto& f = steps[i];
+    const auto where = [&] { return std::string(what) + " step " + std::to_string(i) + ": "; };
     if (f.side() != msg::SIDE_LEFT && f.side() != msg::SIDE_RIGHT)
-      throw std::invalid_argument(where.str() + "side " + std::to_string(f.side()) + ", expected 0 or 1");
+      return where() + "side " + std::to_string(f.side()) + ", expected 0 or 1";
     if (!finite3(f.position()) || !std::isfinite(f.yaw()) || !std::isfinite(f.liftoff_time()) ||
         !std::isfinite(f.touchdown_time()))
-      throw std::invalid_argument(where.str() + "non-finite position, yaw or time");
+      return where() + "non-finite position, yaw or time";
     if (!(f.touchdown_time() > f.liftoff_time()))
-      throw std::invalid_argument(where.str() + "touchdown " + std::to_string(f.touchdown_time()) +
-                                  " s must follow liftoff " + std::to_string(f.liftoff_time()) + " s");
-    if (f.liftoff_time() < last[f.side()])
-      throw std::invalid_argument(where.str() + "overlaps the previous step of the same foot");
+      return where() + "touchdown " + std::to_string(f.touchdown_time()) + " s must follow liftoff " +
+             std::to_string(f.liftoff_time()) + " s";
+    if (f.liftoff_time() < last[f.side()]) return where() + "overlaps the previous step of the same foot";
     last[f.side()] = f.touchdown_time();
-    robot::Footstep s;
+    robot::Footstep& s = out.steps[i];
     s.side = f.side() == msg::SIDE_LEFT ? robot::Side::Left : robot::Side::Right;
     s.position = Eigen::Vector3d(f.position().x(), f.position().y(), f.position().z());
     s.yaw = f.yaw();
     s.liftoff_time = f.liftoff_time();
     s.touchdown_time = f.touchdown_time();
-    out.steps.push_back(s);
   }
+  return "";
+}
+
+robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p) {
+  robot::FootstepPlan out;
+  const std::string what = "footstep_plan " + std::to_string(p.plan_id());
+  const std::string err = toRobotSteps(p.footsteps(), what.c_str(), out);
+  if (!err.empty()) throw std::invalid_argument(err);
   return out;
 }
 
@@ -117,6 +122,9 @@ robot::WbcSettings wbcSettings(const WbcServiceOptions& o) {
   w.dt = service::kPlantDt;
   w.gravity = o.scenario.mpc.lipm.gravity;
   w.dynamics_filter.com_height = o.scenario.mpc.lipm.com_height;
+  // The filter's lookahead follows a fixed footstep plan 1.6 s ahead; the adaptive scheme moves
+  // the footsteps under it.
+  if (o.scenario.mpc.scheme == lipm::Scheme::Adaptive) w.dynamics_filter.enabled = false;
   return w;
 }
 
@@ -280,6 +288,16 @@ reference::Outcome WbcService::onPlan(const msg::ComPlan& p, std::uint64_t k, do
   }
   toReferencePlan(p, plan_taken_);
   const Outcome o = generator_.update(ref_, reference::Event::planAt(k, plan_taken_));
+  if (!p.footsteps().empty() && have_steps_ && p.footstep_plan_id() == steps_id_ &&
+      (o == Outcome::kPlanTaken || o == Outcome::kNone)) {
+    const std::string bad = toRobotSteps(p.footsteps(), "com_plan adapted footsteps", adapted_);
+    if (bad.empty()) {
+      adapted_pending_ = true;
+    } else {
+      ++rejected_;
+      status_.publishError(dds::status::kDegraded, bad + "; the footsteps in force go on");
+    }
+  }
   if (o == Outcome::kPlanIgnored && !told_plans_ignored_) {
     // The MPC plans for the footstep plan it knows, whose cancelled steps will not be taken:
     // following it would put the CoP where no foot is.
@@ -389,6 +407,7 @@ bool WbcService::step(milliseconds timeout) {
   applyMeasuredWrenches(s);
   applyCopTracking(s);
   publishCommand(k, s.time(), t0);
+  applyAdaptedSteps(s.time());
   computeAhead(k, s.time());
   return true;
 }
@@ -515,7 +534,28 @@ void WbcService::sendAhead(const msg::PlantState& s, steady_clock::time_point t0
   applyMeasuredWrenches(s);
   applyCopTracking(s);
   publishCommand(s.tick(), s.time(), t0);
+  applyAdaptedSteps(s.time());
   computeAhead(s.tick(), s.time());
+}
+
+void WbcService::applyAdaptedSteps(double t) {
+  if (!adapted_pending_) return;
+  adapted_pending_ = false;
+  if (inFallback()) return;
+  bool same = adapted_.steps.size() == pending_steps_.steps.size();
+  for (std::size_t i = 0; same && i < adapted_.steps.size(); ++i) {
+    const robot::Footstep &a = adapted_.steps[i], &b = pending_steps_.steps[i];
+    same = a.position == b.position && a.yaw == b.yaw && a.liftoff_time == b.liftoff_time &&
+           a.touchdown_time == b.touchdown_time;
+  }
+  if (same) return;
+  // From the next tick on (the command of this one went out): the same with or without the pipeline.
+  if (!wbc_.replan(adapted_, t + service::kPlantDt)) {
+    status_.publishError(dds::status::kDegraded, "com_plan adapted footsteps do not match the footstep plan in force");
+    return;
+  }
+  pending_steps_.steps = wbc_.plan().steps;
+  ++adapted_applied_;
 }
 
 double WbcService::medianComputeUs() const {

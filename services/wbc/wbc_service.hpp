@@ -8,6 +8,8 @@
 //           mpc/com_plan           ComPlan       waits for tick k's plan on ticks k = 0 mod period
 //           estimator/com_state    ComState      tick k's state, only with the stabilizer on
 //           planner/footstep_plan  FootstepPlan  latest (a new plan id replaces the swing plan)
+//   (adaptive scheme: each com_plan's adapted footsteps move the footholds and times of that
+//    plan; a foot in the air is re-targeted smoothly, WholeBodyController::replan)
 //   writes  wbc/joint_command      JointCommand  every tick, tick = the plant state's tick
 //           system/status          ServiceStatus
 //
@@ -88,6 +90,10 @@ void toReferencePlan(const msg::ComPlan& p, reference::ComPlan& out);
 /// Footstep plan message -> the controller's plan. Throws std::invalid_argument on a bad side,
 /// NaN or inverted times.
 robot::FootstepPlan toRobotPlan(const msg::FootstepPlan& p);
+/// The same for a list of footsteps (a footstep plan's, or the adapted ones of a ComPlan): "" or
+/// the reason, prefixed with `what`. Loop-safe once `out` holds as many steps (no allocation
+/// unless it reports an error).
+std::string toRobotSteps(const std::vector<msg::Footstep>& steps, const char* what, robot::FootstepPlan& out);
 
 /// The fallback's cut of a footstep plan at time `t` [s]: the steps already lifted are kept (the
 /// one in the air lands), the others cancelled (the feet that were to lift stay down, so the
@@ -166,6 +172,9 @@ class WbcService {
   void dropAhead();
   /// Sends cmd_, computed ahead for the state `s`, and computes the next one ahead.
   void sendAhead(const msg::PlantState& s, std::chrono::steady_clock::time_point t0);
+  /// The adapted footsteps of the last plan taken (adaptive scheme), from the next command on:
+  /// the whole-body controller re-targets the swing foot (WholeBodyController::replan).
+  void applyAdaptedSteps(double t);
 
   WbcServiceOptions opt_;
   int period_ticks_;
@@ -200,6 +209,13 @@ class WbcService {
   // The newest late plan, a sample being taken, this MPC tick's plan: members, so that taking a
   // plan reuses their buffers.
   msg::ComPlan late_plan_, plan_scratch_, plan_in_;
+  // Adaptive scheme: the adapted footsteps of the last plan taken, waiting for applyAdaptedSteps.
+  robot::FootstepPlan adapted_;
+  bool adapted_pending_ = false;
+  std::uint64_t adapted_applied_ = 0;
+ public:
+  /// Plans whose adapted footsteps changed the footstep plan in force (adaptive scheme).
+  std::uint64_t adaptedPlans() const { return adapted_applied_; }
 };
 
 }  // namespace walk::wbc

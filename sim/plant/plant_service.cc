@@ -166,6 +166,8 @@ void PlantService::publishTick() {
   truth_msg_.com_velocity(toMsg(g.com_velocity));
   truth_msg_.cop(toMsg(g.cop));
   truth_msg_.normal_force(g.normal_force);
+  truth_msg_.normal_force_left(g.normal_force_left);
+  truth_msg_.normal_force_right(g.normal_force_right);
   truth_msg_.fall(g.fall);
   truth_msg_.trunk_tilt(g.trunk_tilt);
   truth_writer_.write(truth_msg_);

@@ -74,7 +74,13 @@ std::string RobotEvaluation::toJson() const {
      << final_feet[0].x() << "," << final_feet[0].y() << "],\"final_right\":[" << final_feet[1].x() << ","
      << final_feet[1].y() << "],\"planned_left\":[" << planned_feet[0].x() << "," << planned_feet[0].y()
      << "],\"planned_right\":[" << planned_feet[1].x() << "," << planned_feet[1].y()
-     << "],\"truncated\":" << (truncated ? "true" : "false") << "}";
+     << "],\"touchdowns\":" << touchdowns.size() << ",\"touchdowns_missed\":" << touchdowns_missed
+     << ",\"max_touchdown_delay_ms\":" << 1e3 * max_touchdown_delay << ",\"touchdown_list\":[";
+  for (std::size_t i = 0; i < touchdowns.size(); ++i)
+    os << (i ? "," : "") << "{\"foot\":\"" << (touchdowns[i].foot == 0 ? "left" : "right") << "\",\"truth\":"
+       << touchdowns[i].truth << ",\"detected\":" << touchdowns[i].detected << "}";
+  os << "]"
+     << ",\"truncated\":" << (truncated ? "true" : "false") << "}";
   return os.str();
 }
 
@@ -123,6 +129,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
         r.est_com = eig(s.com_position());
         r.est_vel = eig(s.com_velocity());
         r.est_cop = eig(s.cop()).head<2>();
+        r.est_stance = s.stance();
       }
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
@@ -152,6 +159,12 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     }
   }
   if (truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
+  // The adaptive scheme moves the footsteps: the last plan's adapted ones are where and when the
+  // feet landed (touchdown windows, final feet).
+  if (have_steps && !plans.empty()) {
+    const auto& adapted = plans.rbegin()->second.footsteps();
+    if (!adapted.empty() && adapted.size() == steps.footsteps().size()) steps.footsteps(adapted);
+  }
   RobotEvaluation e;
   e.truncated = f.truncated;
   e.truncation = f.truncation;
@@ -170,6 +183,8 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     r.cop = eig(g.cop()).head<2>();
     r.fall = g.fall();
     r.tilt = g.trunk_tilt();
+    r.truth_fz[0] = g.normal_force_left();
+    r.truth_fz[1] = g.normal_force_right();
     for (const auto& [a, b] : impacts) r.in_impact = r.in_impact || (r.t >= a && r.t <= b);
     e.fell = e.fell || r.fall;
     e.max_tilt_deg = std::max(e.max_tilt_deg, r.tilt * 180 / M_PI);
@@ -275,6 +290,47 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       if (!touchdown && m > e.max_cop_vs_lipm_between_touchdowns) {
         e.max_cop_vs_lipm_between_touchdowns = m;
         e.max_cop_vs_lipm_between_touchdowns_time = r.t;
+      }
+    }
+  }
+  {
+    // Touchdowns in the ground truth, and when the estimator saw each foot in contact.
+    std::vector<const RobotTick*> seq;
+    seq.reserve(ticks.size());
+    for (const auto& [k, r] : ticks)
+      if (k == r.tick) seq.push_back(&r);
+    const auto inContact = [](int stance, int foot) { return stance == 2 || stance == foot; };
+    for (int i = 0; i < 2; ++i) {
+      double off_since = -1.0;
+      for (std::size_t n = 0; n < seq.size(); ++n) {
+        const RobotTick& r = *seq[n];
+        if (r.truth_fz[i] <= RobotEvaluation::kTouchdownForce) {
+          if (off_since < 0.0) off_since = r.t;
+          continue;
+        }
+        if (off_since >= 0.0 && r.t - off_since >= 0.02 && !r.in_impact) {
+          RobotEvaluation::Touchdown td;
+          td.foot = i;
+          td.truth = r.t;
+          // The estimator's contact before the touchdown counts only if it began within 20 ms.
+          std::size_t m = n;
+          while (m > 0 && seq[m - 1]->t > r.t - 0.02 && seq[m - 1]->est_stance >= 0 &&
+                 inContact(seq[m - 1]->est_stance, i))
+            --m;
+          for (; m < seq.size() && seq[m]->t <= r.t + 0.1; ++m)
+            if (seq[m]->est_stance >= 0 && inContact(seq[m]->est_stance, i)) {
+              td.detected = seq[m]->t;
+              break;
+            }
+          if (td.detected < 0.0) {
+            ++e.touchdowns_missed;
+          } else {
+            td.delay = td.detected - td.truth;
+            e.max_touchdown_delay = std::max(e.max_touchdown_delay, std::fabs(td.delay));
+          }
+          e.touchdowns.push_back(td);
+        }
+        off_since = -1.0;
       }
     }
   }

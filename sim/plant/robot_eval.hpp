@@ -8,7 +8,8 @@
 //     the controller's reference (the paper's comparison: model error only), and against the
 //     ground-truth CoP of the contact forces (model error plus the controller's tracking error);
 //   - the estimator's CoM position and velocity against ground truth;
-//   - the final foot positions against the footstep plan.
+//   - the final foot positions against the footstep plan (the adaptive scheme: as the last
+//     plan adapted it).
 // Impact windows (a perturbation's time to time + duration + impact_window) are excluded from
 // the CoP and estimator figures; so is the first `start_transient` of the run from the Fig. 2
 // difference (the contact settling when the servos take the first command). A CoP within
@@ -44,6 +45,8 @@ struct RobotTick {
   double support_margin = 0;   ///< [m] signed distance of the CoP inside the hull of the soles in contact
   int feet_in_contact = 0;
   double fz[2] = {0, 0};        ///< [N] ground reaction per foot from the ankle sensors
+  double truth_fz[2] = {0, 0};  ///< [N] ground truth: the normal force on each sole
+  int est_stance = -1;          ///< the estimator's stance (0 left, 1 right, 2 both; -1 none)
   bool in_impact = false;
   bool fall = false;
   double tilt = 0;
@@ -84,6 +87,17 @@ struct RobotEvaluation {
   Eigen::Vector3d final_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d planned_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double final_com_speed = 0;  ///< [m/s] horizontal CoM speed at the last tick
+  /// Touchdown detection: for each ground-truth touchdown (a sole's normal force rises above
+  /// `kTouchdownForce` after 20 ms at zero), the estimator's first tick with that foot in contact
+  /// (from 20 ms before to 100 ms after; none: missed), and the delay.
+  struct Touchdown {
+    int foot = 0;
+    double truth = 0, detected = -1, delay = 0;
+  };
+  static constexpr double kTouchdownForce = 10.0;  ///< [N] (2% of the weight: the sole carries load)
+  std::vector<Touchdown> touchdowns;
+  int touchdowns_missed = 0;
+  double max_touchdown_delay = 0;     ///< [s] |detected - truth|, over the touchdowns detected
   /// DESIGN.md's survival on the robot: no fall flag, tilt < 20 deg, CoM z > 0.6 m, the CoP
   /// inside the true support at every tick outside impacts, every planned step done (a walk cut
   /// short instead: at rest at the end, final_com_speed < 0.05 m/s).
