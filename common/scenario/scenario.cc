@@ -194,7 +194,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
 }
 
 bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type) {
-  return scheme == lipm::Scheme::Qp && plant_type == "robot";
+  return (scheme == lipm::Scheme::Qp || scheme == lipm::Scheme::Adaptive) && plant_type == "robot";
 }
 
 void switchScheme(Scenario& s, lipm::Scheme scheme) {

@@ -59,7 +59,7 @@ struct ScenarioError : std::invalid_argument {
 };
 
 Scenario loadScenarioFile(const std::string& path);
-/// What mpc.acceleration: auto means: the model's CoM acceleration for qp on the robot, the
+/// What mpc.acceleration: auto means: the model's CoM acceleration for qp and adaptive on the robot, the
 /// measured one otherwise (lipm::MpcParams::model_acceleration). Call it again after changing the
 /// scheme or the plant of a loaded scenario.
 bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type);

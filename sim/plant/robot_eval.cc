@@ -304,10 +304,11 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       double off_since = -1.0;
       for (std::size_t n = 0; n < seq.size(); ++n) {
         const RobotTick& r = *seq[n];
-        if (r.truth_fz[i] <= RobotEvaluation::kTouchdownForce) {
+        if (r.truth_fz[i] <= RobotEvaluation::kLiftoffForce) {
           if (off_since < 0.0) off_since = r.t;
           continue;
         }
+        if (r.truth_fz[i] <= RobotEvaluation::kTouchdownForce) continue;  // touching, not yet loaded
         if (off_since >= 0.0 && r.t - off_since >= 0.02 && !r.in_impact) {
           RobotEvaluation::Touchdown td;
           td.foot = i;

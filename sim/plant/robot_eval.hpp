@@ -88,13 +88,15 @@ struct RobotEvaluation {
   Eigen::Vector3d planned_feet[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double final_com_speed = 0;  ///< [m/s] horizontal CoM speed at the last tick
   /// Touchdown detection: for each ground-truth touchdown (a sole's normal force rises above
-  /// `kTouchdownForce` after 20 ms at zero), the estimator's first tick with that foot in contact
+  /// `kTouchdownForce` after 20 ms off the ground, at most `kLiftoffForce`), the estimator's first
+  /// tick with that foot in contact
   /// (from 20 ms before to 100 ms after; none: missed), and the delay.
   struct Touchdown {
     int foot = 0;
     double truth = 0, detected = -1, delay = 0;
   };
   static constexpr double kTouchdownForce = 10.0;  ///< [N] (2% of the weight: the sole carries load)
+  static constexpr double kLiftoffForce = 1.0;     ///< [N]
   std::vector<Touchdown> touchdowns;
   int touchdowns_missed = 0;
   double max_touchdown_delay = 0;     ///< [s] |detected - truth|, over the touchdowns detected

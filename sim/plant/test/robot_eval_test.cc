@@ -47,6 +47,7 @@ struct Tick {
   msg::GroundTruth truth;
   msg::PlantState state;
   bool left_down = true, right_down = true;  // a foot's ankle sensor carries weight
+  int stance = 2;                            // estimator/com_state's (Recording::com_state)
 };
 
 struct Recording {
@@ -57,6 +58,7 @@ struct Recording {
   std::function<void(int, Tick&)> edit;
   bool close = true;  ///< false: cut the file inside a message at `cut_fraction` of its bytes
   double cut_fraction = 0.5;
+  bool com_state = false;  ///< also write estimator/com_state with each tick's stance
 };
 
 class RobotEvalTest : public ::testing::Test {
@@ -88,6 +90,7 @@ class RobotEvalTest : public ::testing::Test {
     const auto ch_state = w.addChannel(0, dds::topics::kPlantState, "cdr");
     const auto ch_plan = w.addChannel(0, dds::topics::kFootstepPlan, "cdr");
     const auto ch_push = w.addChannel(0, dds::topics::kPerturbation, "cdr");
+    const auto ch_est = w.addChannel(0, dds::topics::kComState, "cdr");
     std::uint32_t seq = 0;
     const auto put = [&](std::uint16_t ch, const std::vector<std::uint8_t>& b, int tick) {
       ASSERT_FALSE(b.empty());
@@ -104,8 +107,19 @@ class RobotEvalTest : public ::testing::Test {
       const double down = 0.5 * weight_ - kFootMass * kG, up = -kFootMass * kG;
       t.state.ankle_left().force().z(t.left_down ? down : up);
       t.state.ankle_right().force().z(t.right_down ? down : up);
+      // Ground truth's per-sole normal force: the same split.
+      t.truth.normal_force_left(t.left_down ? 0.5 * weight_ : 0.0);
+      t.truth.normal_force_right(t.right_down ? 0.5 * weight_ : 0.0);
       put(ch_truth, dds::encodeCdr(t.truth), k);
       put(ch_state, dds::encodeCdr(t.state), k);
+      if (rec.com_state) {
+        msg::ComState c;
+        c.tick(static_cast<std::uint64_t>(k));
+        c.time(0.001 * k);
+        c.com_position(vec(0, 0, 0.8));
+        c.stance(t.stance);
+        put(ch_est, dds::encodeCdr(c), k);
+      }
     }
     if (rec.close) {
       w.close();
@@ -372,6 +386,38 @@ TEST_F(RobotEvalTest, TruncatedFileGetsADefinedVerdictAndGarbageAClearError) {
   } catch (const std::runtime_error& err) {
     EXPECT_NE(std::string(err.what()).find("no plant/ground_truth samples"), std::string::npos) << err.what();
   }
+}
+
+}  // namespace
+}  // namespace walk::sim
+
+namespace walk::sim {
+namespace {
+
+// Touchdowns: the left foot is off the ground (ground truth) from 0.2 to 0.4 s and the estimator
+// sees it land 3 ms late; the right foot is off from 0.5 to 0.7 s and the estimator never sees it
+// land (its stance stays "left").
+TEST_F(RobotEvalTest, TouchdownDetectionDelaysAndMissedTouchdowns) {
+  Recording rec;
+  rec.com_state = true;
+  rec.edit = [](int k, Tick& t) {
+    t.left_down = !(k >= 200 && k < 400);
+    t.right_down = !(k >= 500 && k < 700);
+    const bool left_seen = !(k >= 201 && k < 403), right_seen = k < 501;
+    t.stance = left_seen && right_seen ? 2 : left_seen ? 0 : 1;
+  };
+  const auto e = evaluateRobotRecording(write("touchdowns", rec));
+  ASSERT_EQ(e.touchdowns.size(), 2u);
+  const auto& l = e.touchdowns[0].foot == 0 ? e.touchdowns[0] : e.touchdowns[1];
+  const auto& r = e.touchdowns[0].foot == 0 ? e.touchdowns[1] : e.touchdowns[0];
+  EXPECT_NEAR(l.truth, 0.400, 1e-9);
+  EXPECT_NEAR(l.detected, 0.403, 1e-9);
+  EXPECT_NEAR(l.delay, 0.003, 1e-9);
+  EXPECT_NEAR(r.truth, 0.700, 1e-9);
+  EXPECT_LT(r.detected, 0.0);
+  EXPECT_EQ(e.touchdowns_missed, 1);
+  EXPECT_NEAR(e.max_touchdown_delay, 0.003, 1e-9);
+  EXPECT_NE(e.toJson().find("\"touchdowns_missed\":1"), std::string::npos) << e.toJson();
 }
 
 }  // namespace

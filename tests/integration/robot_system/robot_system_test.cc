@@ -76,22 +76,34 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // preview's lateral peak is its plan's reaction to the last landing, which no lookahead of the
   // footstep plan foresees). Lockstep runs are repeatable (LockstepRunsAreRepeatable), so these
   // are the README's numbers with 3 mm of margin, not a statistical bound.
+  // The adaptive scheme runs without the filter (its footsteps move under the lookahead): its
+  // numbers are the uncorrected motion's (README, "The fourth scheme on the robot").
   EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.03);
-  const std::map<std::string, double> sagittal_max = {{"tracking", 0.0081}, {"preview", 0.0156}, {"qp", 0.0134}};
-  const std::map<std::string, double> lateral_max = {{"tracking", 0.0104}, {"preview", 0.0273}, {"qp", 0.0055}};
+  const std::map<std::string, double> sagittal_max = {
+      {"tracking", 0.0081}, {"preview", 0.0156}, {"qp", 0.0134}, {"adaptive", 0.0374}};
+  const std::map<std::string, double> lateral_max = {
+      {"tracking", 0.0104}, {"preview", 0.0273}, {"qp", 0.0055}, {"adaptive", 0.0130}};
   EXPECT_LT(e.max_model_cop_vs_lipm_x, sagittal_max.at(scheme) + 0.003);
   EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.003);
-  EXPECT_LT(e.max_model_cop_vs_lipm, 0.03);
+  EXPECT_LT(e.max_model_cop_vs_lipm, scheme == "adaptive" ? 0.045 : 0.03);
   // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 20.2 /
   // 8.8 / 23.7 cm at early touchdowns, RMS 3.1 / 1.7 / 2.7 cm). What the CoP inset has to absorb;
   // 1 cm and 5 mm of margin.
-  const std::map<std::string, double> contact_max = {{"tracking", 0.202}, {"preview", 0.088}, {"qp", 0.237}};
-  const std::map<std::string, double> contact_rms = {{"tracking", 0.031}, {"preview", 0.017}, {"qp", 0.027}};
+  const std::map<std::string, double> contact_max = {
+      {"tracking", 0.202}, {"preview", 0.088}, {"qp", 0.237}, {"adaptive", 0.182}};
+  const std::map<std::string, double> contact_rms = {
+      {"tracking", 0.031}, {"preview", 0.017}, {"qp", 0.027}, {"adaptive", 0.037}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
+  // Touchdowns: the estimator's stance (ankle sensors, 10 N) against the ground truth's (10 N on
+  // the sole), every touchdown seen within 5 ms (README: 0-3 ms).
+  EXPECT_GE(e.touchdowns.size(), 6u);
+  EXPECT_EQ(e.touchdowns_missed, 0);
+  EXPECT_LE(e.max_touchdown_delay, 0.005);
   // The smallest CoP margin in the true support (README: tracking 0.01 mm, preview 12.5 mm, qp
   // 9.3 mm), the tracking walk's edge contact within walk-robot-eval's 0.5 mm edge tolerance.
-  const std::map<std::string, double> margin_min = {{"tracking", -5e-4}, {"preview", 0.010}, {"qp", 0.004}};
+  const std::map<std::string, double> margin_min = {
+      {"tracking", -5e-4}, {"preview", 0.010}, {"qp", 0.004}, {"adaptive", -5e-4}};
   EXPECT_GT(e.min_support_margin, margin_min.at(scheme));
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_planned, 6);
@@ -107,7 +119,7 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
 
 // qp feeds back the model's CoM acceleration on the robot (scenario mpc.acceleration: auto); with
 // the measured one its QP starts infeasible and the robot falls (common/lipm/mpc.hpp).
-INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp"));
+INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp", "adaptive"));
 
 // walk-wbc --no-dynamics-filter: the reference motion is the plan's, and the whole model's CoP
 // leaves (1) by the swing leg's 3.7 cm sagittally (README, Fig. 2 without the filter); the
@@ -555,3 +567,60 @@ TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
 }
 
 }  // namespace
+
+// The fourth scheme on the robot: the adapted footsteps and timing go on the wire (every plan
+// carries the walk as adapted), walk-wbc re-targets the swing feet in flight and lands them when
+// and where the plan says, the estimator sees every touchdown from the ankle sensors within 5 ms
+// of the ground truth, and the walk survives a 3% push toward +y (README, "The fourth scheme on
+// the robot").
+TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
+  const std::string out = outDir("robot-adaptive-push");
+  const auto r = launch("robot-adaptive-push.yaml", out);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_TRUE(fs::exists(out + "/run.mcap")) << r.output;
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_EQ(e.steps_done, 6) << "final left (" << e.final_feet[0].transpose() << ") right ("
+                             << e.final_feet[1].transpose() << ")";
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The walk's nominal touchdowns (canonical walk: 3.2, 4.0, ..., 7.2 s) and the last plan's.
+  const auto f = walk::mcap::readMcap(out + "/run.mcap");
+  walk::msg::ComPlan last;
+  std::size_t plans = 0, with_steps = 0;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kComPlan) continue;
+    walk::msg::ComPlan p;
+    ASSERT_TRUE(walk::dds::decodeCdr(m.data, p));
+    ++plans;
+    if (p.footsteps().size() == 6u) ++with_steps;
+    if (p.tick() >= last.tick()) last = p;
+  }
+  ASSERT_GT(plans, 1900u);
+  EXPECT_EQ(with_steps, plans) << "every plan carries the adapted walk";
+  ASSERT_EQ(last.footsteps().size(), 6u);
+  double moved = 0;
+  for (std::size_t i = 0; i < 6; ++i)
+    moved = std::max(moved, std::fabs(last.footsteps()[i].touchdown_time() - (3.2 + 0.8 * static_cast<double>(i))));
+  std::printf("adaptive: the largest change of a touchdown time %.3f s\n", moved);
+  EXPECT_GE(moved, 0.05 - 1e-9) << "the push changed no step time";
+  // Every ground-truth touchdown is one of the adapted ones, to the landing's usual earliness
+  // (the stance leg gives under load: 20-55 ms early) or lateness.
+  ASSERT_EQ(e.touchdowns.size(), 6u);
+  for (const auto& td : e.touchdowns) {
+    double best = 1e9;
+    for (const auto& s : last.footsteps())
+      if (s.side() == (td.foot == 0 ? walk::msg::SIDE_LEFT : walk::msg::SIDE_RIGHT))
+        best = std::min(best, std::fabs(s.touchdown_time() - td.truth));
+    EXPECT_LT(best, 0.06) << "touchdown of foot " << td.foot << " at " << td.truth << " s";
+  }
+  EXPECT_EQ(e.touchdowns_missed, 0);
+  EXPECT_LE(e.max_touchdown_delay, 0.005);
+  // walk-wbc moved the footsteps in flight (its log).
+  std::ifstream wlog(out + "/logs/walk-wbc.log");
+  const std::string log((std::istreambuf_iterator<char>(wlog)), std::istreambuf_iterator<char>());
+  const auto at = log.find(" plans moved the footsteps");
+  ASSERT_NE(at, std::string::npos) << log;
+  const auto from = log.rfind(' ', at - 1);
+  EXPECT_GT(std::stoul(log.substr(from + 1, at - from - 1)), 100u) << log;
+}
