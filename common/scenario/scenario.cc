@@ -95,7 +95,7 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   Scenario s;
   s.source = origin;
   if (!root || root.IsNull()) return s;
-  checkKeys(root, origin, "", {"name", "duration", "mpc", "lipm", "walk", "push", "plant", "limits"});
+  checkKeys(root, origin, "", {"name", "duration", "mpc", "adaptive", "lipm", "walk", "push", "plant", "limits"});
   read(root, "name", s.name, origin, "");
   read(root, "duration", s.duration, origin, "");
   std::string acceleration = "auto";
@@ -117,6 +117,26 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
     read(m, "acceleration", acceleration, origin, "mpc");
     if (acceleration != "model" && acceleration != "measured" && acceleration != "auto")
       fail(origin, "mpc.acceleration", "'" + acceleration + "': expected auto, measured or model");
+  }
+  if (const auto a = root["adaptive"]) {
+    // The adaptive scheme's cost weights (lipm::AdaptiveWeights); after mpc, which resets them.
+    checkKeys(a, origin, "adaptive", {"jerk", "centring", "footstep", "timing", "hysteresis", "freeze"});
+    auto& w = s.mpc.adaptive;
+    read(a, "jerk", w.jerk, origin, "adaptive");
+    read(a, "centring", w.centring, origin, "adaptive");
+    read(a, "footstep", w.footstep, origin, "adaptive");
+    read(a, "timing", w.timing, origin, "adaptive");
+    read(a, "hysteresis", w.hysteresis, origin, "adaptive");
+    read(a, "freeze", w.freeze, origin, "adaptive");
+    const auto nonneg = [&](const char* key, double v) {
+      if (!(v >= 0.0) || !std::isfinite(v)) fail(origin, std::string("adaptive.") + key, "must be finite and >= 0");
+    };
+    nonneg("jerk", w.jerk);
+    nonneg("centring", w.centring);
+    nonneg("footstep", w.footstep);
+    nonneg("timing", w.timing);
+    nonneg("hysteresis", w.hysteresis);
+    nonneg("freeze", w.freeze);
   }
   if (const auto l = root["lipm"]) {
     checkKeys(l, origin, "lipm", {"gravity", "com_height"});
@@ -217,6 +237,9 @@ std::string toYaml(const Scenario& s) {
     << ", rq: " << s.mpc.r_over_q << ", dt: " << s.mpc.control_period << ", inset: " << s.mpc.inset
     << ", midpoints: " << (s.mpc.midpoint_constraints ? "true" : "false")
     << ", acceleration: " << (s.mpc.model_acceleration ? "model" : "measured") << "}\n";
+  const auto& aw = s.mpc.adaptive;
+  o << "adaptive: {jerk: " << aw.jerk << ", centring: " << aw.centring << ", footstep: " << aw.footstep
+    << ", timing: " << aw.timing << ", hysteresis: " << aw.hysteresis << ", freeze: " << aw.freeze << "}\n";
   o << "lipm: {gravity: " << s.mpc.lipm.gravity << ", com_height: " << s.mpc.lipm.com_height << "}\n";
   const auto& w = s.walk;
   o << "walk: {steps: " << w.steps << ", step_length: " << w.step_length << ", step_width: " << w.step_width

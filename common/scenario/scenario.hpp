@@ -5,6 +5,8 @@
 //   duration: 10.0                # [s]
 //   mpc:   {scheme: qp, T: 0.1, N: 16, rq: 1.0e-6, dt: 0.005, inset: 0.04,
 //           acceleration: model}   # CoM acceleration fed back: model (qp default) or measured
+//   adaptive: {jerk: 1, centring: 100, footstep: 1.0e5, timing: 1000, hysteresis: 0.02,
+//              freeze: 0.08}  # the adaptive scheme's cost weights (lipm::AdaptiveWeights)
 //   lipm:  {gravity: 9.81, com_height: 0.8}
 //   walk:  {steps: 6, step_length: 0.2, step_width: 0.2, single_support: 0.7,
 //           double_support: 0.1, start_time: 2.5, end_time: 10.0,
