@@ -3,6 +3,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <iomanip>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -294,33 +295,36 @@ struct Plant::Impl {
     const double dt = config.dt;
     for (PerturbationReport& p : perturbations) {
       const Perturbation& r = p.request;
+      const Eigen::Vector3d& u = r.direction;  // unit, horizontal (schedulePerturbation)
       if (r.model == PerturbationModel::Impulse) {
         const double overlap = std::min(t0 + dt, r.time + r.duration) - std::max(t0, r.time);
         if (overlap > 1e-12) {
           // Force over this tick scaled by the fraction of the tick inside the push window.
           const double f = r.mass * r.speed / r.duration * (overlap / dt);
-          in.push_force += SimTK::Vec3(0, r.direction * f, 0);
+          in.push_force += SimTK::Vec3(u.x() * f, u.y() * f, 0);
           Eigen::Vector3d pt = r.point;
           if (std::isnan(pt.x())) {
-            pt = Eigen::Vector3d(-0.04, -r.direction * trunkHalfWidth(), 0.17);
+            // On the trunk sphere, where the push line through its centre enters.
+            pt = Eigen::Vector3d(-0.04 - u.x() * trunkHalfWidth(), -u.y() * trunkHalfWidth(), 0.17);
           }
           in.push_station = toVec3(trunk_frame.body_to_frame * pt);
           p.started = true;
-          p.impulse += Eigen::Vector3d(0, r.direction * f * dt, 0);
+          p.impulse += Eigen::Vector3d(u.x() * f * dt, u.y() * f * dt, 0);
         } else if (p.started) {
           p.finished = true;
         }
       } else if (!p.started && t0 + 1e-9 >= r.time - 0.05) {
-        // Launch 50 ms before the nominal contact, from the side, at trunk mid-height.
+        // Launch 50 ms before the nominal contact at trunk mid-height, from the side the push
+        // comes from (-u: -y for a push toward +y, behind the trunk for +x), moving along u.
         const SimTK::MobilizedBody& trunk = matter.getMobilizedBody(robot.mobods[static_cast<size_t>(trunk_body)]);
         system.realize(s, SimTK::Stage::Position);
         const SimTK::Vec3 c = trunk.findStationLocationInGround(s, trunk_centre);
         const double gap = trunkHalfWidth() + config.impactor_radius + r.speed * 0.05;
         const SimTK::MobilizedBody& m = matter.getMobilizedBody(impactor);
-        m.setQToFitTransform(s, SimTK::Transform(c + SimTK::Vec3(0, -r.direction * gap, 0)));
-        m.setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0, r.direction * r.speed, 0)));
+        m.setQToFitTransform(s, SimTK::Transform(c + SimTK::Vec3(-u.x() * gap, -u.y() * gap, 0)));
+        m.setUToFitVelocity(s, SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(u.x() * r.speed, u.y() * r.speed, 0)));
         p.started = true;
-        launch_velocity_ = Eigen::Vector3d(0, r.direction * r.speed, 0);
+        launch_velocity_ = Eigen::Vector3d(u.x() * r.speed, u.y() * r.speed, 0);
         // q and u changed: CPodes must restart from this state (its history is stale).
         integ->reinitialize(SimTK::Stage::Position, false);
       }
@@ -512,8 +516,13 @@ void Plant::resetToStart() { impl_->resetTo(impl_->model.startConfiguration()); 
 void Plant::step(const JointCommand& command) { impl_->step(command); }
 
 void Plant::schedulePerturbation(const Perturbation& p) {
-  if (p.direction != 1 && p.direction != -1)
-    throw std::invalid_argument("Perturbation::direction: expected +1 or -1, got " + std::to_string(p.direction));
+  const Eigen::Vector3d& d = p.direction;
+  if (!d.allFinite() || std::abs(d.z()) > 1e-6 || std::abs(d.norm() - 1.0) > 1e-6) {
+    std::ostringstream os;
+    os << std::setprecision(9) << "Perturbation::direction = (" << d.x() << ", " << d.y() << ", " << d.z()
+       << "): expected a horizontal unit vector (|z| <= 1e-6, |d| = 1 within 1e-6), norm " << d.norm();
+    throw std::invalid_argument(os.str());
+  }
   if (!(p.mass > 0)) throw std::invalid_argument("Perturbation::mass: expected > 0 kg");
   if (p.model == PerturbationModel::Impulse && !(p.duration >= impl_->config.dt))
     throw std::invalid_argument("Perturbation::duration: expected >= dt");
@@ -529,6 +538,7 @@ void Plant::schedulePerturbation(const Perturbation& p) {
   }
   PerturbationReport r;
   r.request = p;
+  r.request.direction = Eigen::Vector3d(d.x(), d.y(), 0.0).normalized();
   impl_->perturbations.push_back(r);
 }
 

@@ -67,11 +67,13 @@ struct GroundTruth {
 
 enum class PerturbationModel { Impulse, Impactor };
 
-/// A side push on the trunk. `direction` +1 pushes toward +y (applied on the -y side), -1 toward -y.
+/// A push on the trunk along a horizontal world direction, applied on the trunk's side facing
+/// away from it: (0, 1, 0) pushes toward +y from the -y side, (1, 0, 0) toward +x from behind.
 struct Perturbation {
   PerturbationModel model = PerturbationModel::Impulse;
   double mass = 0.0;      ///< [kg] M
-  int direction = 1;      ///< +1 or -1 (world y)
+  /// World, unit (|d| = 1 within 1e-6), horizontal (|d.z| <= 1e-6).
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();
   double time = 2.5;      ///< [s] start of the impulse, or the impactor's nominal contact time
   double duration = 0.02; ///< [s] impulse only: F = M v / duration during [time, time + duration)
   double speed = 3.1321;  ///< [m/s] v, default sqrt(2 g 0.5)

@@ -92,14 +92,8 @@ void PlantService::takePerturbations() {
       if (!(r.mass > 0)) err = "mass must be > 0 kg on the robot";
     }
     if (err.empty()) {
-      const double dy = p.direction().y();
-      if (std::fabs(dy) < 0.5) {
-        std::ostringstream os;
-        os << "direction (" << p.direction().x() << ", " << p.direction().y() << ", " << p.direction().z()
-           << "): the robot plant takes side pushes only (|y| >= 0.5)";
-        err = os.str();
-      }
-      r.direction = dy > 0 ? 1 : -1;
+      // Any horizontal unit direction; schedulePerturbation refuses others, naming the value.
+      r.direction = Eigen::Vector3d(p.direction().x(), p.direction().y(), p.direction().z());
       r.speed = p.impulse() / r.mass;
       r.time = std::max(p.time(), plant_.time());
       r.duration = std::max(p.duration(), plant_.config().dt);
@@ -119,7 +113,8 @@ void PlantService::takePerturbations() {
       std::cerr << "walk-plant: perturbation " << p.id() << " rejected: " << err << std::endl;
     } else if (opt_.verbose) {
       std::cerr << "walk-plant: perturbation " << p.id() << " (" << p.model() << ", " << r.mass << " kg, "
-                << r.speed << " m/s) scheduled at t=" << r.time << " s" << std::endl;
+                << r.speed << " m/s toward (" << r.direction.x() << ", " << r.direction.y() << ", "
+                << r.direction.z() << ")) scheduled at t=" << r.time << " s" << std::endl;
     }
   }
 }
