@@ -138,8 +138,8 @@ int runOnce(const std::string& bin, const scenario::Scenario& sc, const std::str
                     dir + "/launch.txt");
 }
 
-// The line of a run's logs that says a process rejected the push (e.g. a plant that takes side
-// pushes only), or "" if none did: such a run was not pushed and must not count.
+// The line of a run's logs that says a process rejected the push (e.g. a direction the plant
+// refuses), or "" if none did: such a run was not pushed and must not count.
 std::string pushRejected(const std::string& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir + "/logs", ec)) {
