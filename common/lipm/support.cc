@@ -169,4 +169,30 @@ SupportSchedule makeWalk(const WalkParams& w) {
   return SupportSchedule(std::move(ph), std::move(steps));
 }
 
+SupportSchedule scheduleFromFootsteps(const std::array<double, 2>& left, const std::array<double, 2>& right,
+                                      const std::vector<Footstep>& steps, double foot_length, double foot_width,
+                                      double end_time) {
+  std::array<double, 2> feet[2] = {left, right};
+  const auto box = [&](int i) { return footBox(feet[i][0], feet[i][1], foot_length, foot_width); };
+  const auto both = [&] {
+    const Box a = box(0), b = box(1);
+    return Box{std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min),
+               std::max(a.y_max, b.y_max)};
+  };
+  std::vector<SupportPhase> ph;
+  double t = 0.0;
+  for (const Footstep& f : steps) {
+    if (f.liftoff_time < t - 1e-9 || !(f.touchdown_time > f.liftoff_time))
+      throw std::invalid_argument("scheduleFromFootsteps: a step lifts off at " + std::to_string(f.liftoff_time) +
+                                  " s, before the previous phase ends (" + std::to_string(t) + " s)");
+    if (f.liftoff_time > t + 1e-12) ph.push_back({t, f.liftoff_time, Stance::Double, both()});
+    const int swing = f.side == Stance::Left ? 0 : 1;
+    ph.push_back({f.liftoff_time, f.touchdown_time, swing == 0 ? Stance::Right : Stance::Left, box(1 - swing)});
+    feet[swing] = {f.x, f.y};
+    t = f.touchdown_time;
+  }
+  ph.push_back({t, std::max(end_time, t + 1.0), Stance::Double, both()});
+  return SupportSchedule(std::move(ph), steps);
+}
+
 }  // namespace walk::lipm

@@ -1,6 +1,7 @@
 #pragma once
 // Support phases and the CoP bounds they give (eq. (5)), for both horizontal axes.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -89,5 +90,14 @@ SupportSchedule makeWalk(const WalkParams& w);
 
 /// Support box of one foot centred at (x, y), axis-aligned (zero yaw).
 Box footBox(double x, double y, double length, double width);
+
+/// The support phases a list of footsteps gives, from feet at `left` and `right` (x, y): double
+/// support until the first lift-off, each step's single support on the other foot, double support
+/// between a touchdown and the next lift-off, and after the last touchdown until `end_time` (or
+/// 1 s after it if that is later). For a plan whose steps moved (the adaptive scheme's adapted
+/// footsteps). Throws std::invalid_argument if the steps overlap or are out of order.
+SupportSchedule scheduleFromFootsteps(const std::array<double, 2>& left, const std::array<double, 2>& right,
+                                      const std::vector<Footstep>& steps, double foot_length, double foot_width,
+                                      double end_time);
 
 }  // namespace walk::lipm

@@ -130,6 +130,9 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
   std::map<std::string, TickSet> ticksets;
   lipm::SupportSchedule schedule;
   bool have_plan = false;
+  msg::FootstepPlan steps_msg;
+  std::vector<msg::Footstep> adapted;  // the adaptive scheme: the last plan's adapted footsteps
+  std::uint64_t adapted_tick = 0;
   std::vector<std::pair<double, double>> impacts;
   int period = 5;
   for (const auto& m : f.messages) {
@@ -168,6 +171,10 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
         period = std::max(1, static_cast<int>(std::lround(p.control_period() / service::kPlantDt)));
         if (p.status() == "relaxed") ++e.relaxed_plans;
         if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
+        if (!p.footsteps().empty() && p.tick() >= adapted_tick) {
+          adapted = p.footsteps();
+          adapted_tick = p.tick();
+        }
         if (!e.samples.empty() && std::fabs(e.samples.back().t - p.time()) < 1e-9) {
           e.samples.back().jerk_x = p.jerk().x();
           e.samples.back().jerk_y = p.jerk().y();
@@ -182,6 +189,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
         try {
           schedule = service::toSchedule(p);
           have_plan = true;
+          steps_msg = p;
         } catch (const std::invalid_argument&) {
         }
       }
@@ -222,10 +230,37 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
     e.impact_start = impacts.front().first;
     e.impact_end = impacts.front().second;
   }
+  // The adaptive scheme moved the footsteps: the support is the adapted plan's (where and when
+  // the feet landed), the walk's kept for the figure.
+  bool adapted_support = false;
+  if (have_plan && !adapted.empty() && adapted.size() == steps_msg.footsteps().size()) {
+    std::vector<lipm::Footstep> fs;
+    for (const auto& a : adapted) {
+      lipm::Footstep f;
+      f.side = a.side() == msg::SIDE_LEFT ? lipm::Stance::Left : lipm::Stance::Right;
+      f.x = a.position().x();
+      f.y = a.position().y();
+      f.yaw = a.yaw();
+      f.liftoff_time = a.liftoff_time();
+      f.touchdown_time = a.touchdown_time();
+      fs.push_back(f);
+    }
+    try {
+      const lipm::SupportSchedule walk = schedule;
+      schedule = lipm::scheduleFromFootsteps({steps_msg.initial_left().x(), steps_msg.initial_left().y()},
+                                             {steps_msg.initial_right().x(), steps_msg.initial_right().y()}, fs,
+                                             steps_msg.foot_length(), steps_msg.foot_width(), walk.endTime());
+      adapted_support = true;
+      e.walk_bounds.reserve(e.samples.size());
+      for (const auto& r : e.samples) e.walk_bounds.push_back(walk.boundsAt(r.t));
+    } catch (const std::invalid_argument&) {
+      // Inconsistent adapted steps: judged against the walk's support.
+    }
+  }
   // Samples recorded before the first plan get the first plan's bounds.
   if (have_plan)
     for (auto& r : e.samples)
-      if (r.bounds_true.x_max == 0 && r.bounds_true.x_min == 0) {
+      if (adapted_support || (r.bounds_true.x_max == 0 && r.bounds_true.x_min == 0)) {
         r.bounds_true = schedule.boundsAt(r.t);
         r.bounds = r.bounds_true.inset(inset);
       }
@@ -262,7 +297,17 @@ void plotEvaluation(const Evaluation& e, const std::string& png, const std::stri
     ax.title = title + (lat ? ": lateral (y)" : ": sagittal (x)");
     ax.xlabel = "time [s]";
     ax.ylabel = lat ? "y [m]" : "x [m]";
-    plot::Series com, cop, lo, hi, tlo, thi;
+    plot::Series com, cop, lo, hi, tlo, thi, wlo, whi;
+    for (std::size_t i = 0; i < e.walk_bounds.size() && i < e.samples.size(); ++i) {
+      wlo.x.push_back(e.samples[i].t);
+      whi.x.push_back(e.samples[i].t);
+      wlo.y.push_back(lat ? e.walk_bounds[i].y_min : e.walk_bounds[i].x_min);
+      whi.y.push_back(lat ? e.walk_bounds[i].y_max : e.walk_bounds[i].x_max);
+    }
+    wlo.label = "feet of the walk (before adaptation)";
+    wlo.color = whi.color = {0.2, 0.65, 0.3};
+    wlo.dashed = whi.dashed = true;
+    wlo.width_px = whi.width_px = 0.8;
     for (const auto& r : e.samples) {
       for (auto* s : {&com, &cop, &lo, &hi, &tlo, &thi}) s->x.push_back(r.t);
       com.y.push_back(lat ? r.y(0) : r.x(0));
@@ -281,11 +326,15 @@ void plotEvaluation(const Evaluation& e, const std::string& png, const std::stri
     lo.label = inset > 0 ? "CoP limits (inset)" : "CoP limits (feet)";
     lo.color = hi.color = {0.1, 0.1, 0.1};
     lo.dashed = hi.dashed = true;
-    tlo.label = "feet";
+    tlo.label = e.walk_bounds.empty() ? "feet" : "feet (adapted footsteps)";
     tlo.color = thi.color = {0.55, 0.55, 0.55};
     tlo.dashed = thi.dashed = true;
     tlo.width_px = thi.width_px = 0.8;
-    if (inset > 0) {
+    if (!e.walk_bounds.empty()) {
+      ax.series.push_back(wlo);
+      ax.series.push_back(whi);
+    }
+    if (inset > 0 || !e.walk_bounds.empty()) {
       ax.series.push_back(tlo);
       ax.series.push_back(thi);
     }

@@ -42,6 +42,9 @@ struct Evaluation {
   std::map<std::string, std::uint64_t> messages;  ///< per topic, every topic in the file
   std::map<std::string, TopicCount> ticks;        ///< per tick-carrying topic of ours
   std::vector<lipm::TickRecord> samples;          ///< ground truth, one per plant tick
+  /// The adaptive scheme: the samples' bounds are the adapted footsteps' (the last plan's); these
+  /// are the walk's true bounds at the same samples, before adaptation (empty otherwise).
+  std::vector<lipm::Box> walk_bounds;
   lipm::RunSummary summary;                       ///< CoP margins over every plant tick
   bool fell = false;
   double max_tilt_deg = 0;

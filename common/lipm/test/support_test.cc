@@ -74,3 +74,46 @@ TEST(Support, InvalidSchedulesAreRejectedWithReason) {
 
 }  // namespace
 }  // namespace walk::lipm
+
+namespace walk::lipm {
+namespace {
+
+// The phases of a list of footsteps (the adaptive scheme's adapted plan) against makeWalk's for
+// the canonical walk's own footsteps, then with a step moved and its timing changed.
+TEST(Support, ScheduleFromFootstepsReproducesTheWalkAndFollowsAMovedStep) {
+  const WalkParams w;
+  const SupportSchedule walk = makeWalk(w);
+  const SupportSchedule again = scheduleFromFootsteps({0.0, 0.1}, {0.0, -0.1}, walk.footsteps(), w.foot_length,
+                                                      w.foot_width, w.end_time);
+  ASSERT_EQ(again.phases().size(), walk.phases().size());
+  for (std::size_t i = 0; i < walk.phases().size(); ++i) {
+    const auto &a = walk.phases()[i], &b = again.phases()[i];
+    EXPECT_NEAR(a.t_start, b.t_start, 1e-12) << i;
+    EXPECT_NEAR(a.t_end, b.t_end, 1e-12) << i;
+    EXPECT_EQ(a.stance, b.stance) << i;
+    EXPECT_NEAR(a.bounds.x_min, b.bounds.x_min, 1e-12) << i;
+    EXPECT_NEAR(a.bounds.x_max, b.bounds.x_max, 1e-12) << i;
+    EXPECT_NEAR(a.bounds.y_min, b.bounds.y_min, 1e-12) << i;
+    EXPECT_NEAR(a.bounds.y_max, b.bounds.y_max, 1e-12) << i;
+  }
+  // The first step (the left foot) lands 5 cm further out and 0.2 s early; the next lift-off
+  // follows it.
+  std::vector<Footstep> moved = walk.footsteps();
+  moved[0].y += 0.05;
+  moved[0].touchdown_time -= 0.2;
+  moved[1].liftoff_time -= 0.2;
+  const SupportSchedule s = scheduleFromFootsteps({0.0, 0.1}, {0.0, -0.1}, moved, w.foot_length, w.foot_width,
+                                                  w.end_time);
+  const Box& ds = s.boundsAt(moved[0].touchdown_time + 0.05);  // double support on the moved foot
+  EXPECT_NEAR(ds.y_max, 0.15 + 0.5 * w.foot_width, 1e-12);
+  const Box& ss = s.boundsAt(moved[1].liftoff_time + 0.05);     // single support on it
+  EXPECT_NEAR(ss.y_min, 0.15 - 0.5 * w.foot_width, 1e-12);
+  EXPECT_NEAR(ss.x_min, moved[0].x - 0.5 * w.foot_length, 1e-12);
+  std::vector<Footstep> bad = moved;
+  bad[1].liftoff_time = bad[0].liftoff_time;  // before the first step has landed
+  EXPECT_THROW(scheduleFromFootsteps({0.0, 0.1}, {0.0, -0.1}, bad, w.foot_length, w.foot_width, w.end_time),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace walk::lipm
