@@ -66,9 +66,19 @@ json toJson(const walk_msg_HorizonSample& h) {
               {"cop_y", h.cop_y}};
 }
 
+json toJson(const walk_msg_Footstep& f) {
+  return json{{"side", f.side},
+              {"position", toJson(f.position)},
+              {"yaw", f.yaw},
+              {"liftoff_time", f.liftoff_time},
+              {"touchdown_time", f.touchdown_time}};
+}
+
 json toJson(const walk_msg_ComPlan& p) {
   json horizon = json::array();
   for (std::uint32_t i = 0; i < p.horizon._length; ++i) horizon.push_back(toJson(p.horizon._buffer[i]));
+  json footsteps = json::array();
+  for (std::uint32_t i = 0; i < p.footsteps._length; ++i) footsteps.push_back(toJson(p.footsteps._buffer[i]));
   return json{{"tick", p.tick},
               {"time", p.time},
               {"scheme", p.scheme ? p.scheme : ""},
@@ -81,7 +91,9 @@ json toJson(const walk_msg_ComPlan& p) {
               {"next_com_velocity", toJson(p.next_com_velocity)},
               {"next_com_acceleration", toJson(p.next_com_acceleration)},
               {"control_period", p.control_period},
-              {"horizon", horizon}};
+              {"horizon", horizon},
+              {"footstep_plan_id", p.footstep_plan_id},
+              {"footsteps", footsteps}};
 }
 
 json toJson(const walk_msg_Perturbation& p) {

@@ -547,6 +547,30 @@ TEST(LipmSystem, BadPlanOnTheWireKeepsThePreviousJerk) {
 
 namespace {
 
+// SIGSTOP to `pid`, and back once every thread of it is stopped: kill() returns before the
+// signal has stopped a thread running on another core, which can still take and acknowledge a
+// sample.
+bool stopAndWait(pid_t pid) {
+  kill(pid, SIGSTOP);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const fs::path tasks = fs::path("/proc") / std::to_string(pid) / "task";
+  while (std::chrono::steady_clock::now() < deadline) {
+    bool all = true;
+    std::error_code ec;
+    for (const auto& t : fs::directory_iterator(tasks, ec)) {
+      std::ifstream f(t.path() / "stat");
+      std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      const auto close = stat.rfind(')');  // the state follows the command name in parentheses
+      if (close == std::string::npos || close + 2 >= stat.size()) continue;
+      const char state = stat[close + 2];
+      all = all && (state == 'T' || state == 't');
+    }
+    if (all && !ec) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
 // The writers' flow control (service::FlowControl, every 1000th sample in lockstep) with a reader
 // that stops answering (walk-recorder SIGSTOPped: it stays matched, its acknowledgments stop): the
 // first wait times out after 0.5 s, the next ones wait 20 ms only, and once the reader answers
@@ -573,7 +597,7 @@ TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseco
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     waits[0] = timedWrite();  // the reader answers
-    kill(rec.pid, SIGSTOP);
+    EXPECT_TRUE(stopAndWait(rec.pid)) << "walk-recorder did not stop";
     waits[1] = timedWrite();  // stalled: the 0.5 s wait times out
     waits[2] = timedWrite();  // then 20 ms only
     waits[3] = timedWrite();
@@ -587,7 +611,7 @@ TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseco
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     caught_up_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - resumed).count();
-    kill(rec.pid, SIGSTOP);
+    EXPECT_TRUE(stopAndWait(rec.pid)) << "walk-recorder did not stop";
     waits[5] = timedWrite();
     kill(rec.pid, SIGCONT);
   }
