@@ -120,23 +120,17 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   }
   if (const auto a = root["adaptive"]) {
     // The adaptive scheme's cost weights (lipm::AdaptiveWeights); after mpc, which resets them.
-    checkKeys(a, origin, "adaptive", {"jerk", "centring", "footstep", "timing", "hysteresis", "freeze"});
     auto& w = s.mpc.adaptive;
-    read(a, "jerk", w.jerk, origin, "adaptive");
-    read(a, "centring", w.centring, origin, "adaptive");
-    read(a, "footstep", w.footstep, origin, "adaptive");
-    read(a, "timing", w.timing, origin, "adaptive");
-    read(a, "hysteresis", w.hysteresis, origin, "adaptive");
-    read(a, "freeze", w.freeze, origin, "adaptive");
-    const auto nonneg = [&](const char* key, double v) {
-      if (!(v >= 0.0) || !std::isfinite(v)) fail(origin, std::string("adaptive.") + key, "must be finite and >= 0");
-    };
-    nonneg("jerk", w.jerk);
-    nonneg("centring", w.centring);
-    nonneg("footstep", w.footstep);
-    nonneg("timing", w.timing);
-    nonneg("hysteresis", w.hysteresis);
-    nonneg("freeze", w.freeze);
+    const std::pair<const char*, double*> keys[] = {{"jerk", &w.jerk},       {"centring", &w.centring},
+                                                    {"footstep", &w.footstep}, {"timing", &w.timing},
+                                                    {"hysteresis", &w.hysteresis}, {"freeze", &w.freeze}};
+    std::set<std::string> names;
+    for (const auto& [key, v] : keys) names.insert(key);
+    checkKeys(a, origin, "adaptive", names);
+    for (const auto& [key, v] : keys) {
+      read(a, key, *v, origin, "adaptive");
+      if (!(*v >= 0.0) || !std::isfinite(*v)) fail(origin, std::string("adaptive.") + key, "must be finite and >= 0");
+    }
   }
   if (const auto l = root["lipm"]) {
     checkKeys(l, origin, "lipm", {"gravity", "com_height"});

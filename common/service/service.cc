@@ -135,15 +135,7 @@ msg::FootstepPlan toPlanMsg(const lipm::SupportSchedule& s, const lipm::WalkPara
   // A plan built by makeWalk starts with the feet side by side at x = 0.
   p.initial_left(vec3(0.0, 0.5 * w.step_width, 0));
   p.initial_right(vec3(0.0, -0.5 * w.step_width, 0));
-  for (const auto& f : s.footsteps()) {
-    msg::Footstep m;
-    m.side(f.side == lipm::Stance::Left ? msg::SIDE_LEFT : msg::SIDE_RIGHT);
-    m.position(vec3(f.x, f.y, 0));
-    m.yaw(f.yaw);
-    m.liftoff_time(f.liftoff_time);
-    m.touchdown_time(f.touchdown_time);
-    p.footsteps().push_back(m);
-  }
+  for (const auto& f : s.footsteps()) p.footsteps().push_back(toFootstepMsg(f));
   for (const auto& ph : s.phases()) {
     msg::SupportPhase m;
     m.t_start(ph.t_start);
@@ -156,6 +148,21 @@ msg::FootstepPlan toPlanMsg(const lipm::SupportSchedule& s, const lipm::WalkPara
     p.phases().push_back(m);
   }
   return p;
+}
+
+msg::Footstep toFootstepMsg(const lipm::Footstep& f) {
+  msg::Footstep m;
+  m.side(f.side == lipm::Stance::Left ? msg::SIDE_LEFT : msg::SIDE_RIGHT);
+  m.position(vec3(f.x, f.y, 0));
+  m.yaw(f.yaw);
+  m.liftoff_time(f.liftoff_time);
+  m.touchdown_time(f.touchdown_time);
+  return m;
+}
+
+lipm::Footstep toLipmFootstep(const msg::Footstep& f) {
+  return lipm::Footstep{f.side() == msg::SIDE_LEFT ? lipm::Stance::Left : lipm::Stance::Right,
+                        f.position().x(), f.position().y(), f.yaw(), f.liftoff_time(), f.touchdown_time()};
 }
 
 lipm::SupportSchedule toSchedule(const msg::FootstepPlan& p) {
@@ -173,9 +180,7 @@ lipm::SupportSchedule toSchedule(const msg::FootstepPlan& p) {
         f.touchdown_time() <= f.liftoff_time())
       throw std::invalid_argument("footstep plan " + std::to_string(p.plan_id()) +
                                   ": a footstep has non-finite values or touches down before lifting off");
-    steps.push_back(lipm::Footstep{f.side() == msg::SIDE_LEFT ? lipm::Stance::Left : lipm::Stance::Right,
-                                   f.position().x(), f.position().y(), f.yaw(), f.liftoff_time(),
-                                   f.touchdown_time()});
+    steps.push_back(toLipmFootstep(f));
   }
   const std::string err = lipm::SupportSchedule::check(phases);
   if (!err.empty()) throw std::invalid_argument("footstep plan " + std::to_string(p.plan_id()) + ": " + err);

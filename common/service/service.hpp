@@ -61,6 +61,9 @@ int ticksPerControl(double control_period);
 msg::FootstepPlan toPlanMsg(const lipm::SupportSchedule& s, const lipm::WalkParams& w, std::uint32_t plan_id,
                             std::uint64_t tick);
 lipm::SupportSchedule toSchedule(const msg::FootstepPlan& p);
+/// One footstep, message <-> LIPM core (no validation; toSchedule validates). Loop-safe.
+msg::Footstep toFootstepMsg(const lipm::Footstep& f);
+lipm::Footstep toLipmFootstep(const msg::Footstep& f);
 
 /// Validation of incoming samples: "" when valid, otherwise the reason naming the field.
 std::string checkComState(const msg::ComState& s);

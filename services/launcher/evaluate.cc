@@ -235,16 +235,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
   bool adapted_support = false;
   if (have_plan && !adapted.empty() && adapted.size() == steps_msg.footsteps().size()) {
     std::vector<lipm::Footstep> fs;
-    for (const auto& a : adapted) {
-      lipm::Footstep f;
-      f.side = a.side() == msg::SIDE_LEFT ? lipm::Stance::Left : lipm::Stance::Right;
-      f.x = a.position().x();
-      f.y = a.position().y();
-      f.yaw = a.yaw();
-      f.liftoff_time = a.liftoff_time();
-      f.touchdown_time = a.touchdown_time();
-      fs.push_back(f);
-    }
+    for (const auto& a : adapted) fs.push_back(service::toLipmFootstep(a));
     try {
       const lipm::SupportSchedule walk = schedule;
       schedule = lipm::scheduleFromFootsteps({steps_msg.initial_left().x(), steps_msg.initial_left().y()},

@@ -122,14 +122,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
       out_.footstep_plan_id(plan_id_);
       auto& fs = out_.footsteps();
       fs.resize(adapted_.size());
-      for (std::size_t i = 0; i < adapted_.size(); ++i) {
-        const lipm::Footstep& f = adapted_[i];
-        fs[i].side(f.side == lipm::Stance::Left ? msg::SIDE_LEFT : msg::SIDE_RIGHT);
-        fs[i].position(vec3(f.x, f.y, 0.0));
-        fs[i].yaw(f.yaw);
-        fs[i].liftoff_time(f.liftoff_time);
-        fs[i].touchdown_time(f.touchdown_time);
-      }
+      for (std::size_t i = 0; i < adapted_.size(); ++i) fs[i] = service::toFootstepMsg(adapted_[i]);
     }
   }
   out_.tick(s.tick());
