@@ -60,10 +60,12 @@ CopTracking::CopTracking(const CopTrackingSettings& settings, double weight, dou
   positive("max_com_offset [m]", settings.max_com_offset);
   positive("max_rotation [rad]", settings.max_rotation);
   positive("max_lift [m]", settings.max_lift);
-  if (!(settings.ankle_gain >= 0.0) || !(settings.force_gain >= 0.0) || !(settings.sole_margin >= 0.0) ||
+  positive("touch_leak [s]", settings.touch_leak);
+  if (!(settings.ankle_gain >= 0.0) || !(settings.force_gain >= 0.0) || !(settings.touch_gain >= 0.0) ||
+      !(settings.sole_margin >= 0.0) ||
       !(settings.contact_fraction > 0.0 && settings.contact_fraction < 1.0))
     throw std::invalid_argument(
-        "CopTracking: ankle_gain, force_gain and sole_margin must be >= 0, contact_fraction in (0, 1)");
+        "CopTracking: ankle_gain, force_gain, touch_gain and sole_margin must be >= 0, contact_fraction in (0, 1)");
   if (!(half_sole.minCoeff() > settings.sole_margin)) {
     std::ostringstream os;
     os << "CopTracking: sole_margin " << settings.sole_margin << " m leaves no sole (half sole " << half_sole.x()
@@ -75,11 +77,12 @@ CopTracking::CopTracking(const CopTrackingSettings& settings, double weight, dou
 
 void CopTracking::reset() {
   dz_ = 0.0;
+  touch_[0] = touch_[1] = 0.0;
   out_ = CopTrackingOutput();
 }
 
 const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2],
-                                             double com_height) {
+                                             double com_height, bool engaged) {
   const CopTrackingSettings& s = settings_;
   // Measured CoP per foot and of both.
   double fz_sum = 0.0;
@@ -100,16 +103,38 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
   // Distribution of the desired CoP over the feet the plan has on the ground.
   const bool both = feet[0].planned_contact && feet[1].planned_contact;
   double share[2] = {feet[0].planned_contact ? 1.0 : 0.0, feet[1].planned_contact ? 1.0 : 0.0};
-  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // desired CoP minus the weighted sole centre
+  // Each foot's desired CoP before its clamp to the sole: in single support the desired CoP; in
+  // double support see below.
+  Eigen::Vector2d target[2] = {desired_cop, desired_cop};
   if (both) {
+    // The desired CoP's position u along the segment from the left to the right sole centre, and
+    // where that segment leaves the left sole (u_l) and enters the right one (u_r), both soles
+    // less the margin (support function of each sole's box along the segment). A CoP inside one
+    // sole's reach loads that foot alone, so that the foot about to lift carries nothing at
+    // lift-off; between the two, each foot presses at its inner edge and the load is split
+    // linearly, the weighted CoPs summing to the desired one.
     const Eigen::Vector2d a = feet[0].sole.head<2>(), ab = feet[1].sole.head<2>() - a;
-    const double u = ab.squaredNorm() > 1e-12 ? std::clamp((desired_cop - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.5;
-    share[0] = 1.0 - u;
-    share[1] = u;
-    offset = desired_cop - (a + u * ab);
-  } else {
-    for (int i = 0; i < 2; ++i)
-      if (feet[i].planned_contact) offset = desired_cop - feet[i].sole.head<2>();
+    const double len2 = ab.squaredNorm();
+    if (len2 > 1e-12) {
+      const double len = std::sqrt(len2);
+      const Eigen::Vector2d d = ab / len;
+      const Eigen::Vector2d lim = half_sole_ - Eigen::Vector2d::Constant(s.sole_margin);
+      const auto reach = [&](double yaw) {
+        const Eigen::Vector2d dl = yawMatrix(yaw).transpose() * d;
+        return (std::fabs(dl.x()) * lim.x() + std::fabs(dl.y()) * lim.y()) / len;
+      };
+      const double u = (desired_cop - a).dot(ab) / len2;
+      double u_l = reach(feet[0].yaw), u_r = 1.0 - reach(feet[1].yaw);
+      if (u_l > u_r) u_l = u_r = 0.5;  // overlapping reaches (feet side by side and close)
+      const double v = std::clamp(u_r > u_l ? (u - u_l) / (u_r - u_l) : (u < u_l ? 0.0 : 1.0), 0.0, 1.0);
+      share[0] = 1.0 - v;
+      share[1] = v;
+      const Eigen::Vector2d perp = desired_cop - (a + u * ab);
+      target[0] = a + std::min(u, u_l) * ab + perp;
+      target[1] = a + std::max(u, u_r) * ab + perp;
+    } else {
+      share[0] = share[1] = 0.5;
+    }
   }
   Eigen::Vector2d transfer = Eigen::Vector2d::Zero();
   for (int i = 0; i < 2; ++i) {
@@ -118,22 +143,22 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
     o.share = share[i];
     // The foot's desired CoP, kept inside its sole (foot axes).
     const Eigen::Matrix2d r = yawMatrix(f.yaw);
-    Eigen::Vector2d local = r.transpose() * offset;
+    Eigen::Vector2d local = r.transpose() * (target[i] - f.sole.head<2>());
     const Eigen::Vector2d lim = half_sole_ - Eigen::Vector2d::Constant(s.sole_margin);
     local = local.cwiseMax(-lim).cwiseMin(lim);
     o.desired_cop = f.sole.head<2>() + r * local;
-    const bool active = f.planned_contact && o.loaded;
+    const bool down = f.planned_contact && o.loaded;
+    const bool active = engaged && down;
     double u_roll = 0.0, u_pitch = 0.0;
-    double leak = s.air_leak;
+    const double leak = down ? s.ankle_leak : s.air_leak;
     if (active) {
       // Ankle admittance: the torque error of this foot's CoP, scaled by its load (foot axes).
       const Eigen::Vector2d e = r.transpose() * (o.desired_cop - o.measured_cop);
       const double load = f.force.z() / weight_;
       u_pitch = s.ankle_gain * load * e.x();
       u_roll = -s.ankle_gain * load * e.y();
-      leak = s.ankle_leak;
     }
-    if (active) {
+    if (down) {
       // What the leak removes this tick goes into the CoM offset, weighted by the foot's load.
       const double removed = 1.0 - std::exp(-dt_ / leak);
       const Eigen::Vector2d w = r * Eigen::Vector2d(o.roll, o.pitch);
@@ -152,7 +177,7 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
   double u_dz = 0.0, leak_dz = s.air_leak;
   if (both && out_.foot[0].loaded && out_.foot[1].loaded) {
     const double fl = feet[0].force.z(), fr = feet[1].force.z(), total = fl + fr;
-    u_dz = -s.force_gain * ((share[0] * total - fl) - (share[1] * total - fr));
+    if (engaged) u_dz = -s.force_gain * ((share[0] * total - fl) - (share[1] * total - fr));
     leak_dz = s.force_leak;
   }
   dz_ = leakyStep(dz_, u_dz, leak_dz, dt_);
@@ -164,6 +189,15 @@ const CopTrackingOutput& CopTracking::update(const Eigen::Vector2d& desired_cop,
   out_.foot[1].lift = -0.5 * dz_;
   out_.foot[0].lift_rate = 0.5 * dz_rate;
   out_.foot[1].lift_rate = -0.5 * dz_rate;
+  // Early touchdown: a foot down before its time is held up by its own force.
+  for (int i = 0; i < 2; ++i) {
+    const bool early = engaged && !feet[i].planned_contact && out_.foot[i].loaded;
+    const double u = early ? s.touch_gain * feet[i].force.z() : 0.0;
+    const double leak = early ? 1e6 : feet[i].planned_contact || !engaged ? s.touch_leak : s.air_leak;
+    touch_[i] = std::clamp(leakyStep(touch_[i], u, leak, dt_), 0.0, s.max_lift);
+    out_.foot[i].lift += touch_[i];
+    out_.foot[i].lift_rate += u - touch_[i] / leak;
+  }
   return out_;
 }
 

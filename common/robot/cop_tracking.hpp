@@ -4,9 +4,11 @@
 // Kajita et al. 2010, "Biped walking stabilization based on linear inverted pendulum tracking"
 // (IROS), sections III.B-D:
 //  - distribution: the desired CoP is split into a normal-force share and a CoP per foot on the
-//    ground (the share from the CoP's projection on the segment between the two sole centres, each
-//    foot's CoP its sole centre plus the CoP's offset from that projection; in single support the
-//    stance foot takes it all); each foot's CoP is kept inside its sole minus a margin;
+//    ground. In single support the stance foot takes it all. In double support, along the segment
+//    between the sole centres: a desired CoP within one sole's reach (the sole less a margin) loads
+//    that foot alone, so a foot about to lift carries nothing when it lifts; between the two
+//    reaches each foot presses at its inner edge and the share moves linearly from one foot to
+//    the other. Each foot's CoP is kept inside its sole minus the margin;
 //  - ankle admittance ("damping control"): each loaded foot's target orientation turns at a rate
 //    proportional to its ankle torque error, Fz_i (p_desired,i - p_measured,i), so the stiff ankle
 //    servo presses the sole down where the desired CoP is:
@@ -38,6 +40,12 @@ struct CopTrackingSettings {
   double contact_fraction = 0.03; ///< a foot is loaded above this fraction of the weight
   /// T_c [s]: the CoM offset (below) returns to zero with this time constant.
   double com_leak = 1e3;
+  /// k_t [m/(s N)]: early touchdown. A foot the plan has in the air that carries load (it touched
+  /// down before its time, on a compliant ground or a sagging stance leg) rises at k_t times its
+  /// normal force, so it rests on the ground with almost none until the plan puts it down; the
+  /// offset then leaks back over touch_leak, handing the load over gradually. 0: off.
+  double touch_gain = 1e-2;
+  double touch_leak = 0.05;       ///< [s]
   double max_com_offset = 1.0;    ///< [m] per axis
 };
 
@@ -84,8 +92,18 @@ class CopTracking {
   void reset();
   /// One control tick: integrates the offsets with the measurement of this tick. Loop-safe.
   /// `com_height` [m]: the CoM's height above the ground.
-  const CopTrackingOutput& update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2], double com_height);
+  /// `engaged` false: nothing is fed back, every offset leaks back to zero with its time constant
+  /// (the CoM offset stays), what a controller without a plan to follow uses to let go smoothly.
+  const CopTrackingOutput& update(const Eigen::Vector2d& desired_cop, const CopFootInput feet[2], double com_height,
+                                  bool engaged = true);
   const CopTrackingOutput& output() const { return out_; }
+  /// Hands the CoM offset over to the caller (it is zero after): a reference that takes it on
+  /// keeps the same CoM target. Loop-safe.
+  Eigen::Vector2d takeComOffset() {
+    const Eigen::Vector2d o = out_.com_offset;
+    out_.com_offset.setZero();
+    return o;
+  }
   const CopTrackingSettings& settings() const { return settings_; }
 
  private:
@@ -93,6 +111,7 @@ class CopTracking {
   double weight_, dt_;
   Eigen::Vector2d half_sole_;
   double dz_ = 0.0;  // lift_L - lift_R
+  double touch_[2] = {0.0, 0.0};  // early-touchdown lift per foot
   CopTrackingOutput out_;
 };
 

@@ -525,7 +525,7 @@ const WbcOutput& WholeBodyController::feedForwardWithMeasuredWrenches(const Eige
 
 const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
                                               const Eigen::Vector3d torque[2],
-                                              const Eigen::Quaterniond& imu_orientation) {
+                                              const Eigen::Quaterniond& imu_orientation, bool engaged) {
   // The model still holds this tick's reference state (step sets it before its inverse dynamics).
   const double g = settings_.gravity;
   CopFootInput feet[2];
@@ -543,7 +543,7 @@ const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_co
     f.moment = torque[s] + (xa * ankle_to_foot_com_[s] - f.ankle).cross(weight);
   }
   const double com_height = model_.comPosition().z() - 0.5 * (feet[0].sole.z() + feet[1].sole.z());
-  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, com_height);
+  const CopTrackingOutput& o = cop_tracking_.update(desired_cop, feet, com_height, engaged);
   const size_t nj = ik_q_ref_.size();
   for (size_t j = 0; j < nj; ++j) {
     out_.q_ref[j] = ik_q_ref_[j];
@@ -568,8 +568,13 @@ const WbcOutput& WholeBodyController::trackCop(const Eigen::Vector2d& desired_co
     const int o_s = 1 - s;
     swing_turn_[o_s] *= fade;
     if (!(in_contact_[s] && o.foot[s].loaded) || in_contact_[o_s] || !d.allFinite()) continue;
-    swing_turn_[o_s].head<3>() = -d;
-    swing_turn_[o_s].tail<3>() = -d.cross(feet[o_s].sole - feet[s].sole);
+    // Taken on over swing_fade_in_ after the lift-off (a step there would press the lifting foot
+    // into the ground).
+    Eigen::Matrix<double, 6, 1> turn;
+    turn.head<3>() = -d;
+    turn.tail<3>() = -d.cross(feet[o_s].sole - feet[s].sole);
+    const double in = std::exp(-settings_.dt / swing_fade_in_);
+    swing_turn_[o_s] = in * swing_turn_[o_s] / fade + (1.0 - in) * turn;
   }
   pose[0] += swing_turn_[0];
   pose[1] += swing_turn_[1];

@@ -179,10 +179,14 @@ class WholeBodyController {
   /// imu_orientation: the IMU's (world <- IMU), for the swing foot in single support: its pose
   /// relative to the trunk is turned back by the trunk's measured rotation from the reference,
   /// about the stance sole, so that it follows its path in the world.
+  /// `engaged` false (no plan to follow): the offsets leak back to zero (CopTracking::update).
   /// Advances the tracking's state by one tick: call once per tick. Loop-safe.
   const WbcOutput& trackCop(const Eigen::Vector2d& desired_cop, const Eigen::Vector3d force[2],
-                            const Eigen::Vector3d torque[2], const Eigen::Quaterniond& imu_orientation);
+                            const Eigen::Vector3d torque[2], const Eigen::Quaterniond& imu_orientation,
+                            bool engaged = true);
   const CopTrackingOutput& copTracking() const { return cop_tracking_.output(); }
+  /// The CoP tracking's CoM offset, handed over to the caller's CoM reference (CopTracking::takeComOffset).
+  Eigen::Vector2d takeComOffset() { return cop_tracking_.takeComOffset(); }
   /// The dynamics filter (nullptr when off) and its lookahead controller.
   const DynamicsFilter* dynamicsFilter() const { return filter_.get(); }
   const WholeBodyController* lookahead() const { return lookahead_.get(); }
@@ -239,6 +243,7 @@ class WholeBodyController {
   Eigen::Matrix3d imu_in_trunk_ = Eigen::Matrix3d::Identity();  // trunk <- IMU
   Eigen::Matrix<double, 6, 1> swing_turn_[2];    // swing foot twist back by the trunk's turn (trackCop)
   double swing_fade_ = 0.1;                      // [s] its fade once the foot is down
+  double swing_fade_in_ = 0.02;                  // [s] and its onset after the lift-off
   std::unique_ptr<WholeBodyController> lookahead_;  // dynamics filter: the plan `preview` ahead
   std::unique_ptr<DynamicsFilter> filter_;
   WbcInput lookahead_in_;

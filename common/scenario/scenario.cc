@@ -76,6 +76,8 @@ void Scenario::validate() const {
     throw std::invalid_argument("plant.mode = '" + plant.mode + "': expected lockstep or realtime");
   if (!std::isfinite(plant.robot_mass) || plant.robot_mass <= 1.0 || plant.robot_mass > 1000.0)
     throw std::invalid_argument("plant.robot_mass = " + std::to_string(plant.robot_mass) + " kg out of range (1, 1000]");
+  if (plant.cop_tracking != "on" && plant.cop_tracking != "off")
+    throw std::invalid_argument("plant.cop_tracking = '" + plant.cop_tracking + "': expected on or off");
 }
 
 Scenario defaultScenario(lipm::Scheme scheme) {
@@ -189,10 +191,11 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   }
   s.mpc.limits = s.limits;  // the adaptive scheme keeps to them
   if (const auto p = root["plant"]) {
-    checkKeys(p, origin, "plant", {"type", "mode", "robot_mass"});
+    checkKeys(p, origin, "plant", {"type", "mode", "robot_mass", "cop_tracking"});
     read(p, "type", s.plant.type, origin, "plant");
     read(p, "mode", s.plant.mode, origin, "plant");
     read(p, "robot_mass", s.plant.robot_mass, origin, "plant");
+    read(p, "cop_tracking", s.plant.cop_tracking, origin, "plant");
   }
   try {
     s.validate();
@@ -201,14 +204,20 @@ Scenario parseScenario(const std::string& text, const std::string& origin) {
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(origin + ": " + e.what());
   }
-  // auto: the model's acceleration for qp on the robot, the measured one otherwise (MpcParams).
   s.mpc.model_acceleration =
-      acceleration == "model" || (acceleration == "auto" && autoModelAcceleration(s.mpc.scheme, s.plant.type));
+      acceleration == "model" || (acceleration == "auto" && autoModelAcceleration(s.mpc.scheme, s.plant));
   return s;
 }
 
-bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type) {
-  return (scheme == lipm::Scheme::Qp || scheme == lipm::Scheme::Adaptive) && plant_type == "robot";
+bool copTracking(const PlantSpec& plant) { return plant.type == "robot" && plant.cop_tracking == "on"; }
+
+bool autoModelAcceleration(lipm::Scheme scheme, const PlantSpec& plant) {
+  // Preview on the robot: with the measured acceleration its plan restarts at the measured CoP
+  // every control period, a sawtooth that a tracked CoP chases; untracked, that feedback is what
+  // holds the robot (README, "CoP tracking").
+  if (plant.type != "robot") return false;
+  return scheme == lipm::Scheme::Qp || scheme == lipm::Scheme::Adaptive ||
+         (scheme == lipm::Scheme::Preview && copTracking(plant));
 }
 
 void switchScheme(Scenario& s, lipm::Scheme scheme) {
@@ -219,7 +228,7 @@ void switchScheme(Scenario& s, lipm::Scheme scheme) {
   s.mpc.inset = keep.inset;
   s.mpc.control_period = keep.control_period;
   s.mpc.limits = keep.limits;
-  s.mpc.model_acceleration = autoModelAcceleration(scheme, s.plant.type);
+  s.mpc.model_acceleration = autoModelAcceleration(scheme, s.plant);
 }
 
 std::string toYaml(const Scenario& s) {
@@ -249,7 +258,8 @@ std::string toYaml(const Scenario& s) {
     << ", step_forward: " << k.step_forward << ", step_backward: " << k.step_backward
     << ", single_support_min: " << k.single_support_min << ", single_support_max: " << k.single_support_max
     << ", single_support_step: " << k.single_support_step << ", double_support: " << k.double_support << "}\n";
-  o << "plant: {type: " << s.plant.type << ", mode: " << s.plant.mode << ", robot_mass: " << s.plant.robot_mass
+  o << "plant: {type: " << s.plant.type << ", mode: " << s.plant.mode << ", cop_tracking: " << s.plant.cop_tracking
+    << ", robot_mass: " << s.plant.robot_mass
     << "}\n";
   return o.str();
 }

@@ -38,6 +38,9 @@ struct PlantSpec {
   std::string type = "lipm";     ///< lipm (reduced plant) | robot (Simbody)
   std::string mode = "lockstep"; ///< lockstep | realtime
   double robot_mass = 58.0;      ///< [kg] used to turn a push fraction into a mass
+  /// robot: walk-wbc's CoP tracking, on | off (README, "CoP tracking": on, preview and adaptive
+  /// follow their planned CoP to 0.5 cm RMS but survive smaller pushes; off by default).
+  std::string cop_tracking = "off";
 };
 
 struct Scenario {
@@ -61,10 +64,13 @@ struct ScenarioError : std::invalid_argument {
 };
 
 Scenario loadScenarioFile(const std::string& path);
-/// What mpc.acceleration: auto means: the model's CoM acceleration for qp and adaptive on the robot, the
-/// measured one otherwise (lipm::MpcParams::model_acceleration). Call it again after changing the
-/// scheme or the plant of a loaded scenario.
-bool autoModelAcceleration(lipm::Scheme scheme, const std::string& plant_type);
+/// Whether walk-wbc tracks the planned CoP: plant.cop_tracking on, on the robot.
+bool copTracking(const PlantSpec& plant);
+/// What mpc.acceleration: auto means: the model's CoM acceleration for qp and adaptive on the robot,
+/// and for preview there when its CoP is tracked; the measured one otherwise
+/// (lipm::MpcParams::model_acceleration). Call it again after changing the scheme or the plant of a
+/// loaded scenario.
+bool autoModelAcceleration(lipm::Scheme scheme, const PlantSpec& plant);
 /// Switches `s` to another scheme and keeps the rest: the new scheme's defaults (T, N, R/Q, ...),
 /// but the scenario's model, inset, control period and kinematic limits, and mpc.acceleration
 /// resolved as auto for the new scheme. The same scheme leaves `s` as it is.

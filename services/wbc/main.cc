@@ -43,11 +43,12 @@ int main(int argc, char** argv) {
                  "force (the late plan is taken as soon as it comes; the fallback only after --plan-deadline); < 0: "
                  "wait for it (lockstep)")
       ->capture_default_str();
-  std::string cop_tracking = "off";
+  std::string cop_tracking = "scenario";
   app.add_option("--cop-tracking", cop_tracking,
-                 "CoP tracking: ankle admittance and foot force-difference control from the ankle sensors make the "
-                 "contact CoP follow the MPC's planned CoP")
-      ->check(CLI::IsMember({"on", "off"}))
+                 "CoP tracking: ankle admittance, foot force-difference and early-touchdown control from the ankle "
+                 "sensors make the contact CoP follow the MPC's planned CoP; scenario: the scenario's "
+                 "plant.cop_tracking (off by default; README, \"CoP tracking\")")
+      ->check(CLI::IsMember({"scenario", "on", "off"}))
       ->capture_default_str();
   app.add_option("--cop-ankle-gain", o.settings.cop.ankle_gain,
                  "CoP tracking: foot rotation rate per metre of CoP error at full load [rad/(s m)]")
@@ -68,6 +69,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cop-max-com-offset", o.settings.cop.max_com_offset, "CoP tracking: largest CoM offset [m]")
       ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  app.add_option("--cop-touch-gain", o.settings.cop.touch_gain,
+                 "CoP tracking: a foot down before its planned touchdown rises at this rate per newton it carries "
+                 "[m/(s N)]; 0: off")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--cop-touch-leak", o.settings.cop.touch_leak,
+                 "CoP tracking: after the planned touchdown, the time constant that hands the load over [s]")
+      ->check(CLI::Range(0.001, 100.0))
       ->capture_default_str();
   bool no_dynamics_filter = false;
   app.add_flag("--no-dynamics-filter", no_dynamics_filter,
@@ -91,12 +101,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   o.pipeline = !no_pipeline;
   o.settings.dynamics_filter.enabled = dynamics_filter || !no_dynamics_filter;
-  o.cop_tracking = cop_tracking == "on";
   o.settings.measured_wrenches = wrenches == "measured";
   return walk::service::runMain("walk-wbc", [&] {
     walk::service::installStopHandlers();
     walk::service::applyRealtimeOptions("walk-wbc", common);
     o.scenario = walk::service::loadScenario(common);
+    o.cop_tracking = cop_tracking == "scenario" ? walk::scenario::copTracking(o.scenario.plant)
+                                                : cop_tracking == "on";
+    std::fprintf(stderr, "walk-wbc: CoP tracking %s (--cop-tracking %s, plant.cop_tracking %s, scheme %s)\n",
+                 o.cop_tracking ? "on" : "off", cop_tracking.c_str(), o.scenario.plant.cop_tracking.c_str(),
+                 walk::lipm::to_string(o.scenario.mpc.scheme));
     walk::dds::Participant participant("walk-wbc", common.domain);
     walk::wbc::WbcService wbc(participant, o);
     const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));

@@ -332,6 +332,16 @@ reference::Outcome WbcService::onLost(std::uint64_t k, double t, double waited) 
   cancelled_steps_ += pending_steps_.steps.size() - kept.steps.size();
   pending_steps_ = kept;
   wbc_.setPlan(kept);
+  if (opt_.cop_tracking) {
+    // The CoM offset of the CoP tracking goes into the fallback's reference, whose offset from
+    // the horizon played then decays with it: the CoM target does not jump where the tracking
+    // lets go.
+    const Eigen::Vector2d off = wbc_.takeComOffset();
+    ref_.x(0) += off.x();
+    ref_.y(0) += off.y();
+    ref_.offset(0, 0) += off.x();
+    ref_.offset(1, 0) += off.y();
+  }
   std::ostringstream os;
   os.precision(3);
   os << "no com_plan for tick " << k << " (";
@@ -343,6 +353,11 @@ reference::Outcome WbcService::onLost(std::uint64_t k, double t, double waited) 
      << " s, then resting in double support over (" << ref_.rest_goal.x() << ", " << ref_.rest_goal.y() << ")";
   status_.publishError(dds::status::kDegraded, os.str());
   std::fprintf(stderr, "walk-wbc: FALLBACK at t = %.3f s: %s\n", t, os.str().c_str());
+  if (opt_.cop_tracking) {
+    const auto& c = wbc_.copTracking();
+    std::fprintf(stderr, "walk-wbc: CoP tracking at the fallback: CoM offset (%.4f, %.4f) m, feet pitch (%.4f, %.4f) roll (%.4f, %.4f) rad\n",
+                 c.com_offset.x(), c.com_offset.y(), c.foot[0].pitch, c.foot[1].pitch, c.foot[0].roll, c.foot[1].roll);
+  }
   return o;
 }
 
@@ -435,6 +450,9 @@ void WbcService::applyMeasuredWrenches(const msg::PlantState& s) {
 
 void WbcService::applyCopTracking(const msg::PlantState& s) {
   if (!opt_.cop_tracking) return;
+  // Without a plan to follow (fallback, resting) the tracking lets go: its offsets leak back to
+  // zero and the servos hold the reference, which is what brings the robot to rest (a CoP pinned
+  // to an open-loop reference would not).
   Eigen::Vector2d desired = wbc_.output().zmp.head<2>();
   const bool following = ref_.mode == reference::ReferenceMode::kTracking ||
                          ref_.mode == reference::ReferenceMode::kPlanLate;
@@ -451,7 +469,8 @@ void WbcService::applyCopTracking(const msg::PlantState& s) {
     t[i] = Eigen::Vector3d(w[i]->torque().x(), w[i]->torque().y(), w[i]->torque().z());
   }
   const auto& qi = s.imu_orientation();
-  const robot::WbcOutput& out = wbc_.trackCop(desired, f, t, Eigen::Quaterniond(qi.w(), qi.x(), qi.y(), qi.z()));
+  const robot::WbcOutput& out =
+      wbc_.trackCop(desired, f, t, Eigen::Quaterniond(qi.w(), qi.x(), qi.y(), qi.z()), following);
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
 }

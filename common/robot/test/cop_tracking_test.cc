@@ -70,36 +70,47 @@ TEST(CopTracking, AnkleAdmittanceFollowsTheLeakyIntegratorUnderAConstantError) {
   EXPECT_EQ(t.output().foot[0].lift, 0.0);
 }
 
-// Double support: the share from the projection on the sole centres' segment, each foot's desired
-// CoP its centre plus the offset from that projection; the left foot carrying more than its share
-// is lifted: dz(t) = u T_f (1 - exp(-t / T_f)), u = -k_f ((F_L,des - F_L) - (F_R,des - F_R)).
+// Double support, feet side by side (left (0.05, 0.1), right (0.05, -0.1)): along the segment
+// between the sole centres each sole less its margin reaches 0.055 / 0.2 = 0.275 of it (half its
+// width). A CoP at 0.3875 of the way, 1 cm forward, is a quarter of the way from the left reach
+// (0.275) to the right one (0.725): shares 0.75 / 0.25, each foot pressing at its reach, 1 cm
+// forward, the weighted CoPs summing to the desired one. The left foot carrying more than its
+// share is lifted: dz(t) = u T_f (1 - exp(-t / T_f)), u = -k_f ((F_L,des - F_L) - (F_R,des - F_R)).
+// A CoP within the left reach (0.2 of the way) loads the left foot alone, at that CoP.
 TEST(CopTracking, DoubleSupportSplitsTheCopAndLiftsTheOverloadedFoot) {
   CopTrackingSettings s;
   s.max_lift = 1.0;
   CopTracking t(s, kWeight, kDt, kHalfSole);
-  const Eigen::Vector3d left(0.2, 0.1, 0.0), right(0.0, -0.1, 0.0);
-  // 30% of the way from the left to the right centre, 1 cm off the segment.
-  const Eigen::Vector2d along = left.head<2>() + 0.3 * (right - left).head<2>();
-  const Eigen::Vector2d normal = Eigen::Vector2d(0.2, -0.2).normalized();  // perpendicular to the segment
-  const Eigen::Vector2d desired = along + 0.01 * normal;
+  const Eigen::Vector3d left(0.05, 0.1, 0.0), right(0.05, -0.1, 0.0);
+  const Eigen::Vector2d ab = (right - left).head<2>();
+  const double reach = (0.07 - s.sole_margin) / ab.norm();
+  ASSERT_NEAR(reach, 0.275, 1e-12);
+  const Eigen::Vector2d normal(1.0, 0.0);  // perpendicular to the segment
+  const Eigen::Vector2d desired = left.head<2>() + 0.3875 * ab + 0.01 * normal;
   const double fl = 0.8 * kWeight, fr = 0.2 * kWeight;
   CopFootInput feet[2] = {footWithCop(left, 0.0, left.head<2>(), fl), footWithCop(right, 0.0, right.head<2>(), fr)};
   const int n = 80;
   for (int k = 0; k < n; ++k) t.update(desired, feet, 0.8);
   const CopTrackingOutput& o = t.output();
-  EXPECT_NEAR(o.foot[0].share, 0.7, 1e-12);
-  EXPECT_NEAR(o.foot[1].share, 0.3, 1e-12);
-  for (int i = 0; i < 2; ++i) {
-    const Eigen::Vector2d c = (i == 0 ? left : right).head<2>() + 0.01 * normal;
-    EXPECT_NEAR((o.foot[i].desired_cop - c).norm(), 0.0, 1e-12);
-  }
+  EXPECT_NEAR(o.foot[0].share, 0.75, 1e-12);
+  EXPECT_NEAR(o.foot[1].share, 0.25, 1e-12);
+  const Eigen::Vector2d at[2] = {left.head<2>() + 0.275 * ab + 0.01 * normal, left.head<2>() + 0.725 * ab + 0.01 * normal};
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR((o.foot[i].desired_cop - at[i]).norm(), 0.0, 1e-12) << i;
+  EXPECT_NEAR((0.75 * o.foot[0].desired_cop + 0.25 * o.foot[1].desired_cop - desired).norm(), 0.0, 1e-12);
   const double total = fl + fr;
-  const double u = -s.force_gain * ((0.7 * total - fl) - (0.3 * total - fr));
+  const double u = -s.force_gain * ((0.75 * total - fl) - (0.25 * total - fr));
   const double dz = u * s.force_leak * (1.0 - std::exp(-n * kDt / s.force_leak));
   EXPECT_GT(u, 0.0);
   EXPECT_NEAR(o.foot[0].lift, 0.5 * dz, 1e-12);
   EXPECT_NEAR(o.foot[1].lift, -0.5 * dz, 1e-12);
   EXPECT_NEAR(o.measured_cop.x(), (fl * left.x() + fr * right.x()) / total, 1e-12);
+  // Within the left foot's reach: the left foot alone, at the desired CoP.
+  CopTracking w(s, kWeight, kDt, kHalfSole);
+  const Eigen::Vector2d inside = left.head<2>() + 0.2 * ab + 0.01 * normal;
+  w.update(inside, feet, 0.8);
+  EXPECT_DOUBLE_EQ(w.output().foot[0].share, 1.0);
+  EXPECT_DOUBLE_EQ(w.output().foot[1].share, 0.0);
+  EXPECT_NEAR((w.output().foot[0].desired_cop - inside).norm(), 0.0, 1e-12);
 }
 
 // A desired CoP outside the sole is clamped to the sole minus the margin.
@@ -137,6 +148,45 @@ TEST(CopTracking, ComOffsetTakesWhatTheAnkleGivesUp) {
   EXPECT_NEAR(t.output().com_offset.y() - c0.y(), 0.0, 1e-12);
 }
 
+// Early touchdown: a foot the plan has in the air that carries fz rises at k_t fz (an integrator:
+// lift = k_t fz t); once the plan puts it down the lift decays as exp(-t / T_touch); in the air and
+// unloaded it decays with T_air. The other foot, in the air and unloaded, takes no lift.
+TEST(CopTracking, EarlyTouchdownLiftsTheFootByItsForceUntilThePlanPutsItDown) {
+  CopTrackingSettings s;
+  s.max_lift = 1.0;
+  CopTracking t(s, kWeight, kDt, kHalfSole);
+  const Eigen::Vector3d sole(0.2, -0.1, 0.0);
+  const double fz = 0.2 * kWeight;
+  CopFootInput feet[2] = {footWithCop(Eigen::Vector3d(0.0, 0.1, 0.3), 0.0, Eigen::Vector2d(0.0, 0.1), 0.0, false),
+                          footWithCop(sole, 0.0, sole.head<2>(), fz, false)};
+  const int n = 10;
+  for (int k = 0; k < n; ++k) t.update(sole.head<2>(), feet, 0.8);
+  const double lift0 = s.touch_gain * fz * n * kDt;
+  EXPECT_NEAR(t.output().foot[1].lift, lift0, 1e-6 * lift0);
+  EXPECT_NEAR(t.output().foot[1].lift_rate, s.touch_gain * fz, 1e-6 * s.touch_gain * fz);
+  EXPECT_EQ(t.output().foot[0].lift, 0.0);
+  // The plan puts it down: the lift hands the load over with T_touch.
+  feet[1].planned_contact = true;
+  const int m = 40;
+  for (int k = 0; k < m; ++k) t.update(sole.head<2>(), feet, 0.8);
+  EXPECT_NEAR(t.output().foot[1].lift, lift0 * std::exp(-m * kDt / s.touch_leak), 1e-9);
+  // Lifted again by an early contact, then in the air unloaded: T_air.
+  CopTracking a(s, kWeight, kDt, kHalfSole);
+  feet[1].planned_contact = false;
+  for (int k = 0; k < n; ++k) a.update(sole.head<2>(), feet, 0.8);
+  feet[1].force.setZero();
+  feet[1].moment.setZero();
+  for (int k = 0; k < m; ++k) a.update(sole.head<2>(), feet, 0.8);
+  EXPECT_NEAR(a.output().foot[1].lift, lift0 * std::exp(-m * kDt / s.air_leak), 1e-6 * lift0);
+  // Never below the ground's offset nor above max_lift.
+  CopTrackingSettings c = s;
+  c.max_lift = 0.002;
+  CopTracking b(c, kWeight, kDt, kHalfSole);
+  feet[1] = footWithCop(sole, 0.0, sole.head<2>(), kWeight, false);
+  for (int k = 0; k < 100; ++k) b.update(sole.head<2>(), feet, 0.8);
+  EXPECT_DOUBLE_EQ(b.output().foot[1].lift, 0.002);
+}
+
 TEST(CopTracking, BadSettingsAreErrorsThatNameTheField) {
   CopTrackingSettings s;
   s.ankle_leak = 0.0;
@@ -145,6 +195,14 @@ TEST(CopTracking, BadSettingsAreErrorsThatNameTheField) {
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ankle_leak"), std::string::npos) << e.what();
+  }
+  CopTrackingSettings l;
+  l.touch_leak = -1.0;
+  try {
+    CopTracking t(l, kWeight, kDt, kHalfSole);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("touch_leak"), std::string::npos) << e.what();
   }
   CopTrackingSettings m;
   m.sole_margin = 0.08;

@@ -134,10 +134,15 @@ TEST(Scenario, KinematicLimitsAreReadAndTheWalkMustKeepToThem) {
   EXPECT_EQ(errorOf("walk: {step_width: 0.5}\nlimits: {lateral_max: 0.5}"), "");
 }
 
-TEST(Scenario, AccelerationFeedbackAutoIsModelForQpOnTheRobotOnly) {
+TEST(Scenario, AccelerationFeedbackAutoIsModelOnTheRobotWhereThePlanIsTracked) {
   EXPECT_TRUE(parseScenario("mpc: {scheme: qp}\nplant: {type: robot}\n").mpc.model_acceleration);
   EXPECT_FALSE(parseScenario("mpc: {scheme: qp}\nplant: {type: lipm}\n").mpc.model_acceleration);
+  EXPECT_TRUE(parseScenario("mpc: {scheme: adaptive}\nplant: {type: robot}\n").mpc.model_acceleration);
+  EXPECT_FALSE(parseScenario("mpc: {scheme: tracking}\nplant: {type: robot}\n").mpc.model_acceleration);
+  // Preview: the model's where walk-wbc tracks its CoP, the measured one else.
   EXPECT_FALSE(parseScenario("mpc: {scheme: preview}\nplant: {type: robot}\n").mpc.model_acceleration);
+  EXPECT_TRUE(parseScenario("mpc: {scheme: preview}\nplant: {type: robot, cop_tracking: on}\n").mpc.model_acceleration);
+  EXPECT_FALSE(parseScenario("mpc: {scheme: preview}\nplant: {type: lipm, cop_tracking: on}\n").mpc.model_acceleration);
   EXPECT_FALSE(parseScenario("mpc: {scheme: qp, acceleration: measured}\nplant: {type: robot}\n").mpc.model_acceleration);
   EXPECT_TRUE(parseScenario("mpc: {scheme: preview, acceleration: model}\n").mpc.model_acceleration);
   // toYaml writes the resolved choice, which reads back the same.
@@ -149,6 +154,29 @@ TEST(Scenario, AccelerationFeedbackAutoIsModelForQpOnTheRobotOnly) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("mpc.acceleration"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("guessed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, CopTrackingIsOffUnlessAskedForOnTheRobot) {
+  const auto on = [](const std::string& text) { return copTracking(parseScenario(text).plant); };
+  EXPECT_FALSE(on("mpc: {scheme: preview}\nplant: {type: robot}\n"));
+  EXPECT_FALSE(on("mpc: {scheme: adaptive}\nplant: {type: robot}\n"));
+  EXPECT_TRUE(on("mpc: {scheme: adaptive}\nplant: {type: robot, cop_tracking: on}\n"));
+  EXPECT_FALSE(on("mpc: {scheme: adaptive}\nplant: {type: robot, cop_tracking: off}\n"));
+  EXPECT_FALSE(on("mpc: {scheme: adaptive}\nplant: {type: lipm, cop_tracking: on}\n"));  // no robot
+  // toYaml keeps the key, so a switched scheme resolves the acceleration anew.
+  Scenario s = parseScenario("mpc: {scheme: qp}\nplant: {type: robot, cop_tracking: on}\n");
+  switchScheme(s, lipm::Scheme::Preview);
+  const Scenario back = parseScenario(toYaml(s));
+  EXPECT_EQ(back.plant.cop_tracking, "on");
+  EXPECT_TRUE(copTracking(back.plant));
+  EXPECT_TRUE(back.mpc.model_acceleration);
+  try {
+    parseScenario("plant: {type: robot, cop_tracking: maybe}\n", "x.yaml");
+    FAIL() << "accepted cop_tracking: maybe";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.cop_tracking"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("maybe"), std::string::npos) << e.what();
   }
 }
 

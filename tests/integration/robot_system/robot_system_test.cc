@@ -121,6 +121,47 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
 // the measured one its QP starts infeasible and the robot falls (common/lipm/mpc.hpp).
 INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "preview", "qp", "adaptive"));
 
+// walk-wbc's CoP tracking (scenario plant.cop_tracking: on; README, "CoP tracking"): the contact
+// CoP, from the plant's contact forces, against the MPC's planned LIPM CoP on the canonical walk.
+// Issue 15's goal is RMS <= 1 cm and max <= 4 cm away from the touchdowns (walk-robot-eval's
+// window: 20 ms before to 60 ms after each planned touchdown). README: preview 0.55 cm RMS, 5.1 cm
+// at worst (a foot down 70 ms early: above the goal), adaptive 0.48 cm and 2.3 cm (3.5 cm with the
+// touchdowns); without the tracking 1.7 / 3.7 cm RMS (RobotScheme). Lockstep runs repeat, so the
+// bounds are the measured values with a stated margin.
+class RobotCopTracking : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RobotCopTracking, TheContactCopFollowsThePlannedCop) {
+  const std::string scheme = GetParam();
+  const std::string out = outDir("robot-cop-tracking-" + scheme);
+  const auto r = launch("robot-cop-tracking-" + scheme + ".yaml", out);
+  ASSERT_FALSE(r.timed_out) << r.output;
+  ASSERT_TRUE(fs::exists(out + "/run.mcap")) << r.output;
+  EXPECT_NE(walk::testing::readFile(out + "/logs/walk-wbc.log").find("walk-wbc: CoP tracking on"), std::string::npos);
+  const auto e = walk::sim::evaluateRobotRecording(out + "/run.mcap");
+  std::printf("[%s, CoP tracking] |contact CoP - planned CoP| RMS %.4f m, max %.4f m at t = %.3f s, away from "
+              "touchdowns %.4f m at t = %.3f s; min margin %.4f m\n",
+              scheme.c_str(), e.rms_cop_vs_lipm, e.max_cop_vs_lipm, e.max_cop_vs_lipm_time,
+              e.max_cop_vs_lipm_between_touchdowns, e.max_cop_vs_lipm_between_touchdowns_time, e.min_support_margin);
+  EXPECT_TRUE(e.survived) << e.reason;
+  EXPECT_FALSE(e.fell);
+  EXPECT_EQ(e.steps_done, 6);
+  EXPECT_EQ(e.ticks_outside_support, 0u);
+  const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0048}};
+  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0226}};
+  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0346}};
+  EXPECT_LE(e.rms_cop_vs_lipm, 0.01);  // the goal
+  EXPECT_LT(e.rms_cop_vs_lipm, rms.at(scheme) + 0.002);
+  EXPECT_LT(e.max_cop_vs_lipm_between_touchdowns, away.at(scheme) + 0.005)
+      << "at t = " << e.max_cop_vs_lipm_between_touchdowns_time;
+  EXPECT_LT(e.max_cop_vs_lipm, worst.at(scheme) + 0.005) << "at t = " << e.max_cop_vs_lipm_time;
+  if (scheme == "adaptive") EXPECT_LE(e.max_cop_vs_lipm_between_touchdowns, 0.04);  // the goal
+  EXPECT_EQ(e.touchdowns_missed, 0);
+  EXPECT_LE(e.max_touchdown_delay, 0.005);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, RobotCopTracking, ::testing::Values("preview", "adaptive"));
+
 // walk-wbc --no-dynamics-filter: the reference motion is the plan's, and the whole model's CoP
 // leaves (1) by the swing leg's 3.7 cm sagittally (README, Fig. 2 without the filter); the
 // published "uncorrected" CoP is then the whole model's own.
