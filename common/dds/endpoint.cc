@@ -2,7 +2,6 @@
 
 #include "dds/naming.hpp"
 
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -40,19 +39,11 @@ eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(s), static_cast<uint32_t>((ms.count() % 1000) * 1000000));
 }
 
-/// WALK_OWNED_DEADLINE_MS: the deadline of the exclusive-ownership streams (mpc/com_plan) in
-/// place of the QoS file's 50 ms, for writers and readers alike (walk-launch --realtime sets it:
-/// a hot standby then takes over after that much silence of the primary). Unset or empty: the QoS
-/// file's; anything but a number of ms in (0, 60000] is an error naming the variable.
-double ownedDeadlineOverride() {
-  const char* env = std::getenv("WALK_OWNED_DEADLINE_MS");
-  if (env == nullptr || *env == '\0') return 0.0;
-  char* end = nullptr;
-  const double ms = std::strtod(env, &end);
-  if (end == env || *end != '\0' || !(ms > 0.0) || ms > 60000.0)
-    throw std::invalid_argument(std::string("WALK_OWNED_DEADLINE_MS='") + env +
-                                "' is not a deadline in ms (a number in (0, 60000])");
-  return ms * 1e-3;
+/// The participant's deadline of the exclusive-ownership streams (mpc/com_plan) in place of the
+/// QoS file's 50 ms, for writers and readers alike (walk-launch --realtime sets it: a hot standby
+/// then takes over after that much silence of the primary) [s]; 0: the QoS file's.
+double ownedDeadlineOverride(const Participant& participant) {
+  return participant.options().owned_deadline_ms * 1e-3;
 }
 
 }  // namespace
@@ -90,7 +81,7 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
   }
   if (ov.strength >= 0) qos.ownership_strength().value = static_cast<uint32_t>(ov.strength);
   if (kind == TopicKind::kOwnedState && !ov.set)
-    if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
+    if (const double d = ownedDeadlineOverride(participant); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   // ROS 2 readers are SHARED: a writer they must match cannot be EXCLUSIVE (no hot standby then).
   if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
   impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
@@ -186,7 +177,7 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const
     }
   }
   if (kind == TopicKind::kOwnedState && !ov.set)
-    if (const double d = ownedDeadlineOverride(); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
+    if (const double d = ownedDeadlineOverride(participant); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
   impl_->reader = sub->create_datareader(t, qos, impl_.get(), fdds::StatusMask::data_available());
   if (impl_->reader == nullptr) {

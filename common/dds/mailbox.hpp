@@ -4,41 +4,24 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
-#include <stdexcept>
-#include <string>
 #include <thread>
 #include <algorithm>
 
 namespace walk::dds {
-
-/// WALK_DDS_SPIN_US (set by walk-launch --spin-us for its children): how long a reader polls for
-/// its next sample before it sleeps, in microseconds. Unset or empty: 0. Anything but a whole
-/// number in [0, 100000] is an error naming the variable (thrown at setup, when a reader is made).
-inline long spinMicrosecondsFromEnv() {
-  const char* e = std::getenv("WALK_DDS_SPIN_US");
-  if (e == nullptr || *e == '\0') return 0;
-  char* end = nullptr;
-  const long v = std::strtol(e, &end, 10);
-  if (end == e || *end != '\0' || v < 0 || v > 100000)
-    throw std::invalid_argument(std::string("WALK_DDS_SPIN_US='") + e +
-                                "' is not a polling time in microseconds (a whole number in [0, 100000])");
-  return v;
-}
 
 /// Producer: push() (the DDS listener thread). Consumer: take(), waitForSample(), latest().
 /// When full, push() drops the oldest queued sample and counts it in dropped().
 template <class T>
 class Mailbox {
  public:
-  /// Setup-only. `spin_us`: how long waitForSample polls before it sleeps (default: the
-  /// environment's, spinMicrosecondsFromEnv()).
-  explicit Mailbox(std::size_t capacity, long spin_us = spinMicrosecondsFromEnv())
+  /// Setup-only. `spin_us`: how long waitForSample polls before it sleeps (readers pass their
+  /// participant's ParticipantOptions::spin_us).
+  explicit Mailbox(std::size_t capacity, long spin_us = 0)
       : capacity_(capacity == 0 ? 1 : capacity), spin_us_(spin_us < 0 ? 0 : spin_us) {}
 
   void push(T&& sample) {

@@ -1,8 +1,8 @@
 #include "dds/naming.hpp"
 
+#include "dds/options.hpp"
+
 #include <atomic>
-#include <cstdlib>
-#include <stdexcept>
 
 namespace walk::dds {
 
@@ -14,14 +14,6 @@ constexpr const char* kRosTopicPrefix = "rt/walk/";
 
 bool startsWith(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
 
-Naming fromEnvironment() {
-  const char* v = std::getenv("WALK_DDS_NAMING");
-  const std::string s = v == nullptr ? "" : v;
-  if (s.empty() || s == "dds") return Naming::kDds;
-  if (s == "ros2") return Naming::kRos2;
-  throw std::invalid_argument("WALK_DDS_NAMING: expected dds or ros2, got '" + s + "'");
-}
-
 std::atomic<int>& state() {
   static std::atomic<int> n{-1};
   return n;
@@ -32,7 +24,7 @@ std::atomic<int>& state() {
 Naming naming() {
   int n = state().load();
   if (n < 0) {
-    n = static_cast<int>(fromEnvironment());
+    n = static_cast<int>(namingFromEnvironment());
     state().store(n);
   }
   return static_cast<Naming>(n);

@@ -12,8 +12,9 @@ namespace walk::dds {
 
 enum class Naming { kDds, kRos2 };
 
-/// Process-wide. Default from the environment: WALK_DDS_NAMING unset, "" or "dds": kDds; "ros2":
-/// kRos2; anything else throws std::invalid_argument naming the variable and the value.
+/// Process-wide. Default from the environment (namingFromEnvironment, dds/options.hpp):
+/// WALK_DDS_NAMING unset, "" or "dds": kDds; "ros2": kRos2; anything else throws
+/// std::invalid_argument naming the variable and the value.
 Naming naming();
 /// Setup-only: before the first participant is created.
 void setNaming(Naming n);

@@ -85,17 +85,7 @@ void loadXmlOnce(const std::string& path) {
 
 }  // namespace
 
-int domainIdFromEnv() {
-  const char* env = std::getenv("WALK_DOMAIN_ID");
-  if (env == nullptr || *env == '\0') return 0;
-  char* end = nullptr;
-  const long v = std::strtol(env, &end, 10);
-  if (end == env || *end != '\0' || v < 0 || v > 232) {
-    throw std::invalid_argument(std::string("WALK_DOMAIN_ID: expected an integer in [0, 232], got '") +
-                                env + "'");
-  }
-  return static_cast<int>(v);
-}
+int domainIdFromEnv() { return optionsFromEnvironment().domain_id; }
 
 int uniqueTestDomainId() {
   static std::mutex m;
@@ -117,12 +107,12 @@ int uniqueTestDomainId() {
   throw std::runtime_error("walk_dds: every test domain id in [100, 232] is locked in /tmp/walk-dds-domains");
 }
 
-std::string findQosFile() {
+std::string findQosFile(const std::string& qos_file) {
   namespace fs = std::filesystem;
   std::vector<std::string> tried;
-  if (const char* env = std::getenv("WALK_QOS_FILE"); env != nullptr && *env != '\0') {
-    if (fs::is_regular_file(env)) return env;
-    throw std::runtime_error(std::string("walk_dds: WALK_QOS_FILE='") + env + "' is not a readable file");
+  if (!qos_file.empty()) {
+    if (fs::is_regular_file(qos_file)) return qos_file;
+    throw std::runtime_error("walk_dds: WALK_QOS_FILE='" + qos_file + "' is not a readable file");
   }
   const fs::path rel = fs::path("deploy") / "qos" / "walk_qos.xml";
   auto searchUp = [&](fs::path dir) -> std::string {
@@ -155,7 +145,7 @@ std::string findQosFile() {
 struct Participant::Impl : public fdds::DomainParticipantListener {
   std::string name;
   std::string security_identity;
-  int domain = 0;
+  ParticipantOptions options;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -247,40 +237,23 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
 
 namespace {
 
-void applyNetworkOverrides(fdds::DomainParticipantQos& qos) {
-  const char* iface = std::getenv("WALK_DDS_INTERFACE");
-  if (iface != nullptr && *iface != '\0') {
-    frtps::Locator_t probe;
-    if (!frtps::IPLocator::setIPv4(probe, std::string(iface))) {
-      throw std::invalid_argument(std::string("WALK_DDS_INTERFACE: expected an IPv4 address, got '") +
-                                  iface + "'");
-    }
+/// The interface and discovery server of `o` (validated already) on top of the profile's QoS.
+void applyNetworkOverrides(fdds::DomainParticipantQos& qos, const ParticipantOptions& o) {
+  if (!o.interface_address.empty()) {
     qos.transport().user_transports.clear();
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->interfaceWhiteList = {iface};
+    udp->interfaceWhiteList = {o.interface_address};
     qos.transport().user_transports.push_back(udp);
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     qos.transport().use_builtin_transports = false;
   }
-  const char* server = std::getenv("WALK_DISCOVERY_SERVER");
-  if (server != nullptr && *server != '\0') {
-    const std::string s(server);
+  if (!o.discovery_server.empty()) {
+    const std::string& s = o.discovery_server;
     const auto colon = s.rfind(':');
     frtps::Locator_t loc;
-    int port = 0;
-    bool ok = colon != std::string::npos && frtps::IPLocator::setIPv4(loc, s.substr(0, colon));
-    if (ok) {
-      try {
-        port = std::stoi(s.substr(colon + 1));
-      } catch (...) {
-        ok = false;
-      }
-    }
-    if (!ok || port <= 0 || port > 65535) {
-      throw std::invalid_argument("WALK_DISCOVERY_SERVER: expected <ipv4>:<port>, got '" + s + "'");
-    }
-    loc.port = static_cast<uint32_t>(port);
+    frtps::IPLocator::setIPv4(loc, s.substr(0, colon));
+    loc.port = static_cast<uint32_t>(std::stoul(s.substr(colon + 1)));
     eprosima::fastdds::rtps::RemoteServerAttributes attr;
     attr.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);
     attr.metatrafficUnicastLocatorList.push_back(loc);
@@ -343,14 +316,15 @@ std::vector<std::string> securityIdentities(const std::string& dir) {
   return out;
 }
 
-std::string securityIdentityFor(const std::string& dir, const std::string& participant_name) {
-  if (const char* env = std::getenv("WALK_SECURITY_IDENTITY"); env != nullptr && *env != '\0') {
+std::string securityIdentityFor(const std::string& dir, const std::string& participant_name,
+                                const std::string& requested) {
+  if (!requested.empty()) {
     const auto ids = securityIdentities(dir);
-    if (std::find(ids.begin(), ids.end(), env) == ids.end()) {
-      throw std::runtime_error(std::string("walk_dds: WALK_SECURITY_IDENTITY='") + env + "' is not an identity of " +
-                               dir + "/identities");
+    if (std::find(ids.begin(), ids.end(), requested) == ids.end()) {
+      throw std::runtime_error("walk_dds: WALK_SECURITY_IDENTITY='" + requested + "' is not an identity of " + dir +
+                               "/identities");
     }
-    return env;
+    return requested;
   }
   std::string best;
   for (const auto& id : securityIdentities(dir)) {
@@ -372,14 +346,25 @@ std::string securityIdentityFor(const std::string& dir, const std::string& parti
   return best;
 }
 
-Participant::Participant(const std::string& name, int domain_id) : impl_(std::make_unique<Impl>()) {
+namespace {
+
+ParticipantOptions environmentWithDomain(int domain_id) {
+  ParticipantOptions o = optionsFromEnvironment();
+  if (domain_id >= 0) o.domain_id = domain_id;
+  return o;
+}
+
+}  // namespace
+
+Participant::Participant(const std::string& name, int domain_id)
+    : Participant(name, environmentWithDomain(domain_id)) {}
+
+Participant::Participant(const std::string& name, const ParticipantOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  validate(options);
   impl_->name = name;
-  impl_->domain = domain_id < 0 ? domainIdFromEnv() : domain_id;
-  if (impl_->domain > 232) {
-    throw std::invalid_argument("walk_dds: domain id must be in [0, 232], got " +
-                                std::to_string(impl_->domain));
-  }
-  const std::string qos_file = findQosFile();
+  impl_->options = options;
+  const std::string qos_file = findQosFile(options.qos_file);
   loadXmlOnce(qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
@@ -390,15 +375,15 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
     throw std::runtime_error("walk_dds: profile 'walk_participant' in " + qos_file +
                              " must disable the built-in transports and declare its own");
   }
-  applyNetworkOverrides(qos);
-  if (const char* no_shm = std::getenv("WALK_DDS_NO_SHM"); no_shm != nullptr && std::string(no_shm) == "1") {
+  applyNetworkOverrides(qos, options);
+  if (options.no_shm) {
     // UDP only (walk-recorder --udp-only, or a whole deployment): no shared-memory transport.
     if (!dropSharedMemory(qos))
       throw std::runtime_error("walk_dds: WALK_DDS_NO_SHM=1 needs a UDPv4 transport in profile 'walk_participant'");
   }
-  if (const char* dir = std::getenv("WALK_SECURITY_DIR"); dir != nullptr && *dir != '\0') {
-    impl_->security_identity = securityIdentityFor(dir, name);
-    applySecurity(qos, dir, impl_->security_identity);
+  if (!options.security_dir.empty()) {
+    impl_->security_identity = securityIdentityFor(options.security_dir, name, options.security_identity);
+    applySecurity(qos, options.security_dir, impl_->security_identity);
     // Secure participants talk UDP only: with shared memory beside UDP, Fast DDS 2.9.1 left some
     // pairs of authenticated participants unmatched in about half of the runs of the walk.
     if (!dropSharedMemory(qos)) {
@@ -407,11 +392,11 @@ Participant::Participant(const std::string& name, int domain_id) : impl_(std::ma
   }
   qos.name(name);
   impl_->participant =
-      factory->create_participant(static_cast<fdds::DomainId_t>(impl_->domain), qos, impl_.get(),
+      factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos, impl_.get(),
                                   fdds::StatusMask::none());
   if (impl_->participant == nullptr) {
     throw std::runtime_error("walk_dds: cannot create participant '" + name + "' on domain " +
-                             std::to_string(impl_->domain) +
+                             std::to_string(options.domain_id) +
                              (impl_->security_identity.empty()
                                   ? std::string()
                                   : " with DDS Security identity '" + impl_->security_identity +
@@ -426,9 +411,10 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
 
-int Participant::domainId() const { return impl_->domain; }
+int Participant::domainId() const { return impl_->options.domain_id; }
 const std::string& Participant::name() const { return impl_->name; }
 const std::string& Participant::securityIdentity() const { return impl_->security_identity; }
+const ParticipantOptions& Participant::options() const { return impl_->options; }
 std::string Participant::guid() const { return toString(impl_->participant->guid()); }
 
 std::vector<std::string> Participant::transports() const {

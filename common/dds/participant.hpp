@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dds/options.hpp"
+
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class Publisher;
@@ -18,8 +20,8 @@ class TopicDataType;
 
 namespace walk::dds {
 
-/// Domain id from env WALK_DOMAIN_ID, else 0. Throws std::invalid_argument on a value that is
-/// not an integer in [0, 232].
+/// Domain id from env WALK_DOMAIN_ID, else 0 (optionsFromEnvironment().domain_id). Throws
+/// std::invalid_argument on a value that is not an integer in [0, 232].
 int domainIdFromEnv();
 
 /// A domain id in [100, 232] that no other process on the machine holds: each call takes an
@@ -28,21 +30,23 @@ int domainIdFromEnv();
 /// std::runtime_error if all are taken.
 int uniqueTestDomainId();
 
-/// Path of the QoS profiles file: env WALK_QOS_FILE, else deploy/qos/walk_qos.xml searched
-/// upwards from the executable's directory, then from the working directory, then the source
-/// tree path known at compile time. Throws std::runtime_error listing the places tried.
-std::string findQosFile();
+/// Path of the QoS profiles file: `qos_file` if not empty (it must exist), else
+/// deploy/qos/walk_qos.xml searched upwards from the executable's directory, then from the
+/// working directory, then the source tree path known at compile time. Throws std::runtime_error
+/// listing the places tried.
+std::string findQosFile(const std::string& qos_file);
 
 /// Identities of a DDS Security folder made by deploy/security/make-security.sh: the names of the
 /// folders in `dir`/identities, sorted (empty if there are none).
 std::vector<std::string> securityIdentities(const std::string& dir);
 
-/// The identity a participant named `participant_name` uses from security folder `dir`: env
-/// WALK_SECURITY_IDENTITY if set (must be one of securityIdentities(dir)), else the longest
-/// identity equal to the name or followed in it by '-' ("walk-recorder-status" -> walk-recorder,
-/// "walk-mpc-standby" -> walk-mpc-standby). Throws std::runtime_error naming the identities
-/// available if there is none.
-std::string securityIdentityFor(const std::string& dir, const std::string& participant_name);
+/// The identity a participant named `participant_name` uses from security folder `dir`:
+/// `requested` if not empty (ParticipantOptions::security_identity, env WALK_SECURITY_IDENTITY;
+/// it must be one of securityIdentities(dir)), else the longest identity equal to the name or
+/// followed in it by '-' ("walk-recorder-status" -> walk-recorder, "walk-mpc-standby" ->
+/// walk-mpc-standby). Throws std::runtime_error naming the identities available if there is none.
+std::string securityIdentityFor(const std::string& dir, const std::string& participant_name,
+                                const std::string& requested = "");
 
 /// One endpoint seen by discovery (remote participants; the own ones may be listed too).
 struct DiscoveredEndpoint {
@@ -68,22 +72,26 @@ struct DiscoveredParticipant {
   std::vector<std::string> multicast_locators;
 };
 
-/// A DomainParticipant on `domain_id` with the QoS profile "walk_participant" of the QoS file:
-/// UDPv4 on 127.0.0.1 plus shared memory, built-in transports off. Env WALK_DDS_INTERFACE=<ip>
-/// whitelists that address instead of 127.0.0.1; env WALK_DISCOVERY_SERVER=<ip>:<port> makes it a
+/// A DomainParticipant on options.domain_id with the QoS profile "walk_participant" of the QoS
+/// file: UDPv4 on 127.0.0.1 plus shared memory, built-in transports off. interface_address
+/// whitelists that address instead of 127.0.0.1; discovery_server (<ip>:<port>) makes it a
 /// SUPER_CLIENT of the Fast DDS discovery server with id 0 at that address (a plain CLIENT only
 /// learns about participants whose endpoints match its own, so a recorder would see nothing;
 /// the server must run on the same domain id, see deploy/qos/walk_discovery_server.xml).
-/// Env WALK_SECURITY_DIR=<dir> turns DDS Security on (authentication PKI-DH, access control
-/// Access-Permissions, encryption AES-GCM-GMAC) with the identity securityIdentityFor(dir, name);
-/// the governance there decides what is protected (deploy/security/README.md). Secure
-/// participants use UDPv4 only (no shared memory).
+/// security_dir turns DDS Security on (authentication PKI-DH, access control
+/// Access-Permissions, encryption AES-GCM-GMAC) with the identity
+/// securityIdentityFor(dir, name, security_identity); the governance there decides what is
+/// protected (deploy/security/README.md). Secure participants, and no_shm ones, use UDPv4 only
+/// (no shared memory). Writers and readers made on it take spin_us and owned_deadline_ms.
 /// The participant must outlive every Writer, Reader and RawReader created on it. Setup-only.
 class Participant {
  public:
-  /// domain_id < 0 takes domainIdFromEnv(). Throws std::runtime_error if the participant cannot
-  /// be created, the QoS file is missing or invalid, or security is on and the identity is
-  /// unknown or its files are missing or rejected.
+  /// Throws std::invalid_argument on options out of range (validate), std::runtime_error if the
+  /// participant cannot be created, the QoS file is missing or invalid, or security is on and the
+  /// identity is unknown or its files are missing or rejected.
+  Participant(const std::string& name, const ParticipantOptions& options);
+  /// The options of the environment (optionsFromEnvironment), with domain_id >= 0 in place of
+  /// WALK_DOMAIN_ID (a program's --domain).
   explicit Participant(const std::string& name, int domain_id = -1);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -93,6 +101,8 @@ class Participant {
   const std::string& name() const;
   /// The DDS Security identity in use, empty when security is off.
   const std::string& securityIdentity() const;
+  /// The options it was made with.
+  const ParticipantOptions& options() const;
   std::string guid() const;
 
   /// Transports in force, one line each, e.g. "UDPv4 whitelist=127.0.0.1", "SHM"; the line

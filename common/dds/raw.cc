@@ -74,7 +74,7 @@ std::optional<RawTopic> rawTopicFor(const std::vector<DiscoveredEndpoint>& endpo
 }
 
 RawReader::RawReader(Participant& participant, const RawTopic& topic, std::size_t capacity, int history_depth)
-    : topic_(topic), mailbox_(capacity) {
+    : topic_(topic), mailbox_(capacity, participant.options().spin_us) {
   EndpointQosOverride ov;
   ov.set = true;
   ov.reliable = topic.reliable;

@@ -30,14 +30,14 @@ class Reader : private detail::SampleSink {
  public:
   /// Setup-only. `kind` defaults to kindOfTopic(topic).
   Reader(Participant& participant, const std::string& topic, TopicKind kind, std::size_t capacity = 1024)
-      : mailbox_(capacity),
+      : mailbox_(capacity, participant.options().spin_us),
         base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kind, this) {}
   Reader(Participant& participant, const std::string& topic, std::size_t capacity = 1024)
       : Reader(participant, topic, kindOfTopic(topic), capacity) {}
   /// Setup-only. The profile of kindOfTopic(topic) with `qos` applied on top (e.g. a BEST_EFFORT
   /// VOLATILE reader that never holds a writer back: its writers do not wait for its acknowledgments).
   Reader(Participant& participant, const std::string& topic, const EndpointQosOverride& qos, std::size_t capacity)
-      : mailbox_(capacity),
+      : mailbox_(capacity, participant.options().spin_us),
         base_(participant, topic, MsgType<T>::kName, &MsgType<T>::make, false, kindOfTopic(topic), this, qos) {}
   ~Reader() override = default;
 
@@ -80,6 +80,8 @@ class Reader : private detail::SampleSink {
   std::uint64_t received() const { return mailbox_.received(); }
   /// Samples dropped because the queue was full.
   std::uint64_t dropped() const { return mailbox_.dropped(); }
+  /// How long waitForSample polls before it sleeps [us] (the participant's spin_us).
+  long spinMicroseconds() const { return mailbox_.spinMicroseconds(); }
 
   /// Number of matched writers now.
   int matched() const { return base_.matched(); }

@@ -1,7 +1,9 @@
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -12,6 +14,7 @@
 #include "dds/discovery_monitor.hpp"
 #include "dds/mailbox.hpp"
 #include "dds/naming.hpp"
+#include "dds/options.hpp"
 #include "dds/msg_json.hpp"
 #include "dds/participant.hpp"
 #include "dds/raw.hpp"
@@ -60,27 +63,171 @@ void expectStateEq(const PlantState& a, const PlantState& b) {
   EXPECT_EQ(a.ankle_right().torque().x(), b.ankle_right().torque().x());
 }
 
-// WALK_DDS_SPIN_US is read once per reader, at setup, and validated: a bad value is an error
-// naming the variable, not a silent 0 (std::atol) or a negative spin.
-TEST(Mailbox, SpinTimeFromTheEnvironmentIsValidated) {
-  const char* saved = std::getenv("WALK_DDS_SPIN_US");
-  const std::string keep = saved ? saved : "";
-  unsetenv("WALK_DDS_SPIN_US");
-  EXPECT_EQ(Mailbox<int>(4).spinMicroseconds(), 0);
-  setenv("WALK_DDS_SPIN_US", "250", 1);
-  EXPECT_EQ(Mailbox<int>(4).spinMicroseconds(), 250);
-  EXPECT_EQ(Mailbox<int>(4, 0).spinMicroseconds(), 0);  // an explicit value wins
-  for (const char* bad : {"abc", "12x", "-5", "100001", " "}) {
-    setenv("WALK_DDS_SPIN_US", bad, 1);
-    try {
-      Mailbox<int> box(4);
-      ADD_FAILURE() << "'" << bad << "' accepted as " << box.spinMicroseconds();
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("WALK_DDS_SPIN_US"), std::string::npos) << e.what();
+// Sets or unsets environment variables for one scope and restores what was there before.
+class ScopedEnv {
+ public:
+  ScopedEnv() = default;
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+  ~ScopedEnv() {
+    for (auto it = saved_.rbegin(); it != saved_.rend(); ++it) {
+      if (it->second) ::setenv(it->first.c_str(), it->second->c_str(), 1);
+      else ::unsetenv(it->first.c_str());
     }
   }
-  if (saved) setenv("WALK_DDS_SPIN_US", keep.c_str(), 1);
-  else unsetenv("WALK_DDS_SPIN_US");
+  /// nullptr unsets.
+  void set(const std::string& name, const char* value) {
+    const char* old = std::getenv(name.c_str());
+    saved_.emplace_back(name, old ? std::optional<std::string>(old) : std::nullopt);
+    if (value) ::setenv(name.c_str(), value, 1);
+    else ::unsetenv(name.c_str());
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
+};
+
+const char* const kOptionVariables[] = {
+    "WALK_DOMAIN_ID",    "WALK_QOS_FILE",          "WALK_DDS_INTERFACE", "WALK_DISCOVERY_SERVER",
+    "WALK_DDS_NO_SHM",   "WALK_SECURITY_DIR",      "WALK_SECURITY_IDENTITY", "WALK_DDS_SPIN_US",
+    "WALK_OWNED_DEADLINE_MS"};
+
+std::string optionsError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Options, UnsetOrEmptyGivesTheDefaults) {
+  for (const char* value : {static_cast<const char*>(nullptr), ""}) {
+    ScopedEnv env;
+    for (const char* v : kOptionVariables) env.set(v, value);
+    const ParticipantOptions o = optionsFromEnvironment();
+    const ParticipantOptions d;
+    EXPECT_EQ(o.domain_id, d.domain_id);
+    EXPECT_EQ(o.qos_file, "");
+    EXPECT_EQ(o.interface_address, "");
+    EXPECT_EQ(o.discovery_server, "");
+    EXPECT_FALSE(o.no_shm);
+    EXPECT_EQ(o.security_dir, "");
+    EXPECT_EQ(o.security_identity, "");
+    EXPECT_EQ(o.spin_us, 0);
+    EXPECT_EQ(o.owned_deadline_ms, 0.0);
+  }
+  ScopedEnv env;
+  env.set("WALK_DDS_NAMING", nullptr);
+  EXPECT_EQ(namingFromEnvironment(), Naming::kDds);
+  env.set("WALK_DDS_NAMING", "");
+  EXPECT_EQ(namingFromEnvironment(), Naming::kDds);
+}
+
+TEST(Options, GoodValuesParse) {
+  ScopedEnv env;
+  env.set("WALK_DOMAIN_ID", "17");
+  env.set("WALK_QOS_FILE", "/some/qos.xml");
+  env.set("WALK_DDS_INTERFACE", "127.0.0.1");
+  env.set("WALK_DISCOVERY_SERVER", "127.0.0.1:11811");
+  env.set("WALK_DDS_NO_SHM", "1");
+  env.set("WALK_SECURITY_DIR", "/some/security");
+  env.set("WALK_SECURITY_IDENTITY", "walk-mpc");
+  env.set("WALK_DDS_SPIN_US", "250");
+  env.set("WALK_OWNED_DEADLINE_MS", "20.000000");  // how walk-launch writes it (std::to_string)
+  env.set("WALK_DDS_NAMING", "ros2");
+  const ParticipantOptions o = optionsFromEnvironment();
+  EXPECT_EQ(o.domain_id, 17);
+  EXPECT_EQ(o.qos_file, "/some/qos.xml");
+  EXPECT_EQ(o.interface_address, "127.0.0.1");
+  EXPECT_EQ(o.discovery_server, "127.0.0.1:11811");
+  EXPECT_TRUE(o.no_shm);
+  EXPECT_EQ(o.security_dir, "/some/security");
+  EXPECT_EQ(o.security_identity, "walk-mpc");
+  EXPECT_EQ(o.spin_us, 250);
+  EXPECT_EQ(o.owned_deadline_ms, 20.0);
+  EXPECT_EQ(namingFromEnvironment(), Naming::kRos2);
+  EXPECT_NO_THROW(validate(o));
+  env.set("WALK_DDS_NO_SHM", "0");
+  env.set("WALK_DDS_SPIN_US", "100000");
+  env.set("WALK_DOMAIN_ID", "232");
+  const ParticipantOptions p = optionsFromEnvironment();
+  EXPECT_FALSE(p.no_shm);
+  EXPECT_EQ(p.spin_us, 100000);
+  EXPECT_EQ(p.domain_id, 232);
+}
+
+// A bad value is an error naming the variable and the value, not a silent default (std::atol
+// read "12x" as 12 and "abc" as 0).
+TEST(Options, BadValuesNameTheVariable) {
+  const std::vector<std::pair<const char*, std::vector<const char*>>> cases = {
+      {"WALK_DDS_SPIN_US", {"12x", "-5", "abc", "100001", " ", " 5", "1e3", "99999999999999999999"}},
+      {"WALK_DOMAIN_ID", {"abc", "-1", "233", "17x", " 17"}},
+      {"WALK_OWNED_DEADLINE_MS", {"abc", "-5", "0", "20ms", "60001", "nan", "inf", " 20"}},
+      {"WALK_DDS_NO_SHM", {"yes", "2", "true"}},
+      {"WALK_DDS_INTERFACE", {"not-an-ip", "127.0.0"}},
+      {"WALK_DISCOVERY_SERVER", {"127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:65536", "127.0.0.1:7400x",
+                                 "host:7400", "127.0.0.1: 7400"}},
+  };
+  for (const auto& [name, values] : cases) {
+    for (const char* bad : values) {
+      ScopedEnv env;
+      for (const char* v : kOptionVariables) env.set(v, nullptr);
+      env.set(name, bad);
+      const std::string err = optionsError([] { optionsFromEnvironment(); });
+      EXPECT_NE(err.find(name), std::string::npos) << name << "='" << bad << "' accepted or unnamed: " << err;
+      EXPECT_NE(err.find(std::string("'") + bad + "'"), std::string::npos) << err;
+    }
+  }
+  ScopedEnv env;
+  env.set("WALK_DDS_NAMING", "ROS2");
+  const std::string err = optionsError([] { namingFromEnvironment(); });
+  EXPECT_NE(err.find("WALK_DDS_NAMING"), std::string::npos) << err;
+}
+
+TEST(Options, ValidateNamesTheField) {
+  ParticipantOptions o;
+  o.spin_us = -5;
+  EXPECT_NE(optionsError([&] { validate(o); }).find("spin_us"), std::string::npos);
+  o = {};
+  o.owned_deadline_ms = 70000;
+  EXPECT_NE(optionsError([&] { validate(o); }).find("owned_deadline_ms"), std::string::npos);
+  o = {};
+  o.domain_id = 233;
+  EXPECT_NE(optionsError([&] { validate(o); }).find("domain id"), std::string::npos);
+  o = {};
+  o.discovery_server = "127.0.0.1";
+  EXPECT_NE(optionsError([&] { validate(o); }).find("discovery_server"), std::string::npos);
+  o = {};
+  o.interface_address = "nowhere";
+  EXPECT_NE(optionsError([&] { validate(o); }).find("interface_address"), std::string::npos);
+  EXPECT_THROW(Participant("bad-options", o), std::invalid_argument);
+}
+
+// Readers take their polling time from their participant's options (walk-launch --spin-us sets
+// WALK_DDS_SPIN_US for its children), read once when the participant is made.
+TEST(Mailbox, SpinTimeFromTheParticipant) {
+  EXPECT_EQ(Mailbox<int>(4).spinMicroseconds(), 0);
+  EXPECT_EQ(Mailbox<int>(4, 250).spinMicroseconds(), 250);
+  ParticipantOptions o;
+  o.domain_id = uniqueTestDomainId();
+  o.spin_us = 250;
+  Participant p("spin", o);
+  EXPECT_EQ(p.options().spin_us, 250);
+  Reader<PlantState> r(p, topics::kPlantState);
+  EXPECT_EQ(r.spinMicroseconds(), 250);
+  ScopedEnv env;
+  env.set("WALK_DDS_SPIN_US", "12x");
+  try {
+    Participant bad("spin-bad", o.domain_id);
+    ADD_FAILURE() << "WALK_DDS_SPIN_US='12x' accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("WALK_DDS_SPIN_US"), std::string::npos) << e.what();
+  }
+  env.set("WALK_DDS_SPIN_US", "40");
+  Participant q("spin-env", o.domain_id);
+  Reader<PlantState> s(q, topics::kPlantState);
+  EXPECT_EQ(s.spinMicroseconds(), 40);
 }
 
 TEST(Mailbox, DropsOldestWhenFull) {
@@ -333,8 +480,7 @@ TEST(Discovery, OwnedDeadlineFromTheEnvironment) {
   EXPECT_NEAR(d, 0.020, 1e-9);
   for (const char* bad : {"abc", "-5", "0", "20ms"}) {
     ASSERT_EQ(::setenv("WALK_OWNED_DEADLINE_MS", bad, 1), 0);
-    Participant p("bad", domain);
-    EXPECT_THROW(Writer<walk::msg::ComPlan>(p, topics::kComPlan, 10), std::invalid_argument) << bad;
+    EXPECT_THROW(Participant("bad", domain), std::invalid_argument) << bad;
   }
   ::unsetenv("WALK_OWNED_DEADLINE_MS");
 }

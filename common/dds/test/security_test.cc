@@ -94,9 +94,10 @@ TEST(SecurityIdentity, EnvOverrideMustExist) {
   const fs::path d = tempDir("env");
   fs::create_directories(d / "identities" / "walk-planner");
   setenv("WALK_SECURITY_IDENTITY", "walk-planner", 1);
-  EXPECT_EQ(walk::dds::securityIdentityFor(d.string(), "anything"), "walk-planner");
+  const auto requested = [] { return walk::dds::optionsFromEnvironment().security_identity; };
+  EXPECT_EQ(walk::dds::securityIdentityFor(d.string(), "anything", requested()), "walk-planner");
   setenv("WALK_SECURITY_IDENTITY", "walk-root", 1);
-  const std::string err = what([&] { walk::dds::securityIdentityFor(d.string(), "anything"); });
+  const std::string err = what([&] { walk::dds::securityIdentityFor(d.string(), "anything", requested()); });
   EXPECT_NE(err.find("WALK_SECURITY_IDENTITY='walk-root'"), std::string::npos) << err;
   fs::remove_all(d);
 }
