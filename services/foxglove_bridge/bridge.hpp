@@ -41,6 +41,7 @@ namespace walk::foxglove_bridge {
 
 struct BridgeConfig {
   int domain = 0;
+  bool no_shm = false;              ///< UDP only, no shared memory (the default of walk-foxglove-bridge)
   ServerSettings server;
   std::vector<std::string> topics;  ///< bridge only these; empty: every topic with a known type
   bool verbose = false;             ///< a progress line every progress_period on stderr

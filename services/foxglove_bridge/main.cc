@@ -52,14 +52,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool shm = false;
   app.add_flag("--shm", shm,
-               "receive over shared memory too (default: UDP on loopback only, env WALK_DDS_NO_SHM=1 for the bridge: "
+               "receive over shared memory too (default: UDP on loopback only, as env WALK_DDS_NO_SHM=1 would make it: "
                "a writer hands a sample to a shared-memory reader under a lock that reader also takes, so a bridge "
                "descheduled by the load would hold up the loop's writers; over UDP the kernel queues it)");
   app.add_flag("--verbose", cfg.verbose, "print the channels and, every 2 s, the clients and their counts");
   CLI11_PARSE(app, argc, argv);
   cfg.server.client_queue_bytes = static_cast<std::size_t>(queue_mb * (1 << 20));
   cfg.server.pump_period = std::chrono::microseconds(pump_us);
-  if (!shm) setenv("WALK_DDS_NO_SHM", "1", 1);
+  cfg.no_shm = !shm;
   // Before any thread exists, so the DDS threads and the server's inherit it.
   if (setpriority(PRIO_PROCESS, 0, nice) != 0) std::perror("walk-foxglove-bridge: setpriority");
   return walk::service::runMain("walk-foxglove-bridge", [&] {

@@ -351,7 +351,10 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
 int runAttempts(RunContext& run) {
   // The launcher's own view of the run: statuses, for progress and failures; destroyed before the
   // last shared-memory cleanup, so that its own segments go too.
-  dds::Participant participant("walk-launch", run.opt.domain);
+  dds::ParticipantOptions dds_options = dds::optionsFromEnvironment();
+  dds_options.domain_id = run.opt.domain;
+  if (!run.opt.security_dir.empty()) dds_options.security_dir = run.opt.security_dir;
+  dds::Participant participant("walk-launch", dds_options);
   dds::Reader<msg::ServiceStatus> status(participant, dds::topics::kStatus, 1024);
   const int attempts = run.secure ? 3 : 1;
   int rc = 0;
@@ -487,6 +490,15 @@ int main(int argc, char** argv) {
     lo.owned_deadline_ms = owned_deadline_ms;
     lo.mpc_die_at = mpc_die_at;
     lo.ros2 = ros2;
+    if (secure) {
+      if (security_dir.empty()) {
+        security_dir = dds::optionsFromEnvironment().security_dir;
+        if (security_dir.empty()) security_dir = (fs::path(bin) / ".." / "security").string();
+      }
+      lo.security_dir = fs::weakly_canonical(fs::absolute(security_dir)).string();
+    } else if (!security_dir.empty()) {
+      throw std::invalid_argument("--security-dir needs --secure");
+    }
     if (foxglove_opt->count() > 0) {
       lo.foxglove_port = foxglovePort(foxglove);
       lo.foxglove_address = foxglove_address;
@@ -511,20 +523,14 @@ int main(int argc, char** argv) {
         throw std::runtime_error("executable " + p.argv.front() + " not found (build first, or --bin)");
     if (ros2) dds::setNaming(dds::Naming::kRos2);  // the launcher's own participant; children: topo.env
     if (secure) {
-      if (security_dir.empty()) {
-        const char* env = std::getenv("WALK_SECURITY_DIR");
-        security_dir = env != nullptr && *env != '\0' ? env : (fs::path(bin) / ".." / "security").string();
-      }
-      security_dir = fs::weakly_canonical(fs::absolute(security_dir)).string();
+      // The launcher's participant (runAttempts) and, through topo.env, the children use it.
       std::vector<std::string> names{"walk-launch"};
       for (const auto& p : topo.processes) names.push_back(p.name);
-      prepareSecurity(security_dir, bin, names, (fs::path(out) / "logs" / "make-security.log").string());
-      setenv("WALK_SECURITY_DIR", security_dir.c_str(), 1);  // this process and, inherited, the children
+      prepareSecurity(lo.security_dir, bin, names, (fs::path(out) / "logs" / "make-security.log").string());
       run.secure = true;
-    } else if (!security_dir.empty()) {
-      throw std::invalid_argument("--security-dir needs --secure");
-    } else if (const char* env = std::getenv("WALK_SECURITY_DIR"); env != nullptr && *env != '\0') {
-      std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n", env);
+    } else if (const std::string env = dds::optionsFromEnvironment().security_dir; !env.empty()) {
+      std::fprintf(stderr, "walk-launch: WALK_SECURITY_DIR=%s is set: every process runs with DDS Security\n",
+                   env.c_str());
     }
     // Interrupted, the launcher stops the services and then the recorder, each group SIGTERM then
     // SIGKILL after 5 s, and cleans shared memory: up to ~11 s before it can exit 130.

@@ -119,6 +119,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   const double deadline = o.owned_deadline_ms >= 0 ? o.owned_deadline_ms : (o.realtime ? 20.0 : 0.0);
   t.env["WALK_OWNED_DEADLINE_MS"] = deadline > 0 ? std::to_string(deadline) : "";
   if (o.ros2) t.env["WALK_DDS_NAMING"] = "ros2";
+  if (!o.security_dir.empty()) t.env["WALK_SECURITY_DIR"] = o.security_dir;
   for (auto& sp : P) sp.env = t.env;
   return t;
 }

@@ -29,6 +29,7 @@ struct LaunchOptions {
   double owned_deadline_ms = -1; ///< mpc/com_plan's DDS deadline; -1: 20 in real time, else the QoS file's
   double mpc_die_at = -1;        ///< fault injection: the primary MPC kills itself at this plant time
   bool ros2 = false;             ///< ROS 2 names on the wire
+  std::string security_dir;      ///< DDS Security folder of every process (--secure); "": the environment's
   int foxglove_port = -1;        ///< walk-foxglove-bridge on this TCP port (0: any free one); -1: no bridge
   std::string foxglove_address = "127.0.0.1";  ///< the bridge's listening address (loopback by default)
   std::vector<std::string> plant_args, wbc_args, mpc_args, estimator_args, bridge_args;  ///< extra arguments

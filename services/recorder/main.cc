@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
                  "(default 0: normal scheduling; walk-launch --realtime sets it below the 1 kHz chain's)")
       ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
-  if (udp_only) setenv("WALK_DDS_NO_SHM", "1", 1);
+  cfg.no_shm = udp_only;
   cfg.profile = walk::recorder::parseProfile(profile);
   if (!std::isfinite(cfg.duration_s)) {
     std::cerr << "walk-recorder: --duration must be a finite number of seconds >= 0, got " << cfg.duration_s << "\n";

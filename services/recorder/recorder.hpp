@@ -45,6 +45,7 @@ std::string offeredQosProfilesYaml(const std::vector<dds::DiscoveredEndpoint>& w
 
 struct RecorderConfig {
   int domain = 0;
+  bool no_shm = false;               ///< UDP only, no shared memory (--udp-only; also env WALK_DDS_NO_SHM=1)
   std::string out;                   ///< MCAP file path
   double duration_s = 0.0;           ///< stop after this many seconds; 0: until stopped
   std::vector<std::string> topics;   ///< record only these; empty: every topic

@@ -220,4 +220,16 @@ TEST(Supervision, TheTableOfDeaths) {
   EXPECT_EQ(onDeath(Role::Planner, dirty, alone, robot, true), OnDeath::FailRun);
 }
 
+// --secure's folder reaches every child through its environment (the launcher sets no variable
+// of its own process); without it the children keep the launcher's environment.
+TEST(Topology, SecurityFolderIsInEveryChildsEnvironment) {
+  const auto sc = walk::scenario::parseScenario(kLipm);
+  auto o = options();
+  EXPECT_EQ(makeTopology(sc, o).env.count("WALK_SECURITY_DIR"), 0u);
+  o.security_dir = "/opt/walk/security";
+  const Topology t = makeTopology(sc, o);
+  EXPECT_EQ(t.env.at("WALK_SECURITY_DIR"), "/opt/walk/security");
+  for (const auto& p : t.processes) EXPECT_EQ(p.env.at("WALK_SECURITY_DIR"), "/opt/walk/security") << p.name;
+}
+
 }  // namespace
