@@ -35,6 +35,7 @@
 
 #include "lipm/kinematic_limits.hpp"
 #include "lipm/lipm_model.hpp"
+#include "lipm/plant_period.hpp"
 #include "lipm/support.hpp"
 #include "qp/dense_qp.hpp"
 
@@ -56,7 +57,7 @@ struct AdaptiveParams {
   double T = 0.1;
   int N = 16;
   double control_period = 0.005;
-  double plant_period = 0.001;
+  double plant_period = kPlantPeriod;
   double inset = 0.04;
   qp::Settings qp;
 };

@@ -27,6 +27,7 @@
 #include "lipm/adaptive.hpp"
 #include "lipm/kinematic_limits.hpp"
 #include "lipm/lipm_model.hpp"
+#include "lipm/plant_period.hpp"
 #include "lipm/preview.hpp"
 #include "lipm/support.hpp"
 #include "qp/dense_qp.hpp"
@@ -49,7 +50,7 @@ struct MpcParams {
   bool midpoint_constraints = true;  ///< qp: also constrain the CoP mid-interval
   /// qp: the plant's period [s]; the CoP is also constrained at the plant ticks inside the next
   /// control period (0 disables). Must divide control_period.
-  double plant_period = 0.001;
+  double plant_period = kPlantPeriod;
   bool predict_horizon = true;    ///< fill the predicted horizon every step
   /// Which CoM acceleration the walk-mpc service feeds back (position and velocity are always the
   /// measured ones): false = the measured one (estimator, from the ankle wrenches), true = the

@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "lipm/lipm_model.hpp"
+#include "lipm/plant_period.hpp"
 
 namespace walk::reference {
 
@@ -72,7 +73,7 @@ Eigen::Vector2d planJerkAt(const ComPlan& p, double t);
 void horizonStateAt(const std::vector<HorizonSample>& h, double t, lipm::State& x, lipm::State& y);
 
 struct ReferenceParams {
-  double dt = 0.001;          ///< [s] one plant tick, the reference's integration step
+  double dt = kPlantPeriod;   ///< [s] one plant tick, the reference's integration step
   double blend = 0.0;         ///< in [0, 1]: on a plan r <- r + blend (horizon[0] - r)
   double rest_omega = 2.0;    ///< [rad/s] natural frequency of the motion to rest (kResting)
   double offset_time = 0.3;   ///< [s] time constant of the fallback offset's critically damped decay

@@ -17,6 +17,7 @@
 
 #include <memory>
 
+#include "lipm/plant_period.hpp"
 #include "robot/cop_tracking.hpp"
 #include "robot/dynamics_filter.hpp"
 #include "robot/robot_config.hpp"
@@ -48,7 +49,7 @@ struct ComReference {
 };
 
 struct WbcSettings {
-  double dt = 1e-3;              ///< [s] control period
+  double dt = kPlantPeriod;      ///< [s] control period (one plant tick)
   double com_gain = 100.0;       ///< [1/s] IK CoM error gain
   double foot_gain = 100.0;      ///< [1/s] IK foot pose error gain
   double trunk_gain = 100.0;     ///< [1/s] IK trunk orientation error gain

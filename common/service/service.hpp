@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "lipm/plant_period.hpp"
 #include "lipm/support.hpp"
 #include "scenario/scenario.hpp"
 #include "dds/reader.hpp"
@@ -52,8 +53,9 @@ scenario::Scenario loadScenario(const CommonOptions& o);
 /// (message on stderr prefixed with `who`), 2 on a configuration error (std::invalid_argument).
 int runMain(const std::string& who, const std::function<int()>& body);
 
-/// Plant ticks per MPC control period (the plant runs at 1 kHz).
-constexpr double kPlantDt = 0.001;
+/// The plant's period (walk::kPlantPeriod, 1 kHz) under the name the services use.
+constexpr double kPlantDt = kPlantPeriod;
+/// Plant ticks per MPC control period.
 int ticksPerControl(double control_period);
 
 /// SupportSchedule <-> FootstepPlan. toSchedule throws std::invalid_argument with the reason if

@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "lipm/plant_period.hpp"
 #include "robot/robot_config.hpp"
 #include "robot/robot_model.hpp"
 
@@ -91,7 +92,7 @@ struct PerturbationReport {
 
 struct PlantConfig {
   std::string robot_config = robot::defaultRobotConfigPath();
-  double dt = 1e-3;                  ///< [s] per step()
+  double dt = kPlantPeriod;          ///< [s] per step()
   double accuracy = 1e-3;            ///< CPodes relative accuracy
   double contact_stiffness = 5e7;    ///< [Pa] Hertz stiffness of soles and ground
   /// [s/m] Hunt-Crossley; 10 left a lightly damped contact mode ringing after each touchdown
