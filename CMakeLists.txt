@@ -36,7 +36,7 @@ foreach(dir
     services/perturbation_injector services/recorder services/walkctl services/report
     services/launcher services/sweep services/viz services/foxglove_bridge
     sim sim/lipm_plant sim/plant sim/models
-    tests/integration tests/bench)
+    tests/support tests/integration tests/bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -20,7 +20,7 @@ target_link_libraries(walk_dds_json PUBLIC walk_dds nlohmann_json::nlohmann_json
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml DESTINATION share/walk/qos)
 
 if(WALK_BUILD_TESTS)
-  walk_gtest(walk_dds_test SOURCES test/dds_test.cc LIBS walk_dds walk_dds_json LABELS dds)
-  walk_gtest(walk_dds_security_test SOURCES test/security_test.cc LIBS walk_dds LABELS "dds;security")
+  walk_gtest(walk_dds_test SOURCES test/dds_test.cc LIBS walk_dds walk_dds_json walk_test_support LABELS dds)
+  walk_gtest(walk_dds_security_test SOURCES test/security_test.cc LIBS walk_dds walk_test_support LABELS "dds;security")
   target_compile_definitions(walk_dds_security_test PRIVATE WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -24,12 +24,6 @@ namespace walk::dds {
 /// std::invalid_argument on a value that is not an integer in [0, 232].
 int domainIdFromEnv();
 
-/// A domain id in [100, 232] that no other process on the machine holds: each call takes an
-/// exclusive flock on /tmp/walk-dds-domains/<id>.lock, released when the process exits. For
-/// tests that run in parallel (scripts: tests/integration/lib/domain.sh, same locks). Throws
-/// std::runtime_error if all are taken.
-int uniqueTestDomainId();
-
 /// Path of the QoS profiles file: `qos_file` if not empty (it must exist), else
 /// deploy/qos/walk_qos.xml searched upwards from the executable's directory, then from the
 /// working directory, then the source tree path known at compile time. Throws std::runtime_error

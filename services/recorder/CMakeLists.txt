@@ -10,5 +10,5 @@ target_link_libraries(walk-recorder PRIVATE walk_recorder_lib walk_realtime CLI1
 install(TARGETS walk-recorder RUNTIME DESTINATION bin)
 
 if(WALK_BUILD_TESTS)
-  walk_gtest(walk_recorder_test SOURCES test/recorder_test.cc LIBS walk_recorder_lib LABELS recorder)
+  walk_gtest(walk_recorder_test SOURCES test/recorder_test.cc LIBS walk_recorder_lib walk_test_support LABELS recorder)
 endif()

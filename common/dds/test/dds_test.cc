@@ -22,12 +22,14 @@
 #include "dds/status_publisher.hpp"
 #include "dds/topics.hpp"
 #include "dds/writer.hpp"
+#include "support/test_domain.hpp"
 
 namespace walk::dds {
 namespace {
 
 using namespace std::chrono_literals;
 using walk::msg::PlantState;
+using walk::testing::uniqueTestDomainId;
 
 PlantState makeState(std::uint64_t i) {
   PlantState s;

@@ -15,6 +15,7 @@
 #include "dds/topics.hpp"
 #include "dds/writer.hpp"
 #include "dds/types.hpp"
+#include "support/test_domain.hpp"
 #include <functional>
 #include <thread>
 
@@ -108,9 +109,9 @@ TEST(SecurityParticipant, UnknownIdentityAndMissingFilesAreClearErrors) {
   const fs::path d = tempDir("files");
   fs::create_directories(d / "identities" / "walk-planner");
   setenv("WALK_SECURITY_DIR", d.c_str(), 1);
-  std::string err = what([] { Participant p("foreign-tool", walk::dds::uniqueTestDomainId()); });
+  std::string err = what([] { Participant p("foreign-tool", walk::testing::uniqueTestDomainId()); });
   EXPECT_NE(err.find("'foreign-tool' has no identity"), std::string::npos) << err;
-  err = what([] { Participant p("walk-planner", walk::dds::uniqueTestDomainId()); });
+  err = what([] { Participant p("walk-planner", walk::testing::uniqueTestDomainId()); });
   EXPECT_NE(err.find("ca.pem"), std::string::npos) << err;
   EXPECT_NE(err.find("make-security.sh"), std::string::npos) << err;
   fs::remove_all(d);
@@ -121,7 +122,7 @@ TEST(SecurityParticipant, SameCaTalksOtherCaAndNoneDoNot) {
   unsetenv("WALK_SECURITY_IDENTITY");
   const fs::path ours = tempDir("ours"), theirs = tempDir("theirs");
   if (!makeSecurity(ours) || !makeSecurity(theirs)) GTEST_SKIP() << "make-security.sh failed (openssl?)";
-  const int domain = walk::dds::uniqueTestDomainId();
+  const int domain = walk::testing::uniqueTestDomainId();
   setenv("WALK_SECURITY_DIR", ours.c_str(), 1);
   Participant plant("walk-lipm-plant", domain);
   Participant estimator("walk-estimator", domain);

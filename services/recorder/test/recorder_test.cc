@@ -14,6 +14,7 @@
 #include "dds/writer.hpp"
 #include "mcap/mcap.hpp"
 #include "recorder.hpp"
+#include "support/test_domain.hpp"
 
 namespace walk::recorder {
 namespace {
@@ -35,7 +36,7 @@ bool stepUntil(Recorder& r, Pred pred, std::chrono::milliseconds timeout = 5000m
 }
 
 TEST(Recorder, KnownAndForeignTopicsWithSchemasAndLateWeakerWriter) {
-  const int domain = dds::uniqueTestDomainId();
+  const int domain = walk::testing::uniqueTestDomainId();
   const std::string out = tempPath("recorder");
   dds::Participant pub("pub", domain);
   dds::Writer<msg::ComState> com(pub, dds::topics::kComState);
@@ -107,7 +108,7 @@ TEST(Recorder, KnownAndForeignTopicsWithSchemasAndLateWeakerWriter) {
 }
 
 TEST(Recorder, TopicFilter) {
-  const int domain = dds::uniqueTestDomainId();
+  const int domain = walk::testing::uniqueTestDomainId();
   const std::string out = tempPath("recorder_filter");
   dds::Participant pub("pub", domain);
   dds::RawWriter a(pub, "keep/me", "foreign::A");
@@ -134,7 +135,7 @@ TEST(Recorder, TopicFilter) {
 }
 
 TEST(Recorder, Ros2ProfileRecordsTheWalkMsgsTypesUnderRos2Names) {
-  const int domain = dds::uniqueTestDomainId();
+  const int domain = walk::testing::uniqueTestDomainId();
   const std::string out = tempPath("recorder_ros2");
   dds::Participant pub("pub", domain);
   dds::Writer<msg::ComState> com(pub, dds::topics::kComState);

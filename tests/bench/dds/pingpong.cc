@@ -16,6 +16,7 @@
 #include "dds/reader.hpp"
 #include "dds/topics.hpp"
 #include "dds/writer.hpp"
+#include "support/test_domain.hpp"
 
 extern char** environ;
 
@@ -53,7 +54,7 @@ double pct(std::vector<double> v, double q) {
 int main(int argc, char** argv) {
   int ticks = 3000;
   int joints = 30;
-  int domain = dds::uniqueTestDomainId();
+  int domain = walk::testing::uniqueTestDomainId();
   bool is_controller = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

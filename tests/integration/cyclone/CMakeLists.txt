@@ -45,7 +45,7 @@ if(NOT WALK_BUILD_TESTS)
 endif()
 add_executable(cyclone_client_test cyclone_client_test.cc)
 walk_warnings(cyclone_client_test)
-target_link_libraries(cyclone_client_test PRIVATE walk_dds walk_dds_json walk_mcap nlohmann_json::nlohmann_json
+target_link_libraries(cyclone_client_test PRIVATE walk_dds walk_dds_json walk_mcap walk_test_support nlohmann_json::nlohmann_json
   GTest::gtest GTest::gtest_main)
 target_compile_definitions(cyclone_client_test PRIVATE
   WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALK_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

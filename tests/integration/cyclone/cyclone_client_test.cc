@@ -20,6 +20,7 @@
 #include "dds/participant.hpp"
 #include "dds/types.hpp"
 #include "mcap/mcap.hpp"
+#include "support/test_domain.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -94,7 +95,7 @@ std::vector<T> recorded(const walk::mcap::McapFile& f, const std::string& topic)
 /// walk-cyclone-client --ros2), the client receiving and commanding it; checks below.
 void clientAgainstSystem(bool ros2) {
   const std::string out = outDir(ros2 ? "cyclone-client-ros2" : "cyclone-client");
-  const int domain = walk::dds::uniqueTestDomainId();
+  const int domain = walk::testing::uniqueTestDomainId();
   // 11 s in real time: the scenario's 2 steps end at 3.0 s, then it stands until the client's
   // push (applied at ~3.8 s) and walk command (first lift-off at ~5.0 s, 3 steps of 0.15 m).
   const std::string scenario = out + "/scenario.yaml";

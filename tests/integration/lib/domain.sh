@@ -1,6 +1,6 @@
 # Source this, then call walk_reserve_domain: sets DOMAIN to a DDS domain id in [100, 232] that
-# no other process holds (same flock files as walk::dds::uniqueTestDomainId()). The lock is held
-# by this shell until it exits.
+# no other process holds (same flock files as walk::testing::uniqueTestDomainId(), tests/support).
+# The lock is held by this shell until it exits.
 walk_reserve_domain() {
   local dir=/tmp/walk-dds-domains d i start
   mkdir -p "$dir" 2>/dev/null; chmod 1777 "$dir" 2>/dev/null
