@@ -23,6 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "dds/domain_lock.hpp"
 #include "dds/naming.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
@@ -392,7 +393,9 @@ int main(int argc, char** argv) {
   double timeout = 0;
   app.add_option("scenario", scenario_file, "scenario YAML")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out, "output folder (default out/<scenario>-<time>)");
-  app.add_option("--domain", domain, "DDS domain id (default: a fresh one from the pid)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain,
+                 "DDS domain id (default: one in 100..232 that no other run on this machine holds, held until the "
+                 "run ends: /tmp/walk-dds-domains)")->check(CLI::Range(0, 232));
   app.add_option("--bin", bin, "folder of the walk-* executables")->check(CLI::ExistingDirectory);
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
   app.add_option("--spin-us", spin_us,
@@ -473,7 +476,9 @@ int main(int argc, char** argv) {
 
   return service::runMain("walk-launch", [&]() -> int {
     const scenario::Scenario sc = scenario::loadScenarioFile(scenario_file);
-    if (domain < 0) domain = 100 + static_cast<int>(getpid() % 120);
+    // Default: a domain no other run on this machine holds, held until this launcher exits (two
+    // walks on one domain read each other's samples). An explicit --domain is the caller's.
+    if (domain < 0) domain = dds::reserveDomain(static_cast<unsigned>(getpid()));
     if (out.empty()) out = "out/" + sc.name + "-" + timestamp();
     if (timeout <= 0) timeout = 60.0 + 20.0 * sc.duration;
     launcher::LaunchOptions lo;

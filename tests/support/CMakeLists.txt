@@ -2,3 +2,4 @@
 add_library(walk_test_support test_domain.cc)
 walk_warnings(walk_test_support)
 target_include_directories(walk_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(walk_test_support PUBLIC walk_dds)

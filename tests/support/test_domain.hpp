@@ -3,8 +3,8 @@
 
 namespace walk::testing {
 
-/// A domain id in [100, 232] that no other process on the machine holds: each call takes an
-/// exclusive flock on /tmp/walk-dds-domains/<id>.lock, released when the process exits (scripts:
+/// A domain id in [100, 232] that no other process on the machine holds, a new one on each call
+/// (dds::reserveDomain: the flock files walk-launch takes too; scripts:
 /// tests/integration/lib/domain.sh, same locks). Throws std::runtime_error if all are taken.
 int uniqueTestDomainId();
 

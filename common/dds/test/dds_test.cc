@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdlib>
+#include <unistd.h>
 #include <functional>
 #include <map>
 #include <memory>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "dds/discovery_monitor.hpp"
+#include "dds/domain_lock.hpp"
 #include "dds/mailbox.hpp"
 #include "dds/naming.hpp"
 #include "dds/options.hpp"
@@ -601,6 +603,31 @@ TEST(Naming, Ros2NamesFollowTheRmwConventionAndMapBack) {
   setNaming(Naming::kDds);
   EXPECT_EQ(wireTopic("plant/state", "walk::msg::PlantState"), "plant/state");
   EXPECT_EQ(plainType("walk_msgs::msg::dds_::PlantState_"), "walk_msgs::msg::dds_::PlantState_");
+}
+
+// Run domains: a domain this process holds is its own (held again: yes) and refused to another
+// process (util-linux flock(1) on the same lock file, an independent implementation); a second
+// reservation gives another domain; the range is checked.
+TEST(DomainLock, AHeldDomainIsRefusedToAnotherProcessUntilThisOneExits) {
+  const int d = reserveDomain(static_cast<unsigned>(getpid()));
+  EXPECT_GE(d, kFirstRunDomain);
+  EXPECT_LE(d, kLastRunDomain);
+  EXPECT_TRUE(holdDomain(d));
+  const int e = reserveDomain(static_cast<unsigned>(getpid()));
+  EXPECT_NE(e, d);
+  const std::string lock = "/tmp/walk-dds-domains/" + std::to_string(d) + ".lock";
+  if (std::system("command -v flock > /dev/null 2>&1") != 0) GTEST_SKIP() << "no flock(1) on this machine";
+  EXPECT_NE(std::system(("flock -n " + lock + " true").c_str()), 0) << "another process took " << lock;
+  // A domain nobody holds is free to another process.
+  int free_domain = -1;
+  for (int k = kFirstRunDomain; k <= kLastRunDomain && free_domain < 0; ++k) {
+    if (k == d || k == e) continue;
+    const std::string f = "/tmp/walk-dds-domains/" + std::to_string(k) + ".lock";
+    if (std::system(("flock -n " + f + " true").c_str()) == 0) free_domain = k;
+  }
+  EXPECT_GE(free_domain, 0);
+  EXPECT_THROW(holdDomain(kLastRunDomain + 1), std::invalid_argument);
+  EXPECT_THROW(holdDomain(-1), std::invalid_argument);
 }
 
 }  // namespace

@@ -54,7 +54,9 @@ fi
 [ "$MODE" = intruder ] || fail "mode: expected walk or intruder, got '$MODE'"
 # The intruders' own credentials: a second CA with the same identity names.
 "$SRC/deploy/security/make-security.sh" "$WORK/rogue" > /dev/null 2>&1 || fail "rogue make-security.sh"
-DOMAIN=$(( 100 + ($$ % 120) ))
+# A domain no other run holds (tests/integration/lib/domain.sh), held by this shell until it exits.
+source "$(dirname "${BASH_SOURCE[0]}")/../lib/domain.sh"
+walk_reserve_domain || fail "no free DDS domain"
 # The canonical walk, then standing until 30 s: a secure discovery on a loaded machine can take
 # longer than the walk's 10 s before the authorized push is written (it was then acknowledged by a
 # plant already past its last tick, and never applied).
