@@ -341,6 +341,8 @@ reference::Outcome WbcService::onLost(std::uint64_t k, double t, double waited) 
     ref_.y(0) += off.y();
     ref_.offset(0, 0) += off.x();
     ref_.offset(1, 0) += off.y();
+    std::fprintf(stderr, "walk-wbc: the CoP tracking's CoM offset (%.4f, %.4f) m goes into the fallback's reference\n",
+                 off.x(), off.y());
   }
   std::ostringstream os;
   os.precision(3);
@@ -353,11 +355,6 @@ reference::Outcome WbcService::onLost(std::uint64_t k, double t, double waited) 
      << " s, then resting in double support over (" << ref_.rest_goal.x() << ", " << ref_.rest_goal.y() << ")";
   status_.publishError(dds::status::kDegraded, os.str());
   std::fprintf(stderr, "walk-wbc: FALLBACK at t = %.3f s: %s\n", t, os.str().c_str());
-  if (opt_.cop_tracking) {
-    const auto& c = wbc_.copTracking();
-    std::fprintf(stderr, "walk-wbc: CoP tracking at the fallback: CoM offset (%.4f, %.4f) m, feet pitch (%.4f, %.4f) roll (%.4f, %.4f) rad\n",
-                 c.com_offset.x(), c.com_offset.y(), c.foot[0].pitch, c.foot[1].pitch, c.foot[0].roll, c.foot[1].roll);
-  }
   return o;
 }
 
