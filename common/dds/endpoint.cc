@@ -40,8 +40,9 @@ eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
 }
 
 /// The participant's deadline of the exclusive-ownership streams (mpc/com_plan) in place of the
-/// QoS file's 50 ms, for writers and readers alike (walk-launch --realtime sets it: a hot standby
-/// then takes over after that much silence of the primary) [s]; 0: the QoS file's.
+/// QoS file's (writers 50 ms, the controllers' readers 100 ms), one value for writers and readers
+/// alike (walk-launch --realtime sets it: a hot standby then takes over after that much silence
+/// of the primary) [s]; 0: the QoS file's.
 double ownedDeadlineOverride(const Participant& participant) {
   return participant.options().owned_deadline_ms * 1e-3;
 }

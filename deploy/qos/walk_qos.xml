@@ -87,9 +87,16 @@
     </data_reader>
 
     <!-- mpc/com_plan: a state stream with EXCLUSIVE ownership, so a hot-standby MPC (lower
-         strength) takes over when the primary stops. The reader's deadline (50 ms wall time) is
-         how long a silent owner keeps the stream; in lockstep the plans come well under 1 ms
-         apart, and the MPC repeats its last plan while the pipeline waits.
+         strength) takes over when the primary stops. A reader's deadline is how long a silent owner
+         keeps the stream; in lockstep the plans come well under 1 ms apart, and the MPC repeats
+         its last plan (every 20 ms) while the pipeline waits. The writer offers 50 ms, which the
+         observers (recorder, walk-viz, the Foxglove bridge) take from discovery; the controllers'
+         readers (this profile) ask for 100 ms. So in lockstep an observer has replaced the dead
+         owner about 50 ms before the controller takes the standby's repeated plan and the walk
+         moves on: with one deadline for all, a recorder whose timer fired a little after the
+         controller's had no repeat left to take, and the recording lacked the hand-over's plan.
+         (walk-launch's real time sets one deadline for both, WALK_OWNED_DEADLINE_MS: there the
+         plant runs on and the hand-over drops plans for every reader anyway.)
          The writer keeps its history for late joiners (TRANSIENT_LOCAL, as the state streams):
          a reader's side may report the match before the writer's side has it, and a VOLATILE
          writer sends nothing to a reader it has not matched yet (the recorder lost the first
@@ -126,7 +133,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <ownership><kind>EXCLUSIVE</kind></ownership>
-        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>5</sec><nanosec>0</nanosec></lease_duration>

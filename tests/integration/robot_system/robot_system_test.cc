@@ -246,9 +246,28 @@ TEST(RobotSystem, HotStandbyTakesOverDuringThePushRecovery) {
   std::printf("standby: %zu plan ticks recorded; failover (plan 2545 -> 2550) %.1f ms wall; longest gap between new "
               "plans %.1f ms after tick %llu\n",
               first_seen.size(), failover_ms, static_cast<double>(gap) / 1e6, static_cast<unsigned long long>(gap_tick));
-  // README: 50-69 ms in lockstep (the readers' 50 ms deadline, then the next MPC tick).
+  // README: 50-69 ms in lockstep (the observers' 50 ms deadline, then the standby's next repeat).
   EXPECT_GT(failover_ms, 45.0);
   EXPECT_LT(failover_ms, 150.0);
+  // The walk moves on (the plant's state after the hand-over tick) only once the controller has
+  // taken the standby's plan, after its readers' 100 ms deadline: the recorder had the hand-over's
+  // plan well before (README: 114 ms, about 50 ms after the recording's first copy).
+  std::uint64_t resumed = 0;
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kPlantState) continue;
+    walk::msg::PlantState s;
+    if (walk::dds::decodeCdr(m.data, s) && s.tick() == 2551) {
+      resumed = m.log_time;
+      break;
+    }
+  }
+  ASSERT_GT(resumed, first_seen.at(2545));
+  const double resumed_ms = static_cast<double>(resumed - first_seen.at(2545)) / 1e6;
+  std::printf("standby: the walk's next state %.1f ms after plan 2545, %.1f ms after the recording's first 2550\n",
+              resumed_ms, resumed_ms - failover_ms);
+  EXPECT_GT(resumed_ms, 95.0);
+  EXPECT_GT(resumed_ms - failover_ms, 20.0);
 }
 
 // Lockstep makes a run a function of its inputs: two runs give the same CoM trajectory. The
