@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# A pushed robot walk launched twice in lockstep: once with the Foxglove bridge, a slow client
-# (subscribed to every channel, then reading nothing) and a client that disconnects mid-run three
-# times; once without the bridge. The two walks must be the same (ground-truth CoM at every tick
+# A pushed robot walk launched twice in lockstep: once with everything for Foxglove on (walk-viz's
+# 3D scene, the bridge, a slow client subscribed to every channel and then reading nothing, a
+# client that disconnects mid-run three times); once with all of it off (no bridge, --viz off).
+# The two walks must be the same (ground-truth CoM at every tick
 # to 1e-9 m, walk-compare-com), the slow client must have lost messages (the bridge dropped them
 # rather than wait), and every client must have done what it says. The lockstep wall time per tick
 # of both runs is printed (a measurement, not a check: see deploy/foxglove/bench-bridge.sh).
@@ -52,9 +53,12 @@ kill "$SLOW" 2>/dev/null
 wait "$SLOW" 2>/dev/null
 PIDS=()
 [ $RC -eq 0 ] || { echo "FAIL: walk-launch with the bridge exited $RC"; tail -20 "$WORK/with.log"; exit 1; }
-"$BIN/walk-launch" "$WORK/bridge-walk.yaml" --out "$WORK/without" --domain "$DOMAIN" > "$WORK/without.log" 2>&1
+"$BIN/walk-launch" "$WORK/bridge-walk.yaml" --out "$WORK/without" --domain "$DOMAIN" --viz off > "$WORK/without.log" 2>&1
 RC=$?
 [ $RC -eq 0 ] || { echo "FAIL: walk-launch without the bridge exited $RC"; tail -20 "$WORK/without.log"; exit 1; }
+# The two runs are what they say: the scene recorded with, nothing of walk-viz without.
+grep -q "walk-viz" "$WORK/with/pids.txt" || { echo "FAIL: walk-viz did not run with the bridge"; exit 1; }
+if grep -q "walk-viz" "$WORK/without/pids.txt"; then echo "FAIL: walk-viz ran with --viz off"; exit 1; fi
 FAIL=0
 echo "slow client: $(cat "$WORK/slow.out")"
 echo "disconnecting client: $(tr '\n' ' ' < "$WORK/drop.out")"
