@@ -91,6 +91,13 @@ ParticipantOptions optionsFromEnvironment() {
   return o;
 }
 
+ParticipantOptions optionsFromEnvironment(int domain, bool no_shm) {
+  ParticipantOptions o = optionsFromEnvironment();
+  if (domain >= 0) o.domain_id = domain;
+  o.no_shm = o.no_shm || no_shm;
+  return o;
+}
+
 Naming namingFromEnvironment() {
   const std::string v = env("WALK_DDS_NAMING");
   if (v.empty() || v == "dds") return Naming::kDds;

@@ -40,6 +40,10 @@ struct ParticipantOptions {
 /// value on anything else. Setup-only.
 ParticipantOptions optionsFromEnvironment();
 
+/// optionsFromEnvironment() under a program's own flags: a domain >= 0 replaces WALK_DOMAIN_ID's,
+/// and no_shm turns shared memory off whatever WALK_DDS_NO_SHM says. Setup-only.
+ParticipantOptions optionsFromEnvironment(int domain, bool no_shm);
+
 /// WALK_DDS_NAMING, the process-wide wire naming (naming.hpp): unset, "" or "dds": kDds; "ros2":
 /// kRos2. Throws std::invalid_argument naming the variable and the value on anything else.
 Naming namingFromEnvironment();

@@ -18,21 +18,12 @@ std::uint64_t nowNs() {
                                         .count());
 }
 
-/// The options of both participants: the environment's, with the configuration's domain and
-/// transport on top.
-dds::ParticipantOptions participantOptions(const BridgeConfig& c) {
-  dds::ParticipantOptions o = dds::optionsFromEnvironment();
-  if (c.domain >= 0) o.domain_id = c.domain;
-  o.no_shm = o.no_shm || c.no_shm;
-  return o;
-}
-
 }  // namespace
 
 Bridge::Bridge(const BridgeConfig& config)
     : config_(config),
-      participant_("walk-foxglove-bridge", participantOptions(config)),
-      status_participant_("walk-foxglove-bridge-status", participantOptions(config)),
+      participant_("walk-foxglove-bridge", dds::optionsFromEnvironment(config.domain, config.no_shm)),
+      status_participant_("walk-foxglove-bridge-status", dds::optionsFromEnvironment(config.domain, config.no_shm)),
       monitor_(participant_),
       status_(status_participant_, "walk-foxglove-bridge"),
       server_(config.server) {

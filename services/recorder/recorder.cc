@@ -75,23 +75,10 @@ std::string offeredQosProfilesYaml(const std::vector<dds::DiscoveredEndpoint>& w
   return os.str();
 }
 
-namespace {
-
-/// The options of both participants: the environment's, with the configuration's domain and
-/// transport on top.
-dds::ParticipantOptions participantOptions(const RecorderConfig& c) {
-  dds::ParticipantOptions o = dds::optionsFromEnvironment();
-  if (c.domain >= 0) o.domain_id = c.domain;
-  o.no_shm = o.no_shm || c.no_shm;
-  return o;
-}
-
-}  // namespace
-
 Recorder::Recorder(const RecorderConfig& config)
     : config_(config),
-      participant_("walk-recorder", participantOptions(config)),
-      status_participant_("walk-recorder-status", participantOptions(config)),
+      participant_("walk-recorder", dds::optionsFromEnvironment(config.domain, config.no_shm)),
+      status_participant_("walk-recorder-status", dds::optionsFromEnvironment(config.domain, config.no_shm)),
       monitor_(participant_),
       status_(status_participant_, "walk-recorder") {
   status_.publish(dds::status::kStarting);

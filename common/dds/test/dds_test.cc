@@ -161,6 +161,24 @@ TEST(Options, GoodValuesParse) {
   EXPECT_EQ(p.domain_id, 232);
 }
 
+// A program's --domain and --no-shm over the environment: the domain replaces WALK_DOMAIN_ID's
+// unless it is negative (not given); --no-shm can turn shared memory off, never back on.
+TEST(Options, ProgramFlagsOverTheEnvironment) {
+  ScopedEnv env;
+  env.set("WALK_DOMAIN_ID", "17");
+  env.set("WALK_DDS_NO_SHM", "0");
+  env.set("WALK_DDS_SPIN_US", "250");
+  EXPECT_EQ(optionsFromEnvironment(-1, false).domain_id, 17);
+  EXPECT_EQ(optionsFromEnvironment(42, false).domain_id, 42);
+  EXPECT_FALSE(optionsFromEnvironment(42, false).no_shm);
+  EXPECT_TRUE(optionsFromEnvironment(42, true).no_shm);
+  EXPECT_EQ(optionsFromEnvironment(42, true).spin_us, 250);  // the rest from the environment
+  env.set("WALK_DDS_NO_SHM", "1");
+  EXPECT_TRUE(optionsFromEnvironment(-1, false).no_shm);
+  env.set("WALK_DOMAIN_ID", "x");
+  EXPECT_NE(optionsError([] { optionsFromEnvironment(42, false); }).find("WALK_DOMAIN_ID"), std::string::npos);
+}
+
 // A bad value is an error naming the variable and the value, not a silent default (std::atol
 // read "12x" as 12 and "abc" as 0).
 TEST(Options, BadValuesNameTheVariable) {
