@@ -193,6 +193,8 @@ TEST(LipmSystem, UnrelatedParticipantTopicIsRecorded) {
   }
   const auto r = launch.wait(90);
   ASSERT_FALSE(r.timed_out) << r.output;
+  // A foreign participant's topic changes nothing for the walk: it completes and survives.
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   const auto f = walk::mcap::readMcap(out + "/run.mcap");
   std::uint64_t got = 0;
   for (const auto& m : f.messages) {
@@ -310,7 +312,7 @@ TEST(LipmSystem, HotStandbyTakesOverWhenThePrimaryIsKilled) {
     for (std::size_t k = 0; k < rows.size(); ++k)
       worst = std::max({worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")),
                         std::fabs(ev.samples.at(5 * k).x(0) - rows[k].at("com_x"))});
-    // README: 5e-11 m; 1e-8 leaves a margin.
+    // README: 5e-10 m (both axes); 1e-8 leaves a margin of 20.
     EXPECT_LT(worst, 1e-8);
     // The failover: from the last new plan received by the time of the kill (one still in flight
     // arrives within a few ms) to the next new plan, the standby's, in the recorder's wall clock.
@@ -396,14 +398,18 @@ void recorderKilledMidRun(const std::string& name, bool udp_only) {
   ASSERT_FALSE(r.timed_out) << r.output;
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("RECORDER RESTART"), std::string::npos) << r.output;
-  // The killed recorder's file reads back up to at most 100 ms before the kill.
+  // The killed recorder's file reads back to shortly before the kill: what is lost is what was
+  // not written out yet, the stdio buffer (a few ms of this run's samples) and at most one
+  // 5 ms pass of the recorder; the 100 ms flush period only bounds a quiet stream's loss.
   const auto first = walk::mcap::readMcap(out + "/run.mcap");
   ASSERT_FALSE(first.messages.empty());
   std::uint64_t last = 0;
   for (const auto& m : first.messages) last = std::max<std::uint64_t>(last, m.log_time);
   const double lag_ms = (static_cast<double>(kill_ns) - static_cast<double>(last)) / 1e6;
   std::printf("recorder killed: its file ends %.1f ms before the kill\n", lag_ms);
-  EXPECT_LT(lag_ms, 100.0 + 20.0);  // 100 ms flush period, plus the scheduling of a loaded machine
+  // README: 1-10 ms (measured 1.3 and 6.1 ms beside the two hogs; the recorder runs SCHED_FIFO
+  // above them); a margin of 3.
+  EXPECT_LT(lag_ms, 30.0);
   // The new file holds every plant tick from its first to the run's last (6000), none twice.
   const auto second = walk::mcap::readMcap(out + "/run-1.mcap");
   EXPECT_FALSE(second.truncated);
