@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "lipm/mpc.hpp"
@@ -100,21 +101,60 @@ Qp15 buildQp15(const MpcParams& mp, const SupportSchedule& sched, std::int64_t t
   return q;
 }
 
+// Whether the jerks J from the state s0 are the optimum of q by its KKT conditions: feasible, and
+// d_i j_i + the sum of the active rows' multipliers times their gradients = 0 with multipliers of
+// the right sign (found by least squares on the active rows). Empty if they hold, else why not;
+// `active` counts the active rows.
+std::string kktViolation(const Qp15& q, const State& s0, const Eigen::VectorXd& J, int& active) {
+  const auto n = static_cast<Eigen::Index>(q.d.size());
+  const Eigen::VectorXd z = q.Px * s0 + q.Pu * J;
+  std::vector<Eigen::Index> act;
+  std::vector<double> sign;
+  active = 0;
+  for (Eigen::Index r = 0; r < z.size(); ++r) {
+    if (z(r) < q.lo(r) - 1e-9 || z(r) > q.hi(r) + 1e-9) return "row " + std::to_string(r) + " violated";
+    if (q.hi(r) - z(r) < 1e-9) {
+      act.push_back(r);
+      sign.push_back(1.0);
+    } else if (z(r) - q.lo(r) < 1e-9) {
+      act.push_back(r);
+      sign.push_back(-1.0);
+    }
+  }
+  active = static_cast<int>(act.size());
+  Eigen::VectorXd grad(n);
+  for (Eigen::Index i = 0; i < n; ++i) grad(i) = q.d[static_cast<std::size_t>(i)] * J(i);
+  Eigen::VectorXd resid = grad;
+  if (!act.empty()) {
+    Eigen::MatrixXd G(n, static_cast<Eigen::Index>(act.size()));
+    for (std::size_t c = 0; c < act.size(); ++c)
+      G.col(static_cast<Eigen::Index>(c)) = sign[c] * q.Pu.row(act[c]).transpose();
+    const Eigen::VectorXd mu = G.completeOrthogonalDecomposition().solve(-grad);
+    resid += G * mu;
+    if (mu.minCoeff() < -1e-9 * (1 + mu.cwiseAbs().maxCoeff())) return "a multiplier of the wrong sign";
+  }
+  if (resid.cwiseAbs().maxCoeff() >= 1e-8 * (1 + grad.cwiseAbs().maxCoeff())) return "not stationary";
+  return "";
+}
+
 TEST(Mpc, EveryQpOfTheWalkIsProblem15ByItsKktConditions) {
   // The qp closed loop with a 1% push; at every tick the MPC's jerk sequence (from its predicted
-  // horizon: j_i = (a_{i+1} - a_i) / d_i) must be the optimum of (15) built above: feasible, and
-  // d_i j_i + sum of active rows' multipliers times their gradients = 0 with multipliers of the
-  // right sign (found by least squares on the active rows).
+  // horizon: j_i = (a_{i+1} - a_i) / d_i) must be the optimum of (15) built above. The check can
+  // fail: the same jerks against (15) with the inset 1 mm larger or smaller must fail it at
+  // every tick where a bound is active.
   auto mp = MpcParams::defaults(Scheme::Qp);
   const SupportSchedule sched = makeWalk(WalkParams{});
   Mpc mpc(mp);
   mpc.setSchedule(sched);
+  MpcParams tighter = mp, looser = mp;
+  tighter.inset += 0.001;
+  looser.inset -= 0.001;
   State x = State::Zero(), y = State::Zero();
   MpcResult out;
   Push push;
   push.fraction = 0.01;
   push.direction = -1;
-  int checked = 0, active_rows = 0;
+  int checked = 0, active_rows = 0, with_active = 0, mutants_passed = 0;
   for (std::int64_t k = 0; k < 2000; ++k) {
     if (k == 500) y(1) += push.deltaV(9.81);
     ASSERT_EQ(mpc.step(k, x, y, out), MpcStatus::Ok) << "tick " << k;
@@ -128,41 +168,30 @@ TEST(Mpc, EveryQpOfTheWalkIsProblem15ByItsKktConditions) {
         const auto& a = axis == Axis::X ? h.x : h.y;
         J(i) = (a[static_cast<std::size_t>(i + 1)](2) - a[static_cast<std::size_t>(i)](2)) / q.d[static_cast<std::size_t>(i)];
       }
-      const Eigen::VectorXd z = q.Px * s0 + q.Pu * J;
-      std::vector<Eigen::Index> act;
-      std::vector<double> sign;
-      for (Eigen::Index r = 0; r < z.size(); ++r) {
-        ASSERT_GE(z(r), q.lo(r) - 1e-9) << "tick " << k << " row " << r;
-        ASSERT_LE(z(r), q.hi(r) + 1e-9) << "tick " << k << " row " << r;
-        if (q.hi(r) - z(r) < 1e-9) {
-          act.push_back(r);
-          sign.push_back(1.0);
-        } else if (z(r) - q.lo(r) < 1e-9) {
-          act.push_back(r);
-          sign.push_back(-1.0);
+      int active = 0;
+      ASSERT_EQ(kktViolation(q, s0, J, active), "") << "tick " << k << (axis == Axis::X ? " x" : " y");
+      active_rows += active;
+      ++checked;
+      if (active == 0) continue;
+      ++with_active;
+      for (const MpcParams* m : {&tighter, &looser}) {
+        int unused = 0;
+        if (kktViolation(buildQp15(*m, sched, k, axis), s0, J, unused).empty()) {
+          ++mutants_passed;
+          ADD_FAILURE() << "tick " << k << ": the jerks are also optimal with the inset " << 1e3 * m->inset << " mm";
         }
       }
-      Eigen::VectorXd grad(mp.N);
-      for (int i = 0; i < mp.N; ++i) grad(i) = q.d[static_cast<std::size_t>(i)] * J(i);
-      Eigen::VectorXd resid = grad;
-      if (!act.empty()) {
-        Eigen::MatrixXd G(mp.N, static_cast<Eigen::Index>(act.size()));
-        for (std::size_t c = 0; c < act.size(); ++c)
-          G.col(static_cast<Eigen::Index>(c)) = sign[c] * q.Pu.row(act[c]).transpose();
-        const Eigen::VectorXd mu = G.completeOrthogonalDecomposition().solve(-grad);
-        resid += G * mu;
-        ASSERT_GE(mu.minCoeff(), -1e-9 * (1 + mu.cwiseAbs().maxCoeff())) << "tick " << k << ": a multiplier of the wrong sign";
-        active_rows += static_cast<int>(act.size());
-      }
-      ASSERT_LT(resid.cwiseAbs().maxCoeff(), 1e-8 * (1 + grad.cwiseAbs().maxCoeff())) << "tick " << k << ": not stationary";
-      ++checked;
     }
     x = integrate(x, out.jerk_x, mp.control_period);
     y = integrate(y, out.jerk_y, mp.control_period);
   }
+  std::printf("%d QPs checked, %d with active bounds (%d active rows); the inset changed by 1 mm: %d of %d still "
+              "optimal\n", checked, with_active, active_rows, mutants_passed, 2 * with_active);
   EXPECT_EQ(checked, 4000);
   // The constraints bind (pure jerk minimization rides the limits), or the test proves little.
   EXPECT_GT(active_rows, 1000);
+  EXPECT_GT(with_active, 1000);
+  EXPECT_EQ(mutants_passed, 0);
 }
 
 // The smallest margin of the CoP inside the inset bounds at every 1 ms of a closed loop whose
