@@ -511,7 +511,13 @@ TEST(RobotSystem, PushLimitsAgreeWithThePhysicalLimit) {
     f.close();
     const auto r = run({kSrc + "/deploy/launch.sh", out + "/" + name + ".yaml", "--out", out + "/" + name}, 240,
                        out + "/" + name + ".txt");
-    return walk::sim::evaluateRobotRecording(out + "/" + name + "/run.mcap");
+    // A fall is a verdict (exit 4), a failed run is not: a run that did not complete cannot stand
+    // for a fall.
+    EXPECT_FALSE(r.timed_out) << r.output;
+    const auto e = walk::sim::evaluateRobotRecording(out + "/" + name + "/run.mcap");
+    EXPECT_EQ(r.exit_code, e.survived ? 0 : 4) << r.output;
+    EXPECT_FALSE(e.truncated) << name;
+    return e;
   };
   const auto at_sweep = pushed(0.065, "sweep-limit");
   EXPECT_TRUE(at_sweep.survived) << at_sweep.reason;
