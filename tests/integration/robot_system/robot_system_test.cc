@@ -193,9 +193,9 @@ TEST(RobotSystem, EstimatorTracksGroundTruthOnARecordedWalk) {
               1e3 * e.rms_com_position, 1e3 * e.max_com_position, 1e2 * e.rms_com_velocity, 1e2 * e.max_com_velocity, n);
   EXPECT_GT(n, 9900u);
   EXPECT_FALSE(e.fell);
-  // README: RMS 1.7 mm and 2.8 mm/s on this (lockstep, repeatable) walk; about 40% of margin.
-  EXPECT_LT(e.rms_com_position, 0.0025);
-  EXPECT_LT(e.rms_com_velocity, 0.004);
+  // README: RMS 1.4 mm and 2.1 mm/s on this (lockstep, repeatable) walk; about 40% of margin.
+  EXPECT_LT(e.rms_com_position, 0.0020);
+  EXPECT_LT(e.rms_com_velocity, 0.0030);
 }
 
 // Hot standby on the robot: the primary MPC kills itself 50 ms after the push of the main
@@ -359,12 +359,13 @@ TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
   ASSERT_NE(at, std::string::npos) << wbc_log;
   const double t_fallback = std::stod(wbc_log.substr(at + 16));
   // Lockstep: no wall-clock deadline; the dead MPC's writer loses its liveliness after its lease
-  // (deploy/qos/walk_qos.xml: 5 s, asserted every 0.5 s).
+  // (deploy/qos/walk_qos.xml: 5 s, asserted every 0.5 s), so 4.5-5 s after the kill (README:
+  // 4.99-5.01 s); the upper bound leaves a loaded machine 1.5 s.
   const auto lost = wbc_log.find("writer lost, after ");
   ASSERT_NE(lost, std::string::npos) << wbc_log;
   const double waited = std::stod(wbc_log.substr(lost + 19));
   std::printf("MPC dead at t = %.3f s: walk-wbc told it after %.2f s of wall time\n", die_at, waited);
-  EXPECT_GT(waited, 4.0);
+  EXPECT_GT(waited, 4.4);
   EXPECT_LT(waited, 6.5);
   // The recording: the last plan, and walk-wbc's degraded status with the reason.
   const auto f = walk::mcap::readMcap(out + "/run.mcap");
@@ -395,7 +396,10 @@ TEST_P(MpcLoss, WithoutStandbyTheControllerBringsTheRobotToRest) {
               e.final_com_speed, e.final_feet[0].x(), e.final_feet[0].y(), e.final_feet[1].x(), e.final_feet[1].y());
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.ticks_outside_support, 0u) << "min margin " << e.min_support_margin;
-  EXPECT_LT(e.final_com_speed, 0.05);
+  // README (lockstep, repeatable): CoP margin 12.5 mm, CoM speed at the end 0.01 cm/s (3.6 s) and
+  // 1.56 cm/s (6.55 s); 2.5 mm and 4 mm/s of margin.
+  EXPECT_GT(e.min_support_margin, 0.010);
+  EXPECT_LT(e.final_com_speed, 0.02);
   ASSERT_FALSE(e.ticks.empty());
   EXPECT_EQ(e.ticks.back().feet_in_contact, 2) << "not in double support at the end";
   EXPECT_TRUE(e.survived) << e.reason;
