@@ -74,8 +74,8 @@ TEST_P(RobotPush, SurvivesTwoPointsBelowItsLimitFallsThreeAbove) {
 INSTANTIATE_TEST_SUITE_P(Schemes, RobotPush,
                          ::testing::Combine(::testing::Values("tracking", "preview", "qp", "adaptive"),
                                             ::testing::Values(1, -1)),
-                         [](const auto& info) {
-                           return std::get<0>(info.param) + (std::get<1>(info.param) > 0 ? "PlusY" : "MinusY");
+                         [](const auto& p) {
+                           return std::get<0>(p.param) + (std::get<1>(p.param) > 0 ? "PlusY" : "MinusY");
                          });
 
 // Physics is the referee of the locked limits (README, "Pushes on the robot"): with its footsteps
