@@ -54,13 +54,11 @@ struct MpcParams {
   bool predict_horizon = true;    ///< fill the predicted horizon every step
   /// Which CoM acceleration the walk-mpc service feeds back (position and velocity are always the
   /// measured ones): false = the measured one (estimator, from the ankle wrenches), true = the
-  /// model's, predicted by the previous plan. Scenario files choose (mpc.acceleration: auto =
-  /// model for qp on the robot, measured otherwise): on the robot the measured acceleration
-  /// carries the multibody CoP, which differs from the plan's by the tracking error (3-5 cm here);
-  /// the QP's first-interval bounds then start outside the inset and the problem is infeasible
-  /// (relaxed, then the robot falls), while preview's gain on the measured acceleration is what
-  /// holds the robot (with the model's it falls). On the reduced plant the measured one is exact
-  /// and the model's would drift from it whenever a late plan makes the plant hold its jerk.
+  /// model's, predicted by the previous plan. Scenario files choose (`mpc.acceleration`; `auto`:
+  /// scenario::autoModelAcceleration). Why it matters: the measured acceleration carries the
+  /// multibody CoP, which differs from the plan's by the tracking error, so the QP's
+  /// first-interval bounds can start outside the inset; on the reduced plant the measured one is
+  /// exact. The measurements behind the choice: README, "The distributed system on the robot".
   bool model_acceleration = false;
   qp::Settings qp;
   /// adaptive: the footholds' and timing's limits, and the cost weights.

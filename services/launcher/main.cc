@@ -93,12 +93,12 @@ void prepareSecurity(const std::string& dir, const std::string& bin, const std::
   }
 }
 
-/// With DDS Security, starts are serialized: Fast DDS 2.9.1 left a pair of participants whose
-/// authentication handshakes overlapped unmatched for good in about one run of three (measured
-/// with tests/integration/security/mesh_probe.cc). Waits until the launcher has authenticated
-/// every participant of the child `name` (the recorder has two), then lets the child finish its
-/// handshakes with the others. Gives up after 15 s (the run then fails on the services' own
-/// startup timeouts, with their messages).
+/// With DDS Security, starts are serialized, because Fast DDS 2.9.1 can leave two participants
+/// whose authentication handshakes overlap unmatched for good (tests/integration/security/
+/// mesh_probe.cc reproduces it). Waits until the launcher has authenticated every participant of
+/// the child `name` (the recorder has two), then lets the child finish its handshakes with the
+/// others. Gives up after 15 s (the run then fails on the services' own startup timeouts, with
+/// their messages).
 void awaitAuthenticated(const dds::Participant& participant, const std::string& name, pid_t pid) {
   const std::size_t want = name == "walk-recorder" ? 2 : 1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
@@ -262,8 +262,8 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
       if (action == launcher::OnDeath::Finish) break;
       if (action == launcher::OnDeath::Restart) {
         // What the dead recorder wrote reads back up to its last flush; the new one records from
-        // its own start (--live): asking the writers for their kept history while they publish at
-        // 1 kHz stalled the fast streams for good on a loaded machine (README, "Recorder restart").
+        // its own start (--live), without asking the writers for their kept history, which they
+        // would have to resend while they publish at 1 kHz (README, "Known problems").
         const std::string next = run.path("run-" + std::to_string(++recorder_restarts) + ".mcap");
         launcher::ProcessSpec spec = c.spec;
         spec.argv = {spec.argv.front(), "--domain", std::to_string(run.opt.domain), "--out", next, "--live", "--verbose"};
@@ -345,10 +345,10 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
   return 0;
 }
 
-/// With DDS Security, Fast DDS 2.9.1 now and then leaves a pair of endpoints unmatched for good
-/// (the services then fail at start-up with "secure matching incomplete" or their startup
-/// timeout): such a run is started again from scratch, up to 3 attempts, the failed attempt's
-/// logs kept in attempt-N/. Without security: one attempt.
+/// With DDS Security, Fast DDS 2.9.1 can leave a pair of endpoints unmatched for good (the
+/// services then fail at start-up with "secure matching incomplete" or their startup timeout):
+/// such a run is started again from scratch, up to 3 attempts, the failed attempt's logs kept in
+/// attempt-N/. Without security: one attempt.
 int runAttempts(RunContext& run) {
   // The launcher's own view of the run: statuses, for progress and failures; destroyed before the
   // last shared-memory cleanup, so that its own segments go too.

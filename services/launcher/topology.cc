@@ -18,9 +18,9 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   if (o.foxglove_port > 65535) throw std::invalid_argument("--foxglove " + std::to_string(o.foxglove_port) + ": not a TCP port (0..65535)");
   Topology t;
   t.robot = sc.plant.type == "robot";
-  // Measured (README, "Real time on a loaded machine"): on the robot, SCHED_FIFO made the pushed
-  // walk with a hot standby fall 2 of 3 times where normal scheduling walked 3 of 3; on the
-  // reduced plant FIFO keeps a restarted recorder gap-free beside two CPU hogs.
+  // SCHED_FIFO by default on the reduced plant (it keeps a restarted recorder gap-free beside
+  // other load), normal scheduling on the robot, where it walks more reliably (the measurements:
+  // README, "Real time on a loaded machine").
   t.rt_priority = o.rt_priority >= 0 ? o.rt_priority : (t.robot ? 0 : 80);
   if (t.rt_priority > 0 && t.rt_priority < 11) throw std::invalid_argument("--rt-priority must be 0 or 11..99");
   const bool fifo = o.realtime && t.rt_priority > 0;
@@ -77,9 +77,8 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     P.push_back({"walk-wbc", {exe("walk-wbc"), "--domain", dom, "--scenario", scen}, Role::Controller, {}});
     // Real time: an MPC tick's plan may be late by mpc/com_plan's deadline; with a standby, by the
     // ownership hand-over too, which must not look like a dead MPC.
-    // Real time: the dynamics filter off (its lookahead doubles the controller's tick, 94 -> 182 us,
-    // and on this 2-core machine a real-time hot-standby run fell with it; --wbc-arg=--dynamics-filter
-    // turns it on).
+    // Real time: the dynamics filter off, because its lookahead doubles the controller's tick
+    // (README, "Benchmarks"); --wbc-arg=--dynamics-filter turns it on.
     if (o.realtime)
       P.back().argv.insert(P.back().argv.end(), {"--plan-deadline", o.standby ? "0.15" : "0.05", "--plan-wait", "0.0005",
                                                  "--no-dynamics-filter"});

@@ -75,8 +75,7 @@ class VizService {
   /// Serialized states, one per scene slot (tick / period_ticks) of the last 64 slots (the
   /// slot's earliest state that came), so a scene poses the robot with the encoders of its own
   /// ground-truth tick, or the newest earlier ones, even when walk-viz runs up to 64 slots (1.28 s
-  /// at the default 20 ticks) behind the stream: a ring of single ticks was overwritten after
-  /// 64 ms, and a late walk-viz (nice 19 on a loaded machine) drew scenes without the robot.
+  /// at the default 20 ticks) behind the stream (a ring of single ticks would cover only 64 ms).
   struct HeldState {
     dds::RawSample raw;
     std::uint64_t tick = 0;

@@ -46,8 +46,7 @@ struct PlantServiceOptions {
   double stop_after_fall = 0.5;
   double imu_noise = 0.0;            ///< scale of the IMU noise (1: 1 mrad, 2 mrad/s, 0.02 m/s^2)
   std::uint32_t seed = 1;
-  /// CPodes relative accuracy. 1e-2 walks the canonical walk with the same outcome as 1e-3
-  /// (Fig. 2 difference within 1 mm, same estimator errors) at 3.5x the speed.
+  /// CPodes relative accuracy (1e-2 against 1e-3: README, "Speed" under "CoP tracking").
   double accuracy = 1e-2;
   bool verbose = false;
   /// Fault injection: this fraction of the joint commands (drawn with `seed`) is treated as lost
