@@ -116,8 +116,12 @@ void to_json(json& j, const JointCommand& v) {
            {"q_ref", v.q_ref()},
            {"qd_ref", v.qd_ref()},
            {"tau_ff", v.tau_ff()},
-           {"com_jerk", v.com_jerk()},
-           {"hold", v.hold()},
+           {"hold", v.hold()}};
+}
+
+void to_json(json& j, const WbcDiagnostics& v) {
+  j = json{{"tick", v.tick()},
+           {"time", v.time()},
            {"model_cop", v.model_cop()},
            {"model_lipm_cop", v.model_lipm_cop()},
            {"model_cop_uncorrected", v.model_cop_uncorrected()},
@@ -278,6 +282,7 @@ const std::map<std::string, Decoder>& decoders() {
       {MsgType<walk::msg::FootstepPlan>::kName, decoderFor<walk::msg::FootstepPlan>()},
       {MsgType<walk::msg::ComPlan>::kName, decoderFor<walk::msg::ComPlan>()},
       {MsgType<walk::msg::JointCommand>::kName, decoderFor<walk::msg::JointCommand>()},
+      {MsgType<walk::msg::WbcDiagnostics>::kName, decoderFor<walk::msg::WbcDiagnostics>()},
       {MsgType<walk::msg::Perturbation>::kName, decoderFor<walk::msg::Perturbation>()},
       {MsgType<walk::msg::WalkCommand>::kName, decoderFor<walk::msg::WalkCommand>()},
       {MsgType<walk::msg::ServiceStatus>::kName, decoderFor<walk::msg::ServiceStatus>()},

@@ -25,6 +25,7 @@ void to_json(nlohmann::json& j, const FootstepPlan& v);
 void to_json(nlohmann::json& j, const HorizonSample& v);
 void to_json(nlohmann::json& j, const ComPlan& v);
 void to_json(nlohmann::json& j, const JointCommand& v);
+void to_json(nlohmann::json& j, const WbcDiagnostics& v);
 void to_json(nlohmann::json& j, const Perturbation& v);
 void to_json(nlohmann::json& j, const WalkCommand& v);
 void to_json(nlohmann::json& j, const ServiceStatus& v);

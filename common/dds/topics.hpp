@@ -12,6 +12,7 @@ inline constexpr const char* kComState = "estimator/com_state";         // walk:
 inline constexpr const char* kFootstepPlan = "planner/footstep_plan";   // walk::msg::FootstepPlan
 inline constexpr const char* kComPlan = "mpc/com_plan";                 // walk::msg::ComPlan
 inline constexpr const char* kJointCommand = "wbc/joint_command";       // walk::msg::JointCommand
+inline constexpr const char* kWbcDiagnostics = "wbc/diagnostics";      // walk::msg::WbcDiagnostics
 inline constexpr const char* kPerturbation = "injector/perturbation";   // walk::msg::Perturbation
 inline constexpr const char* kWalkCommand = "walk/command";             // walk::msg::WalkCommand
 inline constexpr const char* kStatus = "system/status";                 // walk::msg::ServiceStatus

@@ -20,7 +20,8 @@ DAYS=3650
 
 # Topics (common/dds/topics.hpp).
 S=plant/state GT=plant/ground_truth CS=estimator/com_state FP=planner/footstep_plan
-CP=mpc/com_plan JC=wbc/joint_command PT=injector/perturbation WC=walk/command ST=system/status
+CP=mpc/com_plan JC=wbc/joint_command WD=wbc/diagnostics PT=injector/perturbation WC=walk/command
+ST=system/status
 
 # identity | topics it may publish | topics it may subscribe to ("*" = every topic).
 # Only walk-wbc publishes joint commands, only walk-injector and walkctl publish perturbations,
@@ -32,7 +33,7 @@ RULES=(
   "walk-planner|$FP $ST|$WC $CS $ST"
   "walk-mpc|$CP $ST|$CS $FP $ST"
   "walk-mpc-standby|$CP $ST|$CS $FP $ST"
-  "walk-wbc|$JC $ST|$CP $CS $S $FP $ST"
+  "walk-wbc|$JC $WD $ST|$CP $CS $S $FP $ST"
   "walk-injector|$PT $ST|$S $GT $ST"
   "walk-recorder|$ST|*"
   "walkctl|$WC $PT|*"

@@ -8,7 +8,7 @@
 // Topics
 //   reads   <every topic on the domain with a type we have IDL for>, discovered at run time, while
 //           a client subscribes to it:
-//             state streams (plant/*, estimator/com_state, mpc/com_plan, wbc/joint_command,
+//             state streams (plant/*, estimator/com_state, mpc/com_plan, wbc/*,
 //             viz/*) BEST_EFFORT, VOLATILE: no writer ever waits for the bridge (lockstep flow
 //             control and reliable repairs wait for reliable readers only);
 //             plans, commands, system/status as their writers offer (TRANSIENT_LOCAL, KEEP_LAST 1:

@@ -42,7 +42,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     // Ready once it has subscribed to every stream of the run, so the lockstep plant, which waits
     // for it, loses no tick.
     t.expect = "plant/state,plant/ground_truth,estimator/com_state,mpc/com_plan,planner/footstep_plan";
-    if (t.robot) t.expect += ",wbc/joint_command";
+    if (t.robot) t.expect += ",wbc/joint_command,wbc/diagnostics";
     if (sc.push.push.fraction > 0) t.expect += ",injector/perturbation";
     P.push_back({"walk-recorder", {exe("walk-recorder"), "--domain", dom, "--out", o.mcap, "--expect", t.expect},
                  Role::Recorder, {}});

@@ -142,6 +142,7 @@ WbcService::WbcService(dds::Participant& participant, WbcServiceOptions options)
       plan_reader_(participant, dds::topics::kComPlan, 4096),
       steps_reader_(participant, dds::topics::kFootstepPlan, 16),
       command_writer_(participant, dds::topics::kJointCommand),
+      diagnostics_writer_(participant, dds::topics::kWbcDiagnostics),
       status_(participant, "walk-wbc") {
   if (opt_.settings.stabilizer)
     com_reader_ = std::make_unique<dds::Reader<msg::ComState>>(participant, dds::topics::kComState, 4096);
@@ -489,24 +490,28 @@ void WbcService::computeCommand(std::uint64_t k, double t, const reference::Refe
   cmd_.q_ref(out.q_ref);
   cmd_.qd_ref(out.qd_ref);
   cmd_.tau_ff(out.tau_ff);
-  cmd_.model_cop().x(out.model_cop.x());
-  cmd_.model_cop().y(out.model_cop.y());
-  cmd_.model_cop().z(out.model_cop.z());
-  cmd_.model_lipm_cop().x(out.model_lipm_cop.x());
-  cmd_.model_lipm_cop().y(out.model_lipm_cop.y());
-  cmd_.model_lipm_cop().z(out.model_lipm_cop.z());
-  cmd_.model_cop_uncorrected().x(out.model_cop_uncorrected.x());
-  cmd_.model_cop_uncorrected().y(out.model_cop_uncorrected.y());
-  cmd_.model_cop_uncorrected().z(out.model_cop_uncorrected.z());
-  cmd_.com_correction().x(out.com_correction.position.x());
-  cmd_.com_correction().y(out.com_correction.position.y());
-  cmd_.com_correction().z(0.0);
+  diag_.model_cop().x(out.model_cop.x());
+  diag_.model_cop().y(out.model_cop.y());
+  diag_.model_cop().z(out.model_cop.z());
+  diag_.model_lipm_cop().x(out.model_lipm_cop.x());
+  diag_.model_lipm_cop().y(out.model_lipm_cop.y());
+  diag_.model_lipm_cop().z(out.model_lipm_cop.z());
+  diag_.model_cop_uncorrected().x(out.model_cop_uncorrected.x());
+  diag_.model_cop_uncorrected().y(out.model_cop_uncorrected.y());
+  diag_.model_cop_uncorrected().z(out.model_cop_uncorrected.z());
+  diag_.com_correction().x(out.com_correction.position.x());
+  diag_.com_correction().y(out.com_correction.position.y());
+  diag_.com_correction().z(0.0);
 }
 
 void WbcService::publishCommand(std::uint64_t k, double t, steady_clock::time_point t0) {
   if (published_ == 0) service::requireMatchedReaders("walk-wbc", command_writer_.base(), std::chrono::milliseconds(3000));
   command_writer_.write(cmd_);
   ++published_;
+  // Fig. 2's diagnostics after the command, off the plant's critical path.
+  diag_.tick(cmd_.tick());
+  diag_.time(cmd_.time());
+  diagnostics_writer_.write(diag_);
   if (published_ % 200 == 1) {
     status_.publish(rejected_ > 0 || ref_.fallbacks > 0 ? dds::status::kDegraded : dds::status::kRunning, k, t,
                     duration<double, std::micro>(steady_clock::now() - t0).count());

@@ -11,6 +11,8 @@
 //   (adaptive scheme: each com_plan's adapted footsteps move the footholds and times of that
 //    plan; a foot in the air is re-targeted smoothly, WholeBodyController::replan)
 //   writes  wbc/joint_command      JointCommand  every tick, tick = the plant state's tick
+//           wbc/diagnostics        WbcDiagnostics every command that is not a hold, same tick:
+//                                                Fig. 2's CoPs of the command's reference
 //           system/status          ServiceStatus
 //
 // The CoM reference, its modes (no plan, tracking, plan late, fallback, resting) and their
@@ -185,6 +187,7 @@ class WbcService {
   std::unique_ptr<dds::Reader<msg::ComState>> com_reader_;  // with the stabilizer only
   dds::Reader<msg::FootstepPlan> steps_reader_;
   dds::Writer<msg::JointCommand> command_writer_;
+  dds::Writer<msg::WbcDiagnostics> diagnostics_writer_;
   dds::StatusPublisher status_;
   bool have_steps_ = false;
   std::uint32_t steps_id_ = 0;
@@ -193,6 +196,7 @@ class WbcService {
   reference::ReferenceState ref_;    // the reference now
   reference::ComPlan plan_taken_;    // a plan message converted for the generator (buffer reused)
   msg::JointCommand cmd_;
+  msg::WbcDiagnostics diag_;  // Fig. 2's quantities of cmd_'s reference
   robot::WbcInput in_;
   std::uint64_t published_ = 0;
   std::vector<double> compute_us_ = std::vector<double>();  // WholeBodyController::step times (capacity reserved)

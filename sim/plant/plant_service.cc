@@ -168,6 +168,19 @@ void PlantService::publishTick() {
   truth_writer_.write(truth_msg_);
 }
 
+void PlantService::checkJointNames(const msg::JointCommand& c) {
+  if (c.joint_names().empty()) return;
+  names_checked_ = true;
+  if (c.joint_names() == plant_.jointNames()) return;
+  std::ostringstream os;
+  os << "the joint command's joint_names (" << c.joint_names().size() << ":";
+  for (const auto& n : c.joint_names()) os << ' ' << n;
+  os << ") are not the plant's joint order (" << plant_.jointNames().size() << ":";
+  for (const auto& n : plant_.jointNames()) os << ' ' << n;
+  os << ")";
+  throw std::runtime_error(os.str());
+}
+
 std::string PlantService::acceptCommand(const msg::JointCommand& c) {
   const auto nj = static_cast<std::size_t>(plant_.numJoints());
   if (c.hold()) {
@@ -179,9 +192,6 @@ std::string PlantService::acceptCommand(const msg::JointCommand& c) {
     os << "expected q_ref, qd_ref, tau_ff of " << nj << " joints, got " << c.q_ref().size() << ", "
        << c.qd_ref().size() << ", " << c.tau_ff().size();
     return os.str();
-  }
-  if (!c.joint_names().empty()) {
-    if (c.joint_names() != plant_.jointNames()) return "joint_names differ from the plant's joint order";
   }
   for (std::size_t j = 0; j < nj; ++j) {
     if (!std::isfinite(c.q_ref()[j]) || !std::isfinite(c.qd_ref()[j]) || !std::isfinite(c.tau_ff()[j]))
@@ -251,6 +261,7 @@ PlantServiceReport PlantService::run() {
                                    std::to_string(opt_.command_timeout) + " s");
         continue;
       }
+      if (!names_checked_) checkJointNames(c);
       if (c.tick() == k) got = true;  // commands for older ticks (late in real time) are dropped
     }
     if (got && dropThisCommand()) {

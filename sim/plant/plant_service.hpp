@@ -9,7 +9,10 @@
 //                                               (from the encoders)
 //           plant/ground_truth    GroundTruth   every tick (evaluation and recording only)
 //           system/status         ServiceStatus starting, running, done or failed
-//   reads   wbc/joint_command     JointCommand  waits for tick k's command on every tick
+//   reads   wbc/joint_command     JointCommand  waits for tick k's command on every tick; the
+//                                               joint order (joint_names) is checked once, on
+//                                               the first command that carries it (walk-wbc's
+//                                               first), not on every tick
 //           injector/perturbation Perturbation  applied at its time, once per id
 //           system/status         ServiceStatus readiness of the peers before tick 0
 //
@@ -85,6 +88,9 @@ class PlantService {
   void waitForPeers();
   void publishTick();
   void takePerturbations();
+  /// Once, on the first command with joint_names: throws std::runtime_error (naming both orders)
+  /// unless they are the plant's joint order. Commands without names are in the plant's order.
+  void checkJointNames(const msg::JointCommand& c);
   /// Fills cmd_ from a received command; "" or the reason it was rejected.
   std::string acceptCommand(const msg::JointCommand& c);
   void holdLastReference();
@@ -102,6 +108,7 @@ class PlantService {
   dds::Reader<msg::ServiceStatus> status_reader_;
 
   JointCommand cmd_;
+  bool names_checked_ = false;  ///< checkJointNames saw the commands' joint_names
   double held_for_ = 0.0;  ///< [s] the current command has been held (extrapolated) this long
   std::uint64_t drop_state_ = 0;  ///< generator of drop_commands
   std::set<std::uint32_t> seen_perturbations_;

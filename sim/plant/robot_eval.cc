@@ -134,9 +134,9 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
       if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) plans[p.tick()] = p;
-    } else if (topic == dds::topics::kJointCommand) {
-      msg::JointCommand c;
-      if (dds::decodeCdr(m.data, c) && !c.hold() && !c.q_ref().empty()) {
+    } else if (topic == dds::topics::kWbcDiagnostics) {
+      msg::WbcDiagnostics c;
+      if (dds::decodeCdr(m.data, c)) {
         RobotTick& r = ticks[c.tick()];
         r.have_model_cop = true;
         r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());

@@ -32,7 +32,7 @@ struct RobotTick {
   Eigen::Vector2d lipm_cop = Eigen::Vector2d::Zero();   ///< planned by the MPC (cart-table)
   Eigen::Vector2d lipm_com = Eigen::Vector2d::Zero();
   bool have_model_cop = false;
-  /// CoP of the whole model moving along walk-wbc's reference of this tick (its joint command).
+  /// CoP of the whole model moving along walk-wbc's reference of this tick (wbc/diagnostics).
   Eigen::Vector2d model_cop = Eigen::Vector2d::Zero();
   /// Cart-table CoP of the same reference's CoM motion (the LIPM evaluated on what the model does).
   Eigen::Vector2d model_lipm_cop = Eigen::Vector2d::Zero();

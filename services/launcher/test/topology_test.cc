@@ -74,6 +74,7 @@ TEST(Topology, RobotLockstepRunStartsTheChainWithTheRecorderFirstAndThePlantLast
     EXPECT_NE(t.require.find(n), std::string::npos) << n;
   EXPECT_EQ(arg(find(t, "walk-recorder"), "--expect"), t.expect);
   EXPECT_NE(t.expect.find("wbc/joint_command"), std::string::npos);
+  EXPECT_NE(t.expect.find("wbc/diagnostics"), std::string::npos);
   EXPECT_NE(t.expect.find("injector/perturbation"), std::string::npos);
   for (const auto& p : t.processes) {
     EXPECT_EQ(arg(p, "--domain"), "42") << p.name;
@@ -126,6 +127,7 @@ TEST(Topology, ReducedPlantRealTimeRunsTheChainUnderFifoByRank) {
   EXPECT_FALSE(has(find(t, "walk-planner"), "--rt-priority"));
   EXPECT_EQ(t.env.at("WALK_DDS_SPIN_US"), "0");
   EXPECT_EQ(t.expect.find("wbc/joint_command"), std::string::npos);
+  EXPECT_EQ(t.expect.find("wbc/diagnostics"), std::string::npos);
   // Explicit choices win over the defaults; extra arguments go to their process.
   o.rt_priority = 0;
   o.spin_us = 200;

@@ -120,9 +120,19 @@ m::JointCommand jointCommand(int i) {
   c.q_ref({0.5 * i, -0.25});
   c.qd_ref({0.0, 1.0 / 3.0});
   c.tau_ff({10.0, -20.0 + i});
-  c.com_jerk(vec(0.0, 1.0 * i, 0.0));
   c.hold(i == 0);
   return c;
+}
+
+m::WbcDiagnostics wbcDiagnostics(int i) {
+  m::WbcDiagnostics d;
+  d.tick(static_cast<std::uint64_t>(1000 + i));
+  d.time(0.001 * (1000 + i));
+  d.model_cop(vec(0.01 * i, -0.02, 0.0));
+  d.model_lipm_cop(vec(0.011 * i, -0.021, 0.0));
+  d.model_cop_uncorrected(vec(0.012 * i, -0.022, 0.0));
+  d.com_correction(vec(-0.001 * i, 0.002, 0.0));
+  return d;
 }
 
 m::WalkCommand walkCommand(int i) {
@@ -187,10 +197,12 @@ int main(int argc, char** argv) {
     dds::Writer<m::ComPlan> wc(p, dds::topics::kComPlan);
     dds::Writer<m::FootstepPlan> wf(p, dds::topics::kFootstepPlan);
     dds::Writer<m::JointCommand> wj(p, dds::topics::kJointCommand);
+    dds::Writer<m::WbcDiagnostics> wd(p, dds::topics::kWbcDiagnostics);
     dds::Writer<m::WalkCommand> ww(p, dds::topics::kWalkCommand);
     dds::RawWriter wr(p, "foreign/blob", "foreign::pkg::Blob");
     if (!ws.waitForMatched(1, timeout) || !wg.waitForMatched(1, timeout) || !wc.waitForMatched(1, timeout) ||
-        !wf.waitForMatched(1, timeout) || !wj.waitForMatched(1, timeout) || !ww.waitForMatched(1, timeout) ||
+        !wf.waitForMatched(1, timeout) || !wj.waitForMatched(1, timeout) || !wd.waitForMatched(1, timeout) ||
+        !ww.waitForMatched(1, timeout) ||
         !wr.waitForMatched(1, timeout)) {
       std::cerr << "test publisher: no reader matched within " << wait << " s\n";
       return 2;
@@ -200,7 +212,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < count && ok; ++i) {
       ok = publish(ws, plantState(i), out) && publish(wg, groundTruth(i), out) && publish(wc, comPlan(i), out) &&
            publish(wf, footstepPlan(i), out) && publish(wj, jointCommand(i), out) &&
-           publish(ww, walkCommand(i), out);
+           publish(wd, wbcDiagnostics(i), out) && publish(ww, walkCommand(i), out);
       std::vector<std::uint8_t> blob = {0, 1, 0, 0, static_cast<std::uint8_t>(i), 0, 0, 0, 0xde, 0xad, 0xbe, 0xef};
       ok = ok && wr.write(blob) && wr.waitForAcknowledgments(5s);
       std::string hex;

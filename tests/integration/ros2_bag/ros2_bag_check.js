@@ -249,7 +249,7 @@ function main() {
 
   const types = [...layoutCount.keys()].sort();
   for (const t of ["ComPlan", "ComState", "FootstepPlan", "GroundTruth", "JointCommand", "Perturbation", "PlantState",
-                   "ServiceStatus", "WalkCommand"]) {
+                   "ServiceStatus", "WalkCommand", "WbcDiagnostics"]) {
     if (!layoutCount.has(t)) fail(`layout: no ${t} message in the default-profile recordings`);
   }
   if (failures.length) {
