@@ -2,7 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include "dds/participant.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/footstep_planner/planner.hpp"
 
 int main(int argc, char** argv) {
@@ -17,11 +18,13 @@ int main(int argc, char** argv) {
     const auto sc = walk::service::loadScenario(common);
     walk::dds::Participant participant("walk-planner", common.domain);
     walk::planner::Planner planner(participant, sc);
-    if (!no_initial) planner.publishInitial();
-    planner.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) planner.step(std::chrono::milliseconds(100));
-    planner.status().publish(walk::dds::status::kDone);
-    planner.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.wait_for_peers = [&] {
+      if (!no_initial) planner.publishInitial();
+      return true;
+    };
+    loop.step = [&] { planner.step(std::chrono::milliseconds(100)); };
+    walk::service::runService(planner.status(), loop);
     return 0;
   });
 }

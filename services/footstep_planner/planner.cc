@@ -4,7 +4,8 @@
 #include <sstream>
 
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
 
 namespace walk::planner {
 

@@ -14,7 +14,7 @@
 #include <sys/resource.h>
 
 #include "dds/participant.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 #include "services/foxglove_bridge/bridge.hpp"
 
 int main(int argc, char** argv) {

@@ -8,11 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lipm/plant_period.hpp"
 #include "dds/topics.hpp"
 #include "dds/types.hpp"
 #include "mcap/mcap.hpp"
 #include "plot/figure.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 namespace walk::launcher {
 
@@ -146,8 +147,9 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       ticksets[topic].add(gt.tick(), m.log_time, m.publish_time);
       lipm::TickRecord r;
       r.t = gt.time();
-      r.x = lipm::State(gt.com_position().x(), gt.com_velocity().x(), 0);
-      r.y = lipm::State(gt.com_position().y(), gt.com_velocity().y(), 0);
+      const service::AxisStates c = service::toLipmStates(gt);
+      r.x = c.x;
+      r.y = c.y;
       r.cop_x = gt.cop().x();
       r.cop_y = gt.cop().y();
       if (have_plan) {
@@ -168,7 +170,7 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
       msg::ComPlan p;
       if (dds::decodeCdr(m.data, p)) {
         ticksets[topic].add(p.tick(), m.log_time, m.publish_time);
-        period = std::max(1, static_cast<int>(std::lround(p.control_period() / service::kPlantDt)));
+        period = std::max(1, static_cast<int>(std::lround(p.control_period() / kPlantPeriod)));
         if (p.status() == "relaxed") ++e.relaxed_plans;
         if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
         if (!p.footsteps().empty() && p.tick() >= adapted_tick) {

@@ -23,13 +23,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "lipm/plant_period.hpp"
 #include "dds/domain_lock.hpp"
 #include "dds/naming.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
 #include "dds/topics.hpp"
 #include "scenario/scenario.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 #include "services/launcher/evaluate.hpp"
 #include "services/launcher/launcher.hpp"
 #include "services/launcher/topology.hpp"
@@ -165,7 +166,7 @@ int evaluateRun(const RunContext& run, const std::vector<std::string>& files, bo
   if (run.failover_at >= 0 && ev.ticks.count(dds::topics::kComPlan)) {
     // The failover: the longest wait for a new plan tick around the kill (the primary's last plan
     // to the standby's first), in wall time.
-    const auto kill_tick = static_cast<std::uint64_t>(std::llround(run.failover_at / service::kPlantDt));
+    const auto kill_tick = static_cast<std::uint64_t>(std::llround(run.failover_at / kPlantPeriod));
     ev.failover_ms = static_cast<double>(ev.ticks.at(dds::topics::kComPlan).longestWaitNear(kill_tick, 10)) / 1e6;
     std::fprintf(stderr, "walk-launch: failover at t = %.3f s: %.1f ms of wall time between new plans\n",
                  run.failover_at, ev.failover_ms);

@@ -1,11 +1,12 @@
 #include "services/launcher/topology.hpp"
 
+#include "lipm/plant_period.hpp"
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
-#include "service/service.hpp"
+
 
 namespace walk::launcher {
 
@@ -127,7 +128,7 @@ std::string describe(const scenario::Scenario& sc, const Topology& t) {
   std::ostringstream os;
   const std::string plant = fs::path(t.plant().argv.front()).filename().string();
   os << "plant=" << plant << " push=" << (sc.push.push.fraction > 0 ? 1 : 0) << " duration=" << sc.duration
-     << " ticks=" << std::llround(sc.duration / service::kPlantDt) << " require=" << t.require
+     << " ticks=" << std::llround(sc.duration / kPlantPeriod) << " require=" << t.require
      << " expect=" << t.expect << "\n";
   for (const auto& p : t.processes) {
     os << "process " << p.name << " " << toString(p.role);

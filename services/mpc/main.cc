@@ -5,7 +5,8 @@
 #include <optional>
 
 #include "dds/participant.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/mpc/mpc_service.hpp"
 
 int main(int argc, char** argv) {
@@ -48,18 +49,19 @@ int main(int argc, char** argv) {
     svc.setDieAt(die_at);
     svc.setCorruptAt(corrupt_at);
     svc.setFlowControl(!realtime);
-    if (!svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
-      svc.status().publishError(walk::dds::status::kFailed, "no CoM state writer, plan reader or footstep plan");
-      throw std::runtime_error("no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout");
-    }
-    svc.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) svc.step(std::chrono::milliseconds(20));
-    svc.status().publish(walk::dds::status::kDone);
-    std::fprintf(stderr, "%s: published %llu plans and %llu repeats; %llu malformed com_state samples refused\n",
-                 name.c_str(), static_cast<unsigned long long>(svc.plansPublished()),
-                 static_cast<unsigned long long>(svc.plansRepeated()),
-                 static_cast<unsigned long long>(svc.malformedStates()));
-    svc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.wait_for_peers = [&] {
+      return svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)));
+    };
+    loop.missing_peers = "no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout";
+    loop.step = [&] { svc.step(std::chrono::milliseconds(20)); };
+    loop.on_done = [&] {
+      std::fprintf(stderr, "%s: published %llu plans and %llu repeats; %llu malformed com_state samples refused\n",
+                   name.c_str(), static_cast<unsigned long long>(svc.plansPublished()),
+                   static_cast<unsigned long long>(svc.plansRepeated()),
+                   static_cast<unsigned long long>(svc.malformedStates()));
+    };
+    walk::service::runService(svc.status(), loop);
     return 0;
   });
 }

@@ -8,9 +8,13 @@
 #include <chrono>
 #include <cmath>
 
+#include "lipm/plant_period.hpp"
 #include "dds/malformed.hpp"
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
+#include "service/matching.hpp"
 
 namespace walk::mpc {
 
@@ -36,12 +40,8 @@ void MpcService::takePlans() {
     if (have_schedule_ && p.plan_id() == plan_id_) continue;
     try {
       const auto s = service::toSchedule(p);
-      lipm::State x0 = lipm::State::Zero(), y0 = lipm::State::Zero();
-      if (have_state_) {
-        x0 << last_state_.com_position().x(), last_state_.com_velocity().x(), last_state_.com_acceleration().x();
-        y0 << last_state_.com_position().y(), last_state_.com_velocity().y(), last_state_.com_acceleration().y();
-      }
-      mpc_.setSchedule(s, x0, y0);
+      const service::AxisStates x0 = have_state_ ? service::toLipmStates(last_state_) : service::AxisStates{};
+      mpc_.setSchedule(s, x0.x, x0.y);
       have_schedule_ = true;
       plan_id_ = p.plan_id();
     } catch (const std::invalid_argument& e) {
@@ -94,8 +94,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   } else {
     last_state_ = s;
     have_state_ = true;
-    lipm::State xs(s.com_position().x(), s.com_velocity().x(), s.com_acceleration().x());
-    lipm::State ys(s.com_position().y(), s.com_velocity().y(), s.com_acceleration().y());
+    auto [xs, ys] = service::toLipmStates(s);
     if (sc_.mpc.model_acceleration && have_out_) {
       // The model's acceleration (and so its CoP), predicted by the previous plan (MpcParams).
       xs(2) = result_.next_x(2);
@@ -132,7 +131,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
   out_.iterations(result_.iterations);
   out_.active_constraints(result_.active_constraints);
   if (published_ == 0) service::requireMatchedReaders("walk-mpc", plan_writer_.base(), std::chrono::milliseconds(3000));
-  if (corrupt_at_ >= 0.0 && std::fabs(s.time() - corrupt_at_) < 0.5 * service::kPlantDt) {
+  if (corrupt_at_ >= 0.0 && std::fabs(s.time() - corrupt_at_) < 0.5 * kPlantPeriod) {
     msg::ComPlan bad = out_;  // fault injection: the next plan is valid again
     const double nan = std::numeric_limits<double>::quiet_NaN();
     bad.jerk(vec3(nan, nan, 0.0));

@@ -25,7 +25,7 @@
 #include "dds/writer.hpp"
 #include "lipm/mpc.hpp"
 #include "scenario/scenario.hpp"
-#include "service/service.hpp"
+#include "service/matching.hpp"
 
 namespace walk::mpc {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 namespace walk::injector {
 

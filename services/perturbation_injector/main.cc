@@ -2,7 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include "dds/participant.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/perturbation_injector/injector.hpp"
 
 int main(int argc, char** argv) {
@@ -15,14 +16,13 @@ int main(int argc, char** argv) {
     const auto sc = walk::service::loadScenario(common);
     walk::dds::Participant participant("walk-injector", common.domain);
     walk::injector::Injector inj(participant, sc);
-    if (!inj.publishScheduled(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)))) {
-      inj.status().publishError(walk::dds::status::kFailed, "no reader of injector/perturbation acknowledged the push");
-      throw std::runtime_error("no reader of injector/perturbation (the plant) acknowledged the push");
-    }
-    inj.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) inj.step(std::chrono::milliseconds(100));
-    inj.status().publish(walk::dds::status::kDone);
-    inj.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.wait_for_peers = [&] {
+      return inj.publishScheduled(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)));
+    };
+    loop.missing_peers = "no reader of injector/perturbation (the plant) acknowledged the push";
+    loop.step = [&] { inj.step(std::chrono::milliseconds(100)); };
+    walk::service::runService(inj.status(), loop);
     return 0;
   });
 }

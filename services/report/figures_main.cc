@@ -20,7 +20,7 @@
 #include "lipm/support.hpp"
 #include "plot/figure.hpp"
 #include "scenario/scenario.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 
 namespace fs = std::filesystem;
 

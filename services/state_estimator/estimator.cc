@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
+#include "service/matching.hpp"
 
 namespace walk::estimator {
 

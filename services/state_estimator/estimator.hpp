@@ -23,7 +23,7 @@
 #include "dds/writer.hpp"
 #include "lipm/support.hpp"
 #include "scenario/scenario.hpp"
-#include "service/service.hpp"
+#include "service/matching.hpp"
 
 namespace walk::estimator {
 

@@ -6,7 +6,8 @@
 
 #include "dds/participant.hpp"
 #include "robot/robot_config.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/state_estimator/estimator.hpp"
 #include "services/state_estimator/robot_source.hpp"
 
@@ -59,16 +60,16 @@ int main(int argc, char** argv) {
     walk::estimator::Estimator est(participant, sc, source);
     est.setFlowControl(!realtime);
     est.setCorruptAt(corrupt_at);
-    const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
-    if (!est.waitForPeers(timeout)) {
-      est.status().publishError(walk::dds::status::kFailed, "no plant/state writer or com_state reader appeared");
-      throw std::runtime_error("no plant/state writer or estimator/com_state reader within the startup timeout");
-    }
-    est.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) est.step(std::chrono::milliseconds(100));
-    est.status().publish(walk::dds::status::kDone);
-    std::fprintf(stderr, "walk-estimator: published %llu com states\n", static_cast<unsigned long long>(est.published()));
-    est.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.wait_for_peers = [&] {
+      return est.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)));
+    };
+    loop.missing_peers = "no plant/state writer or estimator/com_state reader within the startup timeout";
+    loop.step = [&] { est.step(std::chrono::milliseconds(100)); };
+    loop.on_done = [&] {
+      std::fprintf(stderr, "walk-estimator: published %llu com states\n", static_cast<unsigned long long>(est.published()));
+    };
+    walk::service::runService(est.status(), loop);
     return 0;
   });
 }

@@ -2,13 +2,12 @@
 
 #include <cmath>
 
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 namespace walk::estimator {
 
 namespace {
 
-Eigen::Vector3d eig(const msg::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 double blend(double dt, double tau) { return tau > 0 ? dt / (tau + dt) : 1.0; }
 
@@ -53,7 +52,7 @@ std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& 
   r_imu.normalize();
   const Eigen::Matrix3d r_base = r_imu.toRotationMatrix() * imu_in_base_.transpose();
   const Eigen::Quaterniond qb(r_base);
-  const Eigen::Vector3d w = r_imu * eig(s.imu_angular_velocity());
+  const Eigen::Vector3d w = r_imu * service::toEigen(s.imu_angular_velocity());
 
   // Kinematics with the base at the origin (its true orientation): soles relative to the base.
   q_.head<3>().setZero();
@@ -131,8 +130,8 @@ std::string RobotComSource::operator()(const msg::PlantState& s, msg::ComState& 
     const Eigen::Vector3d weight(0, 0, foot_mass_[i] * g);
     const Eigen::Vector3d a = base_ + ankle[i];
     const Eigen::Vector3d fc = base_ + foot_com[i];
-    const Eigen::Vector3d f = eig(wr[i]->force()) + weight;
-    const Eigen::Vector3d tau = eig(wr[i]->torque()) + (fc - a).cross(weight);
+    const Eigen::Vector3d f = service::toEigen(wr[i]->force()) + weight;
+    const Eigen::Vector3d tau = service::toEigen(wr[i]->torque()) + (fc - a).cross(weight);
     if (!contact[i]) continue;
     force += f;
     moment += tau + a.cross(f);

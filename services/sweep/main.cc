@@ -38,7 +38,7 @@
 
 #include "plot/figure.hpp"
 #include "scenario/scenario.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 #include "services/launcher/evaluate.hpp"
 #include "services/sweep/search.hpp"
 

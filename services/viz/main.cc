@@ -8,7 +8,8 @@
 
 #include "dds/participant.hpp"
 #include "robot/robot_config.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/viz/viz_service.hpp"
 
 int main(int argc, char** argv) {
@@ -52,16 +53,17 @@ int main(int argc, char** argv) {
       rc = walk::robot::loadRobotConfig(robot.empty() ? walk::robot::defaultRobotConfigPath() : robot);
     walk::dds::Participant participant("walk-viz", common.domain);
     walk::viz::VizService viz(participant, vs, rc);
-    viz.status().publish(walk::dds::status::kReady);
-    while (!walk::service::stopRequested()) viz.step(std::chrono::milliseconds(100));
-    viz.status().publish(walk::dds::status::kDone);
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-    std::fprintf(stderr, "walk-viz: published %llu scenes, %.2f CPU s (all threads)\n",
-                 static_cast<unsigned long long>(viz.published()), cpu);
-    viz.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.step = [&] { viz.step(std::chrono::milliseconds(100)); };
+    loop.on_done = [&] {
+      rusage ru{};
+      getrusage(RUSAGE_SELF, &ru);
+      const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+      std::fprintf(stderr, "walk-viz: published %llu scenes, %.2f CPU s (all threads)\n",
+                   static_cast<unsigned long long>(viz.published()), cpu);
+    };
+    walk::service::runService(viz.status(), loop);
     return 0;
   });
 }

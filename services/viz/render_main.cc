@@ -7,7 +7,7 @@
 
 #include "dds/types.hpp"
 #include "mcap/mcap.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 #include "services/viz/render.hpp"
 
 int main(int argc, char** argv) {

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "lipm/support.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 namespace walk::viz {
 
@@ -79,7 +79,6 @@ std::vector<Eigen::Vector2d> boxOutline(const lipm::Box& b) {
   return {{b.x_min, b.y_min}, {b.x_max, b.y_min}, {b.x_max, b.y_max}, {b.x_min, b.y_max}};
 }
 
-Eigen::Vector3d eig(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 foxglove::SceneEntity entity(const std::string& id, const foxglove::Time& stamp) {
   foxglove::SceneEntity e;
@@ -190,7 +189,7 @@ bool SceneBuilder::poseRobot(const SceneInputs& in) {
     }
   }
   const msg::GroundTruth& g = *in.truth;
-  q_.head<3>() = eig(g.base_position());
+  q_.head<3>() = service::toEigen(g.base_position());
   q_.segment<4>(3) << g.base_orientation().w(), g.base_orientation().x(), g.base_orientation().y(),
       g.base_orientation().z();
   for (std::size_t i = 0; i < joint_of_state_.size() && i < s.q().size(); ++i)
@@ -294,12 +293,12 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
 
   auto com = entity("com", stamp);
   if (in.truth) {
-    const Eigen::Vector3d c = eig(in.truth->com_position());
+    const Eigen::Vector3d c = service::toEigen(in.truth->com_position());
     com.spheres().push_back(sphere(c, 0.05, rgba(0.12, 0.35, 0.85)));
     com.spheres().push_back(sphere(Eigen::Vector3d(c.x(), c.y(), kZCop), 0.025, rgba(0.12, 0.35, 0.85)));
     com.lines().push_back(strip({c, Eigen::Vector3d(c.x(), c.y(), 0.0)}, 0.003, rgba(0.12, 0.35, 0.85, 0.6)));
   }
-  if (in.com) com.spheres().push_back(sphere(eig(in.com->com_position()), 0.03, rgba(0.4, 0.7, 1.0, 0.8)));
+  if (in.com) com.spheres().push_back(sphere(service::toEigen(in.com->com_position()), 0.03, rgba(0.4, 0.7, 1.0, 0.8)));
   u.entities().push_back(com);
 
   auto cop = entity("cop", stamp);
@@ -318,7 +317,7 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
     std::vector<Eigen::Vector3d> cops, coms;
     for (const auto& s : h) {
       cops.emplace_back(s.cop_x(), s.cop_y(), kZCop);
-      coms.push_back(eig(s.com_position()));
+      coms.push_back(service::toEigen(s.com_position()));
     }
     cop.lines().push_back(strip(cops, 0.004, rgba(0.1, 0.7, 0.1, 0.8)));
     cop.lines().push_back(strip(coms, 0.004, rgba(0.12, 0.35, 0.85, 0.5)));
@@ -360,14 +359,14 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
     // Half a plant tick of tolerance: plant times are sums of 1 ms steps, not exact multiples.
     constexpr double kHalfTick = 0.0005;
     if (t >= in.push_time - kHalfTick && t < in.push_time + shown - kHalfTick) {
-      Eigen::Vector3d at = eig(in.truth->com_position());
+      Eigen::Vector3d at = service::toEigen(in.truth->com_position());
       if (model_ && !p.body().empty()) {
         const auto& frames = model_->description().frames;
         const std::string body = p.body() == "trunk" ? model_->config().trunk_frame : p.body();
         for (std::size_t i = 0; i < frames.size(); ++i)
-          if (frames[i].name == body) at = model_->framePose(static_cast<int>(i)) * eig(p.point());
+          if (frames[i].name == body) at = model_->framePose(static_cast<int>(i)) * service::toEigen(p.point());
       }
-      Eigen::Vector3d dir = eig(p.direction());
+      Eigen::Vector3d dir = service::toEigen(p.direction());
       if (dir.norm() > 1e-9) {
         dir.normalize();
         const double len = std::max(0.02, settings_.arrow_per_impulse * p.impulse());
@@ -395,7 +394,7 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
                   static_cast<unsigned long long>(in.truth->tick()), in.plan ? "  " : "",
                   in.plan ? in.plan->scheme().c_str() : "", in.plan ? " " : "", in.plan ? in.plan->status().c_str() : "");
     foxglove::TextPrimitive text;
-    const Eigen::Vector3d c = eig(in.truth->com_position());
+    const Eigen::Vector3d c = service::toEigen(in.truth->com_position());
     text.pose(pose(Eigen::Vector3d(c.x(), c.y(), c.z() + 0.6)));
     text.billboard(true);
     text.font_size(14.0);
@@ -429,7 +428,7 @@ foxglove::FrameTransforms SceneBuilder::transforms(const SceneInputs& in, const 
   };
   if (in.truth) {
     const auto& o = in.truth->base_orientation();
-    add("base", eig(in.truth->base_position()), Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()));
+    add("base", service::toEigen(in.truth->base_position()), Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()));
   }
   if (poseRobot(in)) {
     const auto& bodies = model_->description().bodies;

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 #include "dds/topics.hpp"
 

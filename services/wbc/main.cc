@@ -2,7 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include "dds/participant.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "services/wbc/wbc_service.hpp"
 
 int main(int argc, char** argv) {
@@ -113,27 +114,21 @@ int main(int argc, char** argv) {
                  walk::lipm::to_string(o.scenario.mpc.scheme));
     walk::dds::Participant participant("walk-wbc", common.domain);
     walk::wbc::WbcService wbc(participant, o);
-    const auto timeout = std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000));
-    if (!wbc.waitForPeers(timeout)) {
-      wbc.status().publishError(walk::dds::status::kFailed, "no plant/state writer, joint command reader or footstep plan");
-      throw std::runtime_error("no plant/state writer, wbc/joint_command reader or footstep plan within the startup timeout");
-    }
-    wbc.status().publish(walk::dds::status::kReady);
-    try {
-      while (!walk::service::stopRequested()) wbc.step(std::chrono::milliseconds(100));
-    } catch (const std::exception& e) {
-      wbc.status().publishError(walk::dds::status::kFailed, e.what());
-      wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
-      throw;
-    }
-    std::fprintf(stderr,
-                 "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans; "
-                 "%llu plans moved the footsteps); whole-body step median %.1f us\n",
-                 static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
-                 static_cast<unsigned long long>(wbc.aheadUndone()), static_cast<unsigned long long>(wbc.latePlans()),
-                 static_cast<unsigned long long>(wbc.adaptedPlans()), wbc.medianComputeUs());
-    wbc.status().publish(walk::dds::status::kDone);
-    wbc.status().writer().waitForAcknowledgments(std::chrono::milliseconds(300));
+    walk::service::ServiceLoop loop;
+    loop.wait_for_peers = [&] {
+      return wbc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)));
+    };
+    loop.missing_peers = "no plant/state writer, wbc/joint_command reader or footstep plan within the startup timeout";
+    loop.step = [&] { wbc.step(std::chrono::milliseconds(100)); };
+    loop.on_done = [&] {
+      std::fprintf(stderr,
+                   "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans; "
+                   "%llu plans moved the footsteps); whole-body step median %.1f us\n",
+                   static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
+                   static_cast<unsigned long long>(wbc.aheadUndone()), static_cast<unsigned long long>(wbc.latePlans()),
+                   static_cast<unsigned long long>(wbc.adaptedPlans()), wbc.medianComputeUs());
+    };
+    walk::service::runService(wbc.status(), loop);
     return 0;
   });
 }

@@ -7,8 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lipm/plant_period.hpp"
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
+#include "service/process.hpp"
+#include "service/validate.hpp"
+#include "service/matching.hpp"
 
 namespace walk::wbc {
 
@@ -46,13 +50,12 @@ std::string checkPlanForRobot(const msg::ComPlan& p) {
 void toReferencePlan(const msg::ComPlan& p, reference::ComPlan& out) {
   out.jerk = Eigen::Vector2d(p.jerk().x(), p.jerk().y());
   out.horizon.resize(p.horizon().size());
-  const auto v3 = [](const msg::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); };
   for (std::size_t i = 0; i < p.horizon().size(); ++i) {
     const auto& h = p.horizon()[i];
     out.horizon[i].t = h.t();
-    out.horizon[i].position = v3(h.com_position());
-    out.horizon[i].velocity = v3(h.com_velocity());
-    out.horizon[i].acceleration = v3(h.com_acceleration());
+    out.horizon[i].position = service::toEigen(h.com_position());
+    out.horizon[i].velocity = service::toEigen(h.com_velocity());
+    out.horizon[i].acceleration = service::toEigen(h.com_acceleration());
   }
 }
 std::string toRobotSteps(const std::vector<msg::Footstep>& steps, const char* what, robot::FootstepPlan& out) {
@@ -111,7 +114,7 @@ namespace {
 
 reference::ReferenceParams referenceParams(const WbcServiceOptions& o) {
   reference::ReferenceParams p;
-  p.dt = service::kPlantDt;
+  p.dt = kPlantPeriod;
   p.blend = o.reference_blend;
   p.rest_omega = o.rest_omega;
   return p;
@@ -119,7 +122,7 @@ reference::ReferenceParams referenceParams(const WbcServiceOptions& o) {
 
 robot::WbcSettings wbcSettings(const WbcServiceOptions& o) {
   robot::WbcSettings w = o.settings;
-  w.dt = service::kPlantDt;
+  w.dt = kPlantPeriod;
   w.gravity = o.scenario.mpc.lipm.gravity;
   w.dynamics_filter.com_height = o.scenario.mpc.lipm.com_height;
   // The filter's lookahead follows a fixed footstep plan 1.6 s ahead; the adaptive scheme moves
@@ -528,7 +531,7 @@ void WbcService::computeAhead(std::uint64_t k, double t) {
   wbc_.save(ahead_wbc_);
   ahead_ref_ = ref_;
   generator_.update(ahead_ref_, reference::Event::advanceTo(n));
-  computeCommand(n, t + service::kPlantDt, ahead_ref_);
+  computeCommand(n, t + kPlantPeriod, ahead_ref_);
   ahead_ = true;
   ahead_tick_ = n;
 }
@@ -571,7 +574,7 @@ void WbcService::applyAdaptedSteps(double t) {
   }
   if (same) return;
   // From the next tick on (the command of this one went out): the same with or without the pipeline.
-  if (!wbc_.replan(adapted_, t + service::kPlantDt)) {
+  if (!wbc_.replan(adapted_, t + kPlantPeriod)) {
     status_.publishError(dds::status::kDegraded, "com_plan adapted footsteps do not match the footstep plan in force");
     return;
   }

@@ -5,8 +5,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "lipm/plant_period.hpp"
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
+#include "service/matching.hpp"
 
 namespace walk::sim {
 
@@ -52,7 +56,7 @@ void LipmPlant::takePerturbations() {
 }
 
 void LipmPlant::applyPerturbations(std::uint64_t k) {
-  const double t = static_cast<double>(k) * service::kPlantDt;
+  const double t = static_cast<double>(k) * kPlantPeriod;
   for (auto it = pending_.begin(); it != pending_.end();) {
     const auto& p = it->second;
     if (p.time() <= t + 1e-9) {
@@ -73,7 +77,7 @@ void LipmPlant::applyPerturbations(std::uint64_t k) {
 }
 
 void LipmPlant::publishTick(std::uint64_t k) {
-  const double t = static_cast<double>(k) * service::kPlantDt;
+  const double t = static_cast<double>(k) * kPlantPeriod;
   const double g = lipm_.gravity;
   const double zx = lipm::cop(lipm_, x_), zy = lipm::cop(lipm_, y_);
   state_msg_.tick(k);
@@ -112,7 +116,7 @@ void LipmPlant::publishTick(std::uint64_t k) {
 LipmPlantReport LipmPlant::run() {
   waitForPeers();
   const int per = service::ticksPerControl(opt_.scenario.mpc.control_period);
-  const auto K = static_cast<std::uint64_t>(std::llround(opt_.scenario.duration / service::kPlantDt));
+  const auto K = static_cast<std::uint64_t>(std::llround(opt_.scenario.duration / kPlantPeriod));
   status_.publish(dds::status::kRunning);
   const auto wall0 = steady_clock::now();
   auto next_status = wall0;
@@ -162,19 +166,19 @@ LipmPlantReport LipmPlant::run() {
         ++report_.missed_deadlines;
       }
     }
-    x_ = lipm::integrate(x_, jerk_x_, service::kPlantDt);
-    y_ = lipm::integrate(y_, jerk_y_, service::kPlantDt);
+    x_ = lipm::integrate(x_, jerk_x_, kPlantPeriod);
+    y_ = lipm::integrate(y_, jerk_y_, kPlantPeriod);
     if (opt_.realtime) std::this_thread::sleep_until(wall0 + microseconds(static_cast<std::int64_t>((k + 1) * 1000)));
     if (steady_clock::now() >= next_status) {
-      status_.publish(dds::status::kRunning, k, static_cast<double>(k) * service::kPlantDt);
+      status_.publish(dds::status::kRunning, k, static_cast<double>(k) * kPlantPeriod);
       next_status += milliseconds(200);
       if (opt_.verbose)
-        std::cerr << "walk-lipm-plant: t=" << static_cast<double>(k) * service::kPlantDt << " s" << std::endl;
+        std::cerr << "walk-lipm-plant: t=" << static_cast<double>(k) * kPlantPeriod << " s" << std::endl;
     }
   }
   report_.ticks = k;
   report_.wall_s = duration<double>(steady_clock::now() - wall0).count();
-  report_.real_time_factor = report_.wall_s > 0 ? static_cast<double>(k) * service::kPlantDt / report_.wall_s : 0;
+  report_.real_time_factor = report_.wall_s > 0 ? static_cast<double>(k) * kPlantPeriod / report_.wall_s : 0;
   return report_;
 }
 

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <iostream>
 
+#include "lipm/plant_period.hpp"
 #include "dds/participant.hpp"
 #include "dds/status_publisher.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 #include "sim/lipm_plant/lipm_plant.hpp"
 
 int main(int argc, char** argv) {
@@ -33,23 +35,22 @@ int main(int argc, char** argv) {
     o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-lipm-plant", common.domain);
     walk::sim::LipmPlant plant(participant, o);
-    try {
-      const auto r = plant.run();
-      std::printf(
-          "walk-lipm-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
-          "%llu perturbations applied, %llu states published\n",
-          static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
-          static_cast<unsigned long long>(r.missed_deadlines),
-          static_cast<unsigned long long>(r.perturbations_applied), static_cast<unsigned long long>(r.ticks + 1));
-      std::fflush(stdout);
-      plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
-      walk::service::armExitWatchdog(5.0, 0);
-      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
-    } catch (const std::exception& e) {
-      plant.status().publishError(walk::dds::status::kFailed, e.what());
-      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
-      throw;
-    }
+    walk::service::publishFailure(
+        plant.status(),
+        [&] {
+          const auto r = plant.run();
+          std::printf(
+              "walk-lipm-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
+              "%llu perturbations applied, %llu states published\n",
+              static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
+              static_cast<unsigned long long>(r.missed_deadlines),
+              static_cast<unsigned long long>(r.perturbations_applied), static_cast<unsigned long long>(r.ticks + 1));
+          std::fflush(stdout);
+          plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::kPlantPeriod);
+          walk::service::armExitWatchdog(5.0, 0);
+          plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+        },
+        std::chrono::milliseconds(500));
     return 0;
   });
 }

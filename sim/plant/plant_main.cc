@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <iostream>
 
+#include "lipm/plant_period.hpp"
 #include "dds/participant.hpp"
 #include "dds/status_publisher.hpp"
 #include "plant/plant_service.hpp"
-#include "service/service.hpp"
+#include "service/lifecycle.hpp"
+#include "service/process.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-plant: the Simbody robot (contact, joint servos, sensors, ground truth) at 1 kHz, lockstep master"};
@@ -65,29 +67,28 @@ int main(int argc, char** argv) {
     o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-plant", common.domain);
     walk::sim::PlantService plant(participant, o);
-    try {
-      const auto r = plant.run();
-      for (const auto& p : plant.plant().perturbations())
-        if (p.started)
-          std::printf("walk-plant: perturbation at t=%.3f s transferred (%.2f, %.2f, %.2f) N s\n", p.request.time,
-                      p.impulse.x(), p.impulse.y(), p.impulse.z());
-      std::printf(
-          "walk-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
-          "%llu perturbations applied, %llu commands dropped; plant alone %.2f x real time (%.3f CPU s per simulated s)%s\n",
-          static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
-          static_cast<unsigned long long>(r.missed_deadlines),
-          static_cast<unsigned long long>(r.perturbations_applied),
-          static_cast<unsigned long long>(r.dropped_commands), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
-          r.fell ? "; FALL" : "");
-      std::fflush(stdout);
-      plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::service::kPlantDt);
-      walk::service::armExitWatchdog(5.0, 0);
-      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
-    } catch (const std::exception& e) {
-      plant.status().publishError(walk::dds::status::kFailed, e.what());
-      plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
-      throw;
-    }
+    walk::service::publishFailure(
+        plant.status(),
+        [&] {
+          const auto r = plant.run();
+          for (const auto& p : plant.plant().perturbations())
+            if (p.started)
+              std::printf("walk-plant: perturbation at t=%.3f s transferred (%.2f, %.2f, %.2f) N s\n", p.request.time,
+                          p.impulse.x(), p.impulse.y(), p.impulse.z());
+          std::printf(
+              "walk-plant: %llu ticks in %.3f s wall, real-time factor %.2f, %llu missed deadlines, "
+              "%llu perturbations applied, %llu commands dropped; plant alone %.2f x real time (%.3f CPU s per simulated s)%s\n",
+              static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
+              static_cast<unsigned long long>(r.missed_deadlines),
+              static_cast<unsigned long long>(r.perturbations_applied),
+              static_cast<unsigned long long>(r.dropped_commands), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
+              r.fell ? "; FALL" : "");
+          std::fflush(stdout);
+          plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::kPlantPeriod);
+          walk::service::armExitWatchdog(5.0, 0);
+          plant.status().writer().waitForAcknowledgments(std::chrono::milliseconds(500));
+        },
+        std::chrono::milliseconds(500));
     return 0;
   });
 }

@@ -7,8 +7,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "lipm/plant_period.hpp"
 #include "dds/topics.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
+#include "service/matching.hpp"
 
 namespace walk::sim {
 
@@ -233,7 +237,7 @@ bool PlantService::dropThisCommand() {
 
 PlantServiceReport PlantService::run() {
   waitForPeers();
-  const auto K = static_cast<std::uint64_t>(std::llround(opt_.scenario.duration / service::kPlantDt));
+  const auto K = static_cast<std::uint64_t>(std::llround(opt_.scenario.duration / kPlantPeriod));
   status_.publish(dds::status::kRunning);
   const auto wall0 = steady_clock::now();
   auto next_status = wall0;
@@ -289,7 +293,7 @@ PlantServiceReport PlantService::run() {
       status_.publishError(dds::status::kDegraded, "fall at t = " + std::to_string(plant_.time()) + " s");
     }
     if (fall_tick >= 0 && opt_.stop_after_fall > 0 &&
-        static_cast<double>(static_cast<std::int64_t>(k) - fall_tick) * service::kPlantDt >= opt_.stop_after_fall) {
+        static_cast<double>(static_cast<std::int64_t>(k) - fall_tick) * kPlantPeriod >= opt_.stop_after_fall) {
       ++k;
       publishTick();  // the last state, so every tick stepped is published
       break;
@@ -308,7 +312,7 @@ PlantServiceReport PlantService::run() {
   }
   report_.ticks = k;
   report_.wall_s = duration<double>(steady_clock::now() - wall0).count();
-  report_.real_time_factor = report_.wall_s > 0 ? static_cast<double>(k) * service::kPlantDt / report_.wall_s : 0;
+  report_.real_time_factor = report_.wall_s > 0 ? static_cast<double>(k) * kPlantPeriod / report_.wall_s : 0;
   report_.plant_real_time_factor = plant_.realTimeFactor();
   report_.plant_cpu_per_sim_s = plant_.cpuTimePerSimSecond();
   report_.fell = plant_.groundTruth().fall;

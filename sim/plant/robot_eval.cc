@@ -9,18 +9,18 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lipm/plant_period.hpp"
 #include "dds/topics.hpp"
 #include "dds/types.hpp"
 #include "mcap/mcap.hpp"
 #include "plot/figure.hpp"
 #include "robot/robot_model.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
 
 namespace walk::sim {
 
 namespace {
 
-Eigen::Vector3d eig(const msg::Vec3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 // Signed distance of p inside the convex hull of pts (negative outside).
 double hullMargin(std::vector<Eigen::Vector2d> pts, const Eigen::Vector2d& p) {
@@ -126,9 +126,9 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       if (dds::decodeCdr(m.data, s)) {
         RobotTick& r = ticks[s.tick()];
         r.have_estimate = true;
-        r.est_com = eig(s.com_position());
-        r.est_vel = eig(s.com_velocity());
-        r.est_cop = eig(s.cop()).head<2>();
+        r.est_com = service::toEigen(s.com_position());
+        r.est_vel = service::toEigen(s.com_velocity());
+        r.est_cop = service::toEigen(s.cop()).head<2>();
         r.est_stance = s.stance();
       }
     } else if (topic == dds::topics::kComPlan) {
@@ -178,9 +178,9 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     RobotTick& r = ticks[k];
     r.tick = k;
     r.t = g.time();
-    r.com = eig(g.com_position());
-    r.com_vel = eig(g.com_velocity());
-    r.cop = eig(g.cop()).head<2>();
+    r.com = service::toEigen(g.com_position());
+    r.com_vel = service::toEigen(g.com_velocity());
+    r.cop = service::toEigen(g.cop()).head<2>();
     r.fall = g.fall();
     r.tilt = g.trunk_tilt();
     r.truth_fz[0] = g.normal_force_left();
@@ -197,16 +197,16 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     }
     if (plan && k - plan_tick <= 100) {
       const auto& h = plan->horizon()[0];
-      const double t = static_cast<double>(k - plan_tick) * service::kPlantDt;
-      const double hg = h.com_position().z() / 9.81;
-      const double jx = plan->jerk().x(), jy = plan->jerk().y();
-      const double cx = h.com_position().x() + h.com_velocity().x() * t + h.com_acceleration().x() * t * t / 2 +
-                        jx * t * t * t / 6;
-      const double cy = h.com_position().y() + h.com_velocity().y() * t + h.com_acceleration().y() * t * t / 2 +
-                        jy * t * t * t / 6;
-      const double ax = h.com_acceleration().x() + jx * t, ay = h.com_acceleration().y() + jy * t;
-      r.lipm_com = Eigen::Vector2d(cx, cy);
-      r.lipm_cop = Eigen::Vector2d(cx - hg * ax, cy - hg * ay);
+      const double t = static_cast<double>(k - plan_tick) * kPlantPeriod;
+      // The plan's state k - plan_tick ticks on, by eq. (3) with the plan's jerk, and its CoP (1).
+      lipm::LipmParams lp;
+      lp.com_height = h.com_position().z();
+      const lipm::State x0(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
+      const lipm::State y0(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
+      const lipm::State xs = lipm::integrate(x0, plan->jerk().x(), t);
+      const lipm::State ys = lipm::integrate(y0, plan->jerk().y(), t);
+      r.lipm_com = Eigen::Vector2d(xs(0), ys(0));
+      r.lipm_cop = Eigen::Vector2d(lipm::cop(lp, xs), lipm::cop(lp, ys));
       r.have_plan = true;
     }
     if (have_steps) {
@@ -218,7 +218,7 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     if (sit != states.end() && static_cast<int>(sit->second.q().size()) == model.numJoints()) {
       const msg::PlantState& s = sit->second;
       r.have_state = true;
-      q.head<3>() = eig(g.base_position());
+      q.head<3>() = service::toEigen(g.base_position());
       q.segment<4>(3) << g.base_orientation().w(), g.base_orientation().x(), g.base_orientation().y(),
           g.base_orientation().z();
       for (int j = 0; j < model.numJoints(); ++j) q(7 + j) = s.q()[static_cast<std::size_t>(j)];
@@ -340,11 +340,11 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   e.rms_cop_vs_lipm = nc ? std::sqrt(sc / nc) : 0;
   e.rms_model_cop_vs_lipm = e.model_cop_ticks ? std::sqrt(sm / static_cast<double>(e.model_cop_ticks)) : 0;
   if (have_steps) {
-    e.planned_feet[0] = eig(steps.initial_left());
-    e.planned_feet[1] = eig(steps.initial_right());
+    e.planned_feet[0] = service::toEigen(steps.initial_left());
+    e.planned_feet[1] = service::toEigen(steps.initial_right());
     for (const auto& s : steps.footsteps()) {
       ++e.steps_planned;
-      e.planned_feet[s.side() == msg::SIDE_LEFT ? 0 : 1] = eig(s.position());
+      e.planned_feet[s.side() == msg::SIDE_LEFT ? 0 : 1] = service::toEigen(s.position());
     }
     // The last footsteps of each foot land where planned: every step is done (earlier ones were
     // needed to get there); otherwise count none of that foot's steps.

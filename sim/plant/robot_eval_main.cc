@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "plant/robot_eval.hpp"
-#include "service/service.hpp"
+#include "service/process.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};

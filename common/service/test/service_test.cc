@@ -2,7 +2,9 @@
 
 #include <cmath>
 
-#include "service/service.hpp"
+#include "service/process.hpp"
+#include "service/convert.hpp"
+#include "service/validate.hpp"
 
 namespace walk::service {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "plant/plant.hpp"
-#include "service/service.hpp"
+#include "service/convert.hpp"
 #include "services/state_estimator/robot_source.hpp"
 
 namespace walk::estimator {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "service/service.hpp"
+#include "service/convert.hpp"
 #include "services/wbc/wbc_service.hpp"
 
 namespace walk::wbc {

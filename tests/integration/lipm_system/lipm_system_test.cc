@@ -23,7 +23,7 @@
 #include "dds/types.hpp"
 #include "dds/writer.hpp"
 #include "mcap/mcap.hpp"
-#include "service/service.hpp"
+#include "service/matching.hpp"
 #include "services/launcher/evaluate.hpp"
 
 namespace fs = std::filesystem;

@@ -154,7 +154,9 @@ TEST_P(RobotCopTracking, TheContactCopFollowsThePlannedCop) {
   EXPECT_LT(e.max_cop_vs_lipm_between_touchdowns, away.at(scheme) + 0.005)
       << "at t = " << e.max_cop_vs_lipm_between_touchdowns_time;
   EXPECT_LT(e.max_cop_vs_lipm, worst.at(scheme) + 0.005) << "at t = " << e.max_cop_vs_lipm_time;
-  if (scheme == "adaptive") EXPECT_LE(e.max_cop_vs_lipm_between_touchdowns, 0.04);  // the goal
+  if (scheme == "adaptive") {
+    EXPECT_LE(e.max_cop_vs_lipm_between_touchdowns, 0.04);  // the goal
+  }
   EXPECT_EQ(e.touchdowns_missed, 0);
   EXPECT_LE(e.max_touchdown_delay, 0.005);
   EXPECT_EQ(r.exit_code, 0) << r.output;
