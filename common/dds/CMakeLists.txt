@@ -8,14 +8,14 @@ add_library(walk_dds
   options.cc participant.cc endpoint.cc types.cc raw.cc discovery_monitor.cc status_publisher.cc naming.cc
   domain_lock.cc)
 walk_warnings(walk_dds)
-target_include_directories(walk_dds PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_dds PUBLIC walk_idl fastrtps fastcdr)
 target_compile_definitions(walk_dds PRIVATE
   WALK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml")
 
 add_library(walk_dds_json msg_json.cc)
 walk_warnings(walk_dds_json)
-target_include_directories(walk_dds_json PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_dds_json PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_dds_json PUBLIC walk_dds nlohmann_json::nlohmann_json)
 
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml DESTINATION share/walk/qos)

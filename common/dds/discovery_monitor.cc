@@ -1,4 +1,4 @@
-#include "dds/discovery_monitor.hpp"
+#include "common/dds/discovery_monitor.hpp"
 
 #include <map>
 #include <utility>

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
+#include "common/dds/participant.hpp"
 
 namespace walk::dds {
 

@@ -1,4 +1,4 @@
-#include "dds/domain_lock.hpp"
+#include "common/dds/domain_lock.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

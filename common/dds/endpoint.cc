@@ -1,6 +1,6 @@
-#include "dds/endpoint.hpp"
+#include "common/dds/endpoint.hpp"
 
-#include "dds/naming.hpp"
+#include "common/dds/naming.hpp"
 
 #include <stdexcept>
 #include <string>

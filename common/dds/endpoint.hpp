@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "dds/participant.hpp"
-#include "dds/topics.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/topics.hpp"
 
 namespace walk::dds {
 

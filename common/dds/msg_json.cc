@@ -1,10 +1,10 @@
-#include "dds/msg_json.hpp"
+#include "common/dds/msg_json.hpp"
 
 #include <algorithm>
 #include <functional>
 #include <map>
 
-#include "dds/types.hpp"
+#include "common/dds/types.hpp"
 #include "walk_idl_text.hpp"
 
 namespace walk::msg {

@@ -1,6 +1,6 @@
-#include "dds/naming.hpp"
+#include "common/dds/naming.hpp"
 
-#include "dds/options.hpp"
+#include "common/dds/options.hpp"
 
 #include <atomic>
 

@@ -1,4 +1,4 @@
-#include "dds/options.hpp"
+#include "common/dds/options.hpp"
 
 #include <cctype>
 #include <cerrno>

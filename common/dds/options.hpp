@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "dds/naming.hpp"
+#include "common/dds/naming.hpp"
 
 namespace walk::dds {
 

@@ -1,6 +1,6 @@
-#include "dds/participant.hpp"
+#include "common/dds/participant.hpp"
 
-#include "dds/naming.hpp"
+#include "common/dds/naming.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dds/options.hpp"
+#include "common/dds/options.hpp"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;

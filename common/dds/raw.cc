@@ -1,4 +1,4 @@
-#include "dds/raw.hpp"
+#include "common/dds/raw.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "dds/endpoint.hpp"
-#include "dds/mailbox.hpp"
-#include "dds/participant.hpp"
-#include "dds/topics.hpp"
+#include "common/dds/endpoint.hpp"
+#include "common/dds/mailbox.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/topics.hpp"
 
 namespace walk::dds {
 

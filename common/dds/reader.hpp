@@ -7,11 +7,11 @@
 #include <string>
 #include <utility>
 
-#include "dds/endpoint.hpp"
-#include "dds/mailbox.hpp"
-#include "dds/participant.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
+#include "common/dds/endpoint.hpp"
+#include "common/dds/mailbox.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
 
 namespace walk::dds {
 

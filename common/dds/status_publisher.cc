@@ -1,4 +1,4 @@
-#include "dds/status_publisher.hpp"
+#include "common/dds/status_publisher.hpp"
 
 #include <unistd.h>
 

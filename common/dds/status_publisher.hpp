@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dds/participant.hpp"
-#include "dds/writer.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/writer.hpp"
 
 namespace walk::dds {
 

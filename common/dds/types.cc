@@ -1,6 +1,6 @@
-#include "dds/types.hpp"
+#include "common/dds/types.hpp"
 
-#include "dds/malformed.hpp"
+#include "common/dds/malformed.hpp"
 
 #include <atomic>
 #include <cstring>

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <string>
 
-#include "dds/endpoint.hpp"
-#include "dds/participant.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
+#include "common/dds/endpoint.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
 
 namespace walk::dds {
 

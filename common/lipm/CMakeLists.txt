@@ -2,7 +2,7 @@
 # three MPC schemes. Depends on Eigen and walk_qp only.
 set(WALK_LIPM_SOURCES lipm_model.cc prediction.cc support.cc preview.cc mpc.cc simulate.cc kinematic_limits.cc adaptive.cc)
 add_library(walk_lipm ${WALK_LIPM_SOURCES})
-target_include_directories(walk_lipm PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_lipm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_lipm PUBLIC Eigen3::Eigen walk_qp)
 walk_warnings(walk_lipm)
 
@@ -24,7 +24,7 @@ if(WALK_BUILD_TESTS)
   endforeach()
   walk_gtest(lipm_no_malloc_test SOURCES test/no_malloc_test.cc ${WALK_LIPM_SOURCES} ${_qp_abs}
     LIBS Eigen3::Eigen)
-  target_include_directories(lipm_no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/common)
+  target_include_directories(lipm_no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(lipm_no_malloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(lipm_no_malloc_test PRIVATE -UNDEBUG)
 endif()

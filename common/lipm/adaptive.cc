@@ -1,4 +1,4 @@
-#include "lipm/adaptive.hpp"
+#include "common/lipm/adaptive.hpp"
 
 #include <algorithm>
 #include <cmath>

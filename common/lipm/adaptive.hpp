@@ -33,11 +33,11 @@
 #include <memory>
 #include <vector>
 
-#include "lipm/kinematic_limits.hpp"
-#include "lipm/lipm_model.hpp"
-#include "lipm/plant_period.hpp"
-#include "lipm/support.hpp"
-#include "qp/dense_qp.hpp"
+#include "common/lipm/kinematic_limits.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/lipm/support.hpp"
+#include "common/qp/dense_qp.hpp"
 
 namespace walk::lipm {
 

@@ -1,4 +1,4 @@
-#include "lipm/kinematic_limits.hpp"
+#include "common/lipm/kinematic_limits.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "lipm/support.hpp"
+#include "common/lipm/support.hpp"
 
 namespace walk::lipm {
 

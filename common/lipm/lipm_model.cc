@@ -1,4 +1,4 @@
-#include "lipm/lipm_model.hpp"
+#include "common/lipm/lipm_model.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "lipm/mpc.hpp"
+#include "common/lipm/mpc.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lipm/prediction.hpp"
+#include "common/lipm/prediction.hpp"
 
 namespace walk::lipm {
 

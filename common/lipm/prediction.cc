@@ -1,4 +1,4 @@
-#include "lipm/prediction.hpp"
+#include "common/lipm/prediction.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "lipm/lipm_model.hpp"
+#include "common/lipm/lipm_model.hpp"
 
 namespace walk::lipm {
 

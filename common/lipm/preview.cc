@@ -1,4 +1,4 @@
-#include "lipm/preview.hpp"
+#include "common/lipm/preview.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lipm/prediction.hpp"
+#include "common/lipm/prediction.hpp"
 
 namespace walk::lipm {
 

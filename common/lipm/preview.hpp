@@ -6,7 +6,7 @@
 #include <array>
 #include <complex>
 
-#include "lipm/lipm_model.hpp"
+#include "common/lipm/lipm_model.hpp"
 
 namespace walk::lipm {
 

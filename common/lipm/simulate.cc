@@ -1,4 +1,4 @@
-#include "lipm/simulate.hpp"
+#include "common/lipm/simulate.hpp"
 
 #include <algorithm>
 #include <cmath>

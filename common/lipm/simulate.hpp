@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "lipm/mpc.hpp"
-#include "lipm/support.hpp"
+#include "common/lipm/mpc.hpp"
+#include "common/lipm/support.hpp"
 
 namespace walk::lipm {
 

@@ -1,4 +1,4 @@
-#include "lipm/support.hpp"
+#include "common/lipm/support.hpp"
 
 #include <algorithm>
 #include <cmath>

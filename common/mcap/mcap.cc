@@ -1,4 +1,4 @@
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 #include <unistd.h>
 

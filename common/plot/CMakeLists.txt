@@ -2,7 +2,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(walk_plot figure.cc)
-target_include_directories(walk_plot PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_plot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_plot PUBLIC PkgConfig::CAIRO)
 walk_warnings(walk_plot)
 

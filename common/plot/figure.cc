@@ -1,4 +1,4 @@
-#include "plot/figure.hpp"
+#include "common/plot/figure.hpp"
 
 #include <cairo.h>
 

@@ -4,7 +4,7 @@
 #include <exception>
 #include <vector>
 
-#include "plot/figure.hpp"
+#include "common/plot/figure.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -1,4 +1,4 @@
-#include "qp/dense_qp.hpp"
+#include "common/qp/dense_qp.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,7 +1,7 @@
 # walk_reference: the whole-body controller's CoM reference across MPC plans (modes, fallback).
 # Depends on Eigen and walk_lipm only.
 add_library(walk_reference com_reference.cc)
-target_include_directories(walk_reference PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_reference PUBLIC Eigen3::Eigen walk_lipm)
 walk_warnings(walk_reference)
 

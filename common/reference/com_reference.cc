@@ -1,4 +1,4 @@
-#include "reference/com_reference.hpp"
+#include "common/reference/com_reference.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -29,8 +29,8 @@
 
 #include <Eigen/Core>
 
-#include "lipm/lipm_model.hpp"
-#include "lipm/plant_period.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/lipm/plant_period.hpp"
 
 namespace walk::reference {
 

@@ -21,7 +21,7 @@ add_library(walk_robot
   cop_tracking.cc
   dynamics_filter.cc)
 walk_warnings(walk_robot)
-target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(walk_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(walk_robot PUBLIC Eigen3::Eigen walk_lipm PRIVATE walk_simbody ${urdfdom_LIBRARIES} yaml-cpp)
 target_compile_definitions(walk_robot PRIVATE WALK_MODELS_DIR="${PROJECT_SOURCE_DIR}/sim/models")

@@ -1,4 +1,4 @@
-#include "robot/cop_tracking.hpp"
+#include "common/robot/cop_tracking.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "robot/dynamics_filter.hpp"
+#include "common/robot/dynamics_filter.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -31,7 +31,7 @@
 
 #include <Eigen/Core>
 
-#include "lipm/lipm_model.hpp"
+#include "common/lipm/lipm_model.hpp"
 
 namespace walk::robot {
 

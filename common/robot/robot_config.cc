@@ -1,8 +1,8 @@
-#include "robot/robot_config.hpp"
+#include "common/robot/robot_config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
-#include "robot/robot_description.hpp"
+#include "common/robot/robot_description.hpp"
 
 #ifndef WALK_MODELS_DIR
 #error "WALK_MODELS_DIR must be defined by the build"

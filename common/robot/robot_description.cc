@@ -1,4 +1,4 @@
-#include "robot/robot_description.hpp"
+#include "common/robot/robot_description.hpp"
 
 #include <fstream>
 #include <functional>

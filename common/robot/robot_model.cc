@@ -1,8 +1,8 @@
-#include "robot/robot_model.hpp"
+#include "common/robot/robot_model.hpp"
 
 #include <sstream>
 
-#include "robot/simbody_builder.hpp"
+#include "common/robot/simbody_builder.hpp"
 
 namespace walk::robot {
 

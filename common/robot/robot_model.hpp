@@ -16,8 +16,8 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
-#include "robot/robot_config.hpp"
-#include "robot/robot_description.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_description.hpp"
 
 namespace walk::robot {
 

@@ -1,4 +1,4 @@
-#include "robot/simbody_builder.hpp"
+#include "common/robot/simbody_builder.hpp"
 
 namespace walk::robot {
 

@@ -9,7 +9,7 @@
 #endif
 #include <Simbody.h>
 
-#include "robot/robot_description.hpp"
+#include "common/robot/robot_description.hpp"
 
 namespace walk::robot {
 

@@ -1,4 +1,4 @@
-#include "robot/wbc.hpp"
+#include "common/robot/wbc.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -17,11 +17,11 @@
 
 #include <memory>
 
-#include "lipm/plant_period.hpp"
-#include "robot/cop_tracking.hpp"
-#include "robot/dynamics_filter.hpp"
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/robot/cop_tracking.hpp"
+#include "common/robot/dynamics_filter.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 
 namespace walk::robot {
 

@@ -1,7 +1,7 @@
 # walk_scenario: YAML scenario files, validated where they enter.
 find_package(yaml-cpp REQUIRED)
 add_library(walk_scenario scenario.cc)
-target_include_directories(walk_scenario PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_scenario PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_scenario PUBLIC walk_lipm PRIVATE yaml-cpp)
 walk_warnings(walk_scenario)
 

@@ -1,4 +1,4 @@
-#include "scenario/scenario.hpp"
+#include "common/scenario/scenario.hpp"
 
 #include <yaml-cpp/yaml.h>
 

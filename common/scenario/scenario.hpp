@@ -23,8 +23,8 @@
 
 #include <string>
 
-#include "lipm/kinematic_limits.hpp"
-#include "lipm/simulate.hpp"
+#include "common/lipm/kinematic_limits.hpp"
+#include "common/lipm/simulate.hpp"
 
 namespace walk::scenario {
 

@@ -5,10 +5,10 @@
 find_package(CLI11 REQUIRED)
 # walk_realtime: SCHED_FIFO, locked memory, CPU affinity (POSIX only; the recorder uses it too).
 add_library(walk_realtime realtime.cc)
-target_include_directories(walk_realtime PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_realtime PUBLIC ${PROJECT_SOURCE_DIR})
 walk_warnings(walk_realtime)
 add_library(walk_service process.cc lifecycle.cc convert.cc validate.cc matching.cc)
-target_include_directories(walk_service PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_include_directories(walk_service PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(walk_service PUBLIC walk_realtime walk_lipm walk_scenario walk_dds CLI11::CLI11 Threads::Threads)
 walk_warnings(walk_service)

@@ -1,4 +1,4 @@
-#include "service/convert.hpp"
+#include "common/service/convert.hpp"
 
 #include <cmath>
 #include <stdexcept>

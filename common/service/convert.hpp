@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "lipm/lipm_model.hpp"
-#include "lipm/support.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/lipm/support.hpp"
 #include "walk_types.h"
 
 namespace walk::service {

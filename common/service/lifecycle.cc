@@ -1,9 +1,9 @@
-#include "service/lifecycle.hpp"
+#include "common/service/lifecycle.hpp"
 
 #include <exception>
 #include <stdexcept>
 
-#include "service/process.hpp"
+#include "common/service/process.hpp"
 
 namespace walk::service {
 

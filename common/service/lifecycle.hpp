@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "dds/status_publisher.hpp"
+#include "common/dds/status_publisher.hpp"
 
 namespace walk::service {
 

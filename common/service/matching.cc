@@ -1,4 +1,4 @@
-#include "service/matching.hpp"
+#include "common/service/matching.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dds/status_publisher.hpp"
-#include "service/process.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/service/process.hpp"
 
 namespace walk::service {
 

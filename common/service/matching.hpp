@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "dds/reader.hpp"
-#include "dds/writer.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/writer.hpp"
 #include "walk_types.h"
 
 namespace walk::service {

@@ -1,4 +1,4 @@
-#include "service/process.hpp"
+#include "common/service/process.hpp"
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <thread>
 
-#include "dds/naming.hpp"
-#include "lipm/plant_period.hpp"
+#include "common/dds/naming.hpp"
+#include "common/lipm/plant_period.hpp"
 
 namespace walk::service {
 

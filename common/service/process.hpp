@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.hpp"
-#include "service/realtime.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/service/realtime.hpp"
 
 namespace CLI {
 class App;

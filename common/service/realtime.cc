@@ -1,4 +1,4 @@
-#include "service/realtime.hpp"
+#include "common/service/realtime.hpp"
 
 #include <sched.h>
 #include <sys/mman.h>

@@ -1,10 +1,10 @@
-#include "service/validate.hpp"
+#include "common/service/validate.hpp"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "service/convert.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::service {
 

@@ -1,4 +1,4 @@
-#include "viability/viability.hpp"
+#include "common/viability/viability.hpp"
 
 #include <glpk.h>
 

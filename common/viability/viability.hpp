@@ -42,9 +42,9 @@
 
 #include <vector>
 
-#include "lipm/kinematic_limits.hpp"
-#include "lipm/lipm_model.hpp"
-#include "lipm/support.hpp"
+#include "common/lipm/kinematic_limits.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/lipm/support.hpp"
 
 namespace walk::viability {
 

@@ -1,9 +1,9 @@
 // walk-planner: footstep plans from walk commands. See planner.hpp.
 #include <CLI/CLI.hpp>
 
-#include "dds/participant.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/footstep_planner/planner.hpp"
 
 int main(int argc, char** argv) {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "dds/topics.hpp"
-#include "service/convert.hpp"
-#include "service/validate.hpp"
+#include "common/dds/topics.hpp"
+#include "common/service/convert.hpp"
+#include "common/service/validate.hpp"
 
 namespace walk::planner {
 

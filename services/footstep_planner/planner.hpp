@@ -16,12 +16,12 @@
 
 #include <string>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "lipm/support.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/lipm/support.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::planner {
 

@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "dds/msg_json.hpp"
-#include "dds/topics.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/topics.hpp"
 
 namespace walk::foxglove_bridge {
 

@@ -31,10 +31,10 @@
 #include <string>
 #include <vector>
 
-#include "dds/discovery_monitor.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/status_publisher.hpp"
+#include "common/dds/discovery_monitor.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/status_publisher.hpp"
 #include "services/foxglove_bridge/ws_server.hpp"
 
 namespace walk::foxglove_bridge {

@@ -13,8 +13,8 @@
 
 #include <sys/resource.h>
 
-#include "dds/participant.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/service/process.hpp"
 #include "services/foxglove_bridge/bridge.hpp"
 
 int main(int argc, char** argv) {

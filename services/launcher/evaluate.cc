@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lipm/plant_period.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "plot/figure.hpp"
-#include "service/convert.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "common/plot/figure.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::launcher {
 

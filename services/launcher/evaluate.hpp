@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lipm/simulate.hpp"
+#include "common/lipm/simulate.hpp"
 
 namespace walk::launcher {
 

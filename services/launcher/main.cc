@@ -23,18 +23,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "lipm/plant_period.hpp"
-#include "dds/domain_lock.hpp"
-#include "dds/naming.hpp"
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/topics.hpp"
-#include "scenario/scenario.hpp"
-#include "service/process.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/domain_lock.hpp"
+#include "common/dds/naming.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/topics.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/service/process.hpp"
 #include "services/launcher/evaluate.hpp"
 #include "services/launcher/launcher.hpp"
 #include "services/launcher/topology.hpp"
-#include "plant/robot_eval.hpp"
+#include "sim/plant/robot_eval.hpp"
 
 namespace fs = std::filesystem;
 using namespace walk;

@@ -1,6 +1,6 @@
 #include "services/launcher/topology.hpp"
 
-#include "lipm/plant_period.hpp"
+#include "common/lipm/plant_period.hpp"
 #include <cmath>
 #include <filesystem>
 #include <sstream>

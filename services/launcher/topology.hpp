@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.hpp"
+#include "common/scenario/scenario.hpp"
 #include "services/launcher/launcher.hpp"
 
 namespace walk::launcher {

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <optional>
 
-#include "dds/participant.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/mpc/mpc_service.hpp"
 
 int main(int argc, char** argv) {

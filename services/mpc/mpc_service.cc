@@ -8,13 +8,13 @@
 #include <chrono>
 #include <cmath>
 
-#include "lipm/plant_period.hpp"
-#include "dds/malformed.hpp"
-#include "dds/topics.hpp"
-#include "service/process.hpp"
-#include "service/convert.hpp"
-#include "service/validate.hpp"
-#include "service/matching.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/malformed.hpp"
+#include "common/dds/topics.hpp"
+#include "common/service/process.hpp"
+#include "common/service/convert.hpp"
+#include "common/service/validate.hpp"
+#include "common/service/matching.hpp"
 
 namespace walk::mpc {
 

@@ -19,13 +19,13 @@
 
 #include <memory>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "lipm/mpc.hpp"
-#include "scenario/scenario.hpp"
-#include "service/matching.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/lipm/mpc.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/service/matching.hpp"
 
 namespace walk::mpc {
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "dds/topics.hpp"
-#include "service/convert.hpp"
+#include "common/dds/topics.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::injector {
 

@@ -8,11 +8,11 @@
 //   writes  injector/perturbation  Perturbation  TRANSIENT_LOCAL
 //           system/status          ServiceStatus
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::injector {
 

@@ -1,9 +1,9 @@
 // walk-injector: the scenario's perturbation, on schedule. See injector.hpp.
 #include <CLI/CLI.hpp>
 
-#include "dds/participant.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/perturbation_injector/injector.hpp"
 
 int main(int argc, char** argv) {

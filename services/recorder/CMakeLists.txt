@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_library(walk_recorder_lib recorder.cc)
 walk_warnings(walk_recorder_lib)
-target_include_directories(walk_recorder_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(walk_recorder_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_recorder_lib PUBLIC walk_dds walk_dds_json walk_mcap)
 
 add_executable(walk-recorder main.cc)

@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "recorder.hpp"
-#include "service/realtime.hpp"
+#include "services/recorder/recorder.hpp"
+#include "common/service/realtime.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;

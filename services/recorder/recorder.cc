@@ -1,4 +1,4 @@
-#include "recorder.hpp"
+#include "services/recorder/recorder.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "dds/msg_json.hpp"
-#include "dds/topics.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/topics.hpp"
 #include "walk_ros2_msgs.hpp"
 
 namespace walk::recorder {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "dds/discovery_monitor.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/status_publisher.hpp"
-#include "mcap/mcap.hpp"
+#include "common/dds/discovery_monitor.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace walk::recorder {
 

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "lipm/support.hpp"
-#include "plot/figure.hpp"
-#include "scenario/scenario.hpp"
-#include "service/process.hpp"
+#include "common/lipm/support.hpp"
+#include "common/plot/figure.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/service/process.hpp"
 
 namespace fs = std::filesystem;
 

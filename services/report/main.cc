@@ -4,10 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "mcap/mcap.hpp"
-#include "report.hpp"
+#include "common/mcap/mcap.hpp"
+#include "services/report/report.hpp"
 #ifdef WALK_REPORT_HAVE_PLOT
-#include "plot/figure.hpp"
+#include "common/plot/figure.hpp"
 #endif
 
 int main(int argc, char** argv) {

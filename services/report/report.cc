@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "services/report/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dds/msg_json.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
 
 namespace walk::report {
 

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace walk::report {
 

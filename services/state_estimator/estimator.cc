@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include "dds/topics.hpp"
-#include "service/convert.hpp"
-#include "service/validate.hpp"
-#include "service/matching.hpp"
+#include "common/dds/topics.hpp"
+#include "common/service/convert.hpp"
+#include "common/service/validate.hpp"
+#include "common/service/matching.hpp"
 
 namespace walk::estimator {
 

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "dds/participant.hpp"
-#include "robot/robot_config.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/state_estimator/estimator.hpp"
 #include "services/state_estimator/robot_source.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "service/convert.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::estimator {
 

@@ -22,8 +22,8 @@
 
 #include <Eigen/Dense>
 
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 #include "walk_types.h"
 
 namespace walk::estimator {

@@ -36,9 +36,9 @@
 #include <sstream>
 #include <thread>
 
-#include "plot/figure.hpp"
-#include "scenario/scenario.hpp"
-#include "service/process.hpp"
+#include "common/plot/figure.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/service/process.hpp"
 #include "services/launcher/evaluate.hpp"
 #include "services/sweep/search.hpp"
 

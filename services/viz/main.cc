@@ -6,10 +6,10 @@
 
 #include <sys/resource.h>
 
-#include "dds/participant.hpp"
-#include "robot/robot_config.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/viz/viz_service.hpp"
 
 int main(int argc, char** argv) {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "foxglove_types.h"
-#include "plot/figure.hpp"
+#include "common/plot/figure.hpp"
 
 namespace walk::viz {
 

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "service/process.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "common/service/process.hpp"
 #include "services/viz/render.hpp"
 
 int main(int argc, char** argv) {

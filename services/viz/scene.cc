@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "lipm/support.hpp"
-#include "service/convert.hpp"
+#include "common/lipm/support.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::viz {
 

@@ -29,7 +29,7 @@
 #include <Eigen/Geometry>
 
 #include "foxglove_types.h"
-#include "robot/robot_model.hpp"
+#include "common/robot/robot_model.hpp"
 #include "walk_types.h"
 
 namespace walk::viz {

@@ -4,9 +4,9 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "service/convert.hpp"
+#include "common/service/convert.hpp"
 
-#include "dds/topics.hpp"
+#include "common/dds/topics.hpp"
 
 namespace walk::viz {
 

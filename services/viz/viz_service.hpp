@@ -23,12 +23,12 @@
 #include <memory>
 #include <optional>
 
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/scenario/scenario.hpp"
 #include "services/viz/scene.hpp"
 
 namespace walk::viz {

@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_library(walk_walkctl_lib walkctl.cc)
 walk_warnings(walk_walkctl_lib)
-target_include_directories(walk_walkctl_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(walk_walkctl_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(walk_walkctl_lib PUBLIC walk_idl)
 
 add_executable(walkctl main.cc)

@@ -11,15 +11,15 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "dds/discovery_monitor.hpp"
-#include "dds/msg_json.hpp"
-#include "dds/naming.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/reader.hpp"
-#include "dds/topics.hpp"
-#include "dds/writer.hpp"
-#include "walkctl.hpp"
+#include "common/dds/discovery_monitor.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/naming.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
+#include "services/walkctl/walkctl.hpp"
 
 namespace {
 

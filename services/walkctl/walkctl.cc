@@ -1,4 +1,4 @@
-#include "walkctl.hpp"
+#include "services/walkctl/walkctl.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,9 +1,9 @@
 // walk-wbc: the whole-body controller service. See wbc_service.hpp.
 #include <CLI/CLI.hpp>
 
-#include "dds/participant.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/dds/participant.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "services/wbc/wbc_service.hpp"
 
 int main(int argc, char** argv) {

@@ -34,13 +34,13 @@
 #include <memory>
 #include <string>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "reference/com_reference.hpp"
-#include "robot/wbc.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/reference/com_reference.hpp"
+#include "common/robot/wbc.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::wbc {
 

@@ -28,12 +28,12 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "lipm/lipm_model.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::sim {
 

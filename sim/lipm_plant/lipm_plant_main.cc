@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include "lipm/plant_period.hpp"
-#include "dds/participant.hpp"
-#include "dds/status_publisher.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 #include "sim/lipm_plant/lipm_plant.hpp"
 
 int main(int argc, char** argv) {

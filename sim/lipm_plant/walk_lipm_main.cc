@@ -23,11 +23,11 @@
 #include <sstream>
 #include <thread>
 
-#include "lipm/preview.hpp"
-#include "lipm/simulate.hpp"
-#include "plot/figure.hpp"
-#include "scenario/scenario.hpp"
-#include "viability/viability.hpp"
+#include "common/lipm/preview.hpp"
+#include "common/lipm/simulate.hpp"
+#include "common/plot/figure.hpp"
+#include "common/scenario/scenario.hpp"
+#include "common/viability/viability.hpp"
 
 namespace walk {
 inline std::string readText(const std::string& path) {

@@ -1,4 +1,4 @@
-#include "plant/plant.hpp"
+#include "sim/plant/plant.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "robot/simbody_builder.hpp"
+#include "common/robot/simbody_builder.hpp"
 
 namespace walk::sim {
 

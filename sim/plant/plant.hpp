@@ -14,9 +14,9 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
-#include "lipm/plant_period.hpp"
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 
 namespace walk::sim {
 

@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <iostream>
 
-#include "lipm/plant_period.hpp"
-#include "dds/participant.hpp"
-#include "dds/status_publisher.hpp"
-#include "plant/plant_service.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "sim/plant/plant_service.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-plant: the Simbody robot (contact, joint servos, sensors, ground truth) at 1 kHz, lockstep master"};

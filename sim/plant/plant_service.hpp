@@ -28,12 +28,12 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/writer.hpp"
-#include "plant/plant.hpp"
-#include "scenario/scenario.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/writer.hpp"
+#include "sim/plant/plant.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::sim {
 

@@ -1,4 +1,4 @@
-#include "plant/robot_eval.hpp"
+#include "sim/plant/robot_eval.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lipm/plant_period.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "plot/figure.hpp"
-#include "robot/robot_model.hpp"
-#include "service/convert.hpp"
+#include "common/lipm/plant_period.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "common/plot/figure.hpp"
+#include "common/robot/robot_model.hpp"
+#include "common/service/convert.hpp"
 
 namespace walk::sim {
 

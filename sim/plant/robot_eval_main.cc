@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "plant/robot_eval.hpp"
-#include "service/process.hpp"
+#include "sim/plant/robot_eval.hpp"
+#include "common/service/process.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};

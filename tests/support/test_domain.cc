@@ -1,8 +1,8 @@
-#include "support/test_domain.hpp"
+#include "tests/support/test_domain.hpp"
 
 #include <unistd.h>
 
-#include "dds/domain_lock.hpp"
+#include "common/dds/domain_lock.hpp"
 
 namespace walk::testing {
 

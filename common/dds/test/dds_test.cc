@@ -12,19 +12,19 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/discovery_monitor.hpp"
-#include "dds/domain_lock.hpp"
-#include "dds/mailbox.hpp"
-#include "dds/naming.hpp"
-#include "dds/options.hpp"
-#include "dds/msg_json.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/topics.hpp"
-#include "dds/writer.hpp"
-#include "support/test_domain.hpp"
+#include "common/dds/discovery_monitor.hpp"
+#include "common/dds/domain_lock.hpp"
+#include "common/dds/mailbox.hpp"
+#include "common/dds/naming.hpp"
+#include "common/dds/options.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
+#include "tests/support/test_domain.hpp"
 
 namespace walk::dds {
 namespace {

@@ -10,12 +10,12 @@
 #include <string>
 #include <unistd.h>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/topics.hpp"
-#include "dds/writer.hpp"
-#include "dds/types.hpp"
-#include "support/test_domain.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
+#include "common/dds/types.hpp"
+#include "tests/support/test_domain.hpp"
 #include <functional>
 #include <thread>
 

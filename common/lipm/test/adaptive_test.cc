@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "lipm/simulate.hpp"
+#include "common/lipm/simulate.hpp"
 
 namespace walk::lipm {
 namespace {

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "lipm/mpc.hpp"
-#include "lipm/preview.hpp"
-#include "lipm/simulate.hpp"
-#include "qp/dense_qp.hpp"
-#include "recursion_reference.hpp"
+#include "common/lipm/mpc.hpp"
+#include "common/lipm/preview.hpp"
+#include "common/lipm/simulate.hpp"
+#include "common/qp/dense_qp.hpp"
+#include "common/lipm/test/recursion_reference.hpp"
 
 namespace walk::lipm {
 namespace {

@@ -5,8 +5,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "lipm/mpc.hpp"
-#include "lipm/simulate.hpp"
+#include "common/lipm/mpc.hpp"
+#include "common/lipm/simulate.hpp"
 
 namespace walk::lipm {
 namespace {

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <map>
 
-#include "lipm/mpc.hpp"
+#include "common/lipm/mpc.hpp"
 
 namespace walk::lipm {
 namespace {

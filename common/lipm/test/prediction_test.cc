@@ -4,8 +4,8 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "lipm/lipm_model.hpp"
-#include "lipm/prediction.hpp"
+#include "common/lipm/lipm_model.hpp"
+#include "common/lipm/prediction.hpp"
 
 namespace walk::lipm {
 namespace {

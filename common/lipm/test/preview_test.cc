@@ -5,8 +5,8 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "lipm/preview.hpp"
-#include "recursion_reference.hpp"
+#include "common/lipm/preview.hpp"
+#include "common/lipm/test/recursion_reference.hpp"
 
 namespace walk::lipm {
 namespace {

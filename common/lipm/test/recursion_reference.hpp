@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "lipm/lipm_model.hpp"
+#include "common/lipm/lipm_model.hpp"
 
 namespace walk::lipm::reference {
 

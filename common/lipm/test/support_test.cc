@@ -1,7 +1,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 
-#include "lipm/support.hpp"
+#include "common/lipm/support.hpp"
 
 namespace walk::lipm {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace walk::mcap {
 namespace {

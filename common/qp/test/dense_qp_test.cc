@@ -1,4 +1,4 @@
-#include "qp/dense_qp.hpp"
+#include "common/qp/dense_qp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "qp_test_problems.hpp"
+#include "common/qp/test/qp_test_problems.hpp"
 
 namespace walk::qp {
 namespace {

@@ -8,8 +8,8 @@
 #include <new>
 #include <random>
 
-#include "qp/dense_qp.hpp"
-#include "qp_test_problems.hpp"
+#include "common/qp/dense_qp.hpp"
+#include "common/qp/test/qp_test_problems.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "this test must be compiled with EIGEN_RUNTIME_NO_MALLOC"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/com_reference.hpp"
+#include "common/reference/com_reference.hpp"
 
 namespace walk::reference {
 namespace {

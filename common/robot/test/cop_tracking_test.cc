@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/cop_tracking.hpp"
+#include "common/robot/cop_tracking.hpp"
 
 namespace walk::robot {
 namespace {

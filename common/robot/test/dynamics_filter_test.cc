@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "lipm/preview.hpp"
-#include "robot/dynamics_filter.hpp"
+#include "common/lipm/preview.hpp"
+#include "common/robot/dynamics_filter.hpp"
 
 namespace walk::robot {
 namespace {

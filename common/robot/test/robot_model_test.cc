@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 
 namespace walk::robot {
 namespace {

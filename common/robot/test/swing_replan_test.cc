@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/wbc.hpp"
+#include "common/robot/wbc.hpp"
 
 namespace walk::robot {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "scenario/scenario.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace walk::scenario {
 namespace {

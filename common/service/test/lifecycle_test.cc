@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/topics.hpp"
-#include "service/lifecycle.hpp"
-#include "service/process.hpp"
-#include "support/test_domain.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/topics.hpp"
+#include "common/service/lifecycle.hpp"
+#include "common/service/process.hpp"
+#include "tests/support/test_domain.hpp"
 
 namespace walk::service {
 namespace {
@@ -61,9 +61,12 @@ class Lifecycle : public ::testing::Test {
 TEST_F(Lifecycle, ReadyLoopDoneAfterAStop) {
   int steps = 0;
   bool summary = false;
+  Seen before_loop;
   ServiceLoop loop;
   loop.wait_for_peers = [] { return true; };
   loop.step = [&] {
+    // system/status keeps one latest state per service: "ready" is there while the loop runs.
+    if (steps == 0) before_loop = statesOf(*reader_, "walk-test", dds::status::kReady);
     if (++steps == 3) requestStop();
   };
   loop.on_done = [&] { summary = true; };
@@ -73,7 +76,8 @@ TEST_F(Lifecycle, ReadyLoopDoneAfterAStop) {
   const Seen seen = statesOf(*reader_, "walk-test", dds::status::kDone);
   ASSERT_FALSE(seen.states.empty());
   EXPECT_EQ(seen.states.back(), dds::status::kDone);
-  EXPECT_NE(std::find(seen.states.begin(), seen.states.end(), std::string(dds::status::kReady)), seen.states.end());
+  ASSERT_FALSE(before_loop.states.empty());
+  EXPECT_EQ(before_loop.states.back(), dds::status::kReady);
 }
 
 TEST_F(Lifecycle, MissingPeersAreFailedWithTheReasonAndThrown) {

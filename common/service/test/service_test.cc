@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "service/process.hpp"
-#include "service/convert.hpp"
-#include "service/validate.hpp"
+#include "common/service/process.hpp"
+#include "common/service/convert.hpp"
+#include "common/service/validate.hpp"
 
 namespace walk::service {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "lipm/simulate.hpp"
-#include "viability/viability.hpp"
+#include "common/lipm/simulate.hpp"
+#include "common/viability/viability.hpp"
 
 namespace walk {
 namespace {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "lipm/simulate.hpp"
-#include "viability/viability.hpp"
+#include "common/lipm/simulate.hpp"
+#include "common/viability/viability.hpp"
 
 namespace walk::viability {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <filesystem>
 
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
 #include "services/launcher/evaluate.hpp"
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.hpp"
+#include "common/scenario/scenario.hpp"
 #include "services/launcher/topology.hpp"
 
 namespace {

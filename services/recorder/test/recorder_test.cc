@@ -8,13 +8,13 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/types.hpp"
-#include "dds/writer.hpp"
-#include "mcap/mcap.hpp"
-#include "recorder.hpp"
-#include "support/test_domain.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/types.hpp"
+#include "common/dds/writer.hpp"
+#include "common/mcap/mcap.hpp"
+#include "services/recorder/recorder.hpp"
+#include "tests/support/test_domain.hpp"
 
 namespace walk::recorder {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "report.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "services/report/report.hpp"
 
 namespace walk::report {
 namespace {

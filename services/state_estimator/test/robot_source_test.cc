@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "plant/plant.hpp"
-#include "service/convert.hpp"
+#include "sim/plant/plant.hpp"
+#include "common/service/convert.hpp"
 #include "services/state_estimator/robot_source.hpp"
 
 namespace walk::estimator {

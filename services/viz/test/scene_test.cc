@@ -7,8 +7,8 @@
 #include <regex>
 #include <sstream>
 
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 #include "services/viz/scene.hpp"
 
 namespace walk::viz {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "walkctl.hpp"
+#include "services/walkctl/walkctl.hpp"
 
 namespace walk::walkctl {
 namespace {

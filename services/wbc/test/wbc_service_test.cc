@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "service/convert.hpp"
+#include "common/service/convert.hpp"
 #include "services/wbc/wbc_service.hpp"
 
 namespace walk::wbc {

@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/plant.hpp"
-#include "robot/wbc.hpp"
+#include "sim/plant/plant.hpp"
+#include "common/robot/wbc.hpp"
 
 namespace walk::sim {
 namespace {

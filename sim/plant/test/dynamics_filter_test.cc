@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "plant/plant.hpp"
-#include "robot/wbc.hpp"
+#include "sim/plant/plant.hpp"
+#include "common/robot/wbc.hpp"
 
 namespace walk::sim {
 namespace {

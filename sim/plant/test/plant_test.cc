@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/plant.hpp"
+#include "sim/plant/plant.hpp"
 
 namespace walk::sim {
 namespace {

@@ -20,12 +20,12 @@
 
 #include <unistd.h>
 
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "plant/robot_eval.hpp"
-#include "robot/robot_config.hpp"
-#include "robot/robot_model.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "sim/plant/robot_eval.hpp"
+#include "common/robot/robot_config.hpp"
+#include "common/robot/robot_model.hpp"
 
 namespace walk::sim {
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/topics.hpp"
-#include "dds/writer.hpp"
-#include "support/test_domain.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
+#include "tests/support/test_domain.hpp"
 
 extern char** environ;
 

@@ -19,10 +19,10 @@
 #include <chrono>
 #include <vector>
 
-#include "lipm/mpc.hpp"
-#include "lipm/prediction.hpp"
-#include "lipm/preview.hpp"
-#include "lipm/simulate.hpp"
+#include "common/lipm/mpc.hpp"
+#include "common/lipm/prediction.hpp"
+#include "common/lipm/preview.hpp"
+#include "common/lipm/simulate.hpp"
 
 namespace {
 

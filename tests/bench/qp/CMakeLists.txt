@@ -1,6 +1,6 @@
 if(TARGET benchmark::benchmark AND TARGET walk_qp)
   add_executable(walk_qp_bench qp_bench.cc)
   walk_warnings(walk_qp_bench)
-  target_include_directories(walk_qp_bench PRIVATE ${PROJECT_SOURCE_DIR}/common/qp/test)
+  target_include_directories(walk_qp_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(walk_qp_bench PRIVATE walk_qp benchmark::benchmark)
 endif()

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "qp/dense_qp.hpp"
-#include "qp_test_problems.hpp"
+#include "common/qp/dense_qp.hpp"
+#include "common/qp/test/qp_test_problems.hpp"
 
 namespace {
 

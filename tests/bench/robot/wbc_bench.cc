@@ -4,7 +4,7 @@
 //   build/bin/walk_wbc_bench [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
-#include "robot/wbc.hpp"
+#include "common/robot/wbc.hpp"
 
 namespace {
 

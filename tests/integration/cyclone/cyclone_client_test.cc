@@ -15,12 +15,12 @@
 #include <regex>
 #include <thread>
 
-#include "../common/harness.hpp"
-#include "dds/msg_json.hpp"
-#include "dds/participant.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "support/test_domain.hpp"
+#include "tests/integration/common/harness.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "tests/support/test_domain.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;

@@ -8,7 +8,7 @@
 #include <exception>
 #include <vector>
 
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::vector<std::uint8_t> bytes(data, data + size);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mcap/mcap.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <exception>
 #include <string>
 
-#include "scenario/scenario.hpp"
+#include "common/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -15,15 +15,15 @@
 #include <csignal>
 #include <unistd.h>
 
-#include "../common/harness.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "dds/writer.hpp"
-#include "mcap/mcap.hpp"
-#include "service/matching.hpp"
+#include "tests/integration/common/harness.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/dds/writer.hpp"
+#include "common/mcap/mcap.hpp"
+#include "common/service/matching.hpp"
 #include "services/launcher/evaluate.hpp"
 
 namespace fs = std::filesystem;

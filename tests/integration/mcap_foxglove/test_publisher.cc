@@ -11,11 +11,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "dds/msg_json.hpp"
-#include "dds/participant.hpp"
-#include "dds/raw.hpp"
-#include "dds/topics.hpp"
-#include "dds/writer.hpp"
+#include "common/dds/msg_json.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/raw.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/writer.hpp"
 
 namespace {
 

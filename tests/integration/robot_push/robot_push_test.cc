@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../common/harness.hpp"
-#include "plant/robot_eval.hpp"
-#include "scenario/scenario.hpp"
+#include "tests/integration/common/harness.hpp"
+#include "sim/plant/robot_eval.hpp"
+#include "common/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
 

@@ -9,9 +9,9 @@
 
 #include <Eigen/Core>
 
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
 
 namespace walk::testing {
 

@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "com_trajectory.hpp"
+#include "tests/integration/robot_system/com_trajectory.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-compare-com: largest |CoM a - CoM b| of plant/ground_truth over the ticks of two recordings"};

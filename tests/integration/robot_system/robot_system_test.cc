@@ -15,12 +15,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../common/harness.hpp"
-#include "com_trajectory.hpp"
-#include "dds/topics.hpp"
-#include "dds/types.hpp"
-#include "mcap/mcap.hpp"
-#include "plant/robot_eval.hpp"
+#include "tests/integration/common/harness.hpp"
+#include "tests/integration/robot_system/com_trajectory.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/types.hpp"
+#include "common/mcap/mcap.hpp"
+#include "sim/plant/robot_eval.hpp"
 
 namespace fs = std::filesystem;
 using walk::testing::run;

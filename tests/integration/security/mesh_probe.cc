@@ -9,10 +9,10 @@
 #include <string>
 #include <thread>
 
-#include "dds/participant.hpp"
-#include "dds/reader.hpp"
-#include "dds/status_publisher.hpp"
-#include "dds/topics.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/reader.hpp"
+#include "common/dds/status_publisher.hpp"
+#include "common/dds/topics.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 4) {

@@ -12,7 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "../common/harness.hpp"
+#include "tests/integration/common/harness.hpp"
 
 namespace fs = std::filesystem;
 using walk::testing::readFile;

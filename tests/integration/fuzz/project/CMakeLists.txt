@@ -21,11 +21,11 @@ add_executable(scenario_fuzz ${WALK_ROOT}/tests/integration/fuzz/scenario_fuzz.c
   ${WALK_COMMON}/lipm/kinematic_limits.cc
   ${WALK_COMMON}/lipm/adaptive.cc
   ${WALK_COMMON}/qp/dense_qp.cc)
-target_include_directories(scenario_fuzz PRIVATE ${WALK_COMMON})
+target_include_directories(scenario_fuzz PRIVATE ${WALK_ROOT})
 target_link_libraries(scenario_fuzz PRIVATE Eigen3::Eigen yaml-cpp)
 
 add_executable(mcap_fuzz ${WALK_ROOT}/tests/integration/fuzz/mcap_fuzz.cc ${WALK_COMMON}/mcap/mcap.cc)
-target_include_directories(mcap_fuzz PRIVATE ${WALK_COMMON})
+target_include_directories(mcap_fuzz PRIVATE ${WALK_ROOT})
 
 foreach(t scenario_fuzz mcap_fuzz)
   target_compile_options(${t} PRIVATE ${FUZZ_FLAGS})
