@@ -1,11 +1,5 @@
 find_package(CLI11 REQUIRED)
 
-# walk-lipm: the closed loop on the LIPM without DDS (issue: foundation).
-add_executable(walk-lipm walk_lipm_main.cc)
-find_package(Threads REQUIRED)
-target_link_libraries(walk-lipm PRIVATE walk_lipm walk_viability walk_scenario walk_plot CLI11::CLI11 Threads::Threads)
-walk_warnings(walk-lipm)
-
 # walk-lipm-plant: the reduced plant of the distributed system.
 add_library(walk_lipm_plant lipm_plant.cc)
 target_include_directories(walk_lipm_plant PUBLIC ${PROJECT_SOURCE_DIR})

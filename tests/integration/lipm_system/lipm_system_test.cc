@@ -24,7 +24,7 @@
 #include "common/dds/writer.hpp"
 #include "common/mcap/mcap.hpp"
 #include "common/service/matching.hpp"
-#include "services/launcher/evaluate.hpp"
+#include "services/tools/launcher/evaluate.hpp"
 
 namespace fs = std::filesystem;
 using walk::testing::run;

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/common/harness.hpp"
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 #include "common/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;

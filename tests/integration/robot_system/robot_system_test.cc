@@ -20,7 +20,7 @@
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
 #include "common/mcap/mcap.hpp"
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 
 namespace fs = std::filesystem;
 using walk::testing::run;

@@ -1,4 +1,4 @@
-#include "services/report/report.hpp"
+#include "services/tools/report/report.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// walk-sweep's decision logic (services/sweep/search.hpp) against hand-made plants: a threshold
+// walk-sweep's decision logic (services/tools/sweep/search.hpp) against hand-made plants: a threshold
 // (monotone), a threshold with an island of survival above it, all fall, all survive.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <functional>
 #include <set>
 
-#include "services/sweep/search.hpp"
+#include "services/tools/sweep/search.hpp"
 
 using walk::sweep::analyse;
 using walk::sweep::bisectionMidpoint;

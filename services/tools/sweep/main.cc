@@ -1,7 +1,7 @@
 // walk-sweep: the largest survivable push of each scheme x push direction x perturbation model,
 // each run the whole distributed system (walk-launch), runs spread over the cores. By bisection
 // (default), by a monotonicity scan upward (--scan), or by bisection and then a scan of every
-// fraction below its result (--verify); the decision logic is services/sweep/search.hpp.
+// fraction below its result (--verify); the decision logic is services/tools/sweep/search.hpp.
 //
 //   walk-sweep --base deploy/scenarios/robot-canonical-qp.yaml --out out/sweep
 //   walk-sweep --base deploy/scenarios/robot-canonical-qp.yaml --verify --physical-limits --dirs +y,-y,+x,-x
@@ -39,8 +39,8 @@
 #include "common/plot/figure.hpp"
 #include "common/scenario/scenario.hpp"
 #include "common/service/process.hpp"
-#include "services/launcher/evaluate.hpp"
-#include "services/sweep/search.hpp"
+#include "services/tools/launcher/evaluate.hpp"
+#include "services/tools/sweep/search.hpp"
 
 namespace fs = std::filesystem;
 using namespace walk;

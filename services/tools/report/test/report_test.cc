@@ -8,7 +8,7 @@
 
 #include "common/dds/types.hpp"
 #include "common/mcap/mcap.hpp"
-#include "services/report/report.hpp"
+#include "services/tools/report/report.hpp"
 
 namespace walk::report {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/mcap/mcap.hpp"
-#include "services/report/report.hpp"
+#include "services/tools/report/report.hpp"
 #ifdef WALK_REPORT_HAVE_PLOT
 #include "common/plot/figure.hpp"
 #endif

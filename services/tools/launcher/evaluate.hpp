@@ -55,7 +55,7 @@ struct Evaluation {
   bool survived = false;
   std::string reason;                             ///< why not, if not
   /// On the robot the run's verdict is the robot evaluation's (CoP in the soles in contact, steps,
-  /// falls: sim/plant/robot_eval.hpp), set by walk-launch: then `verdict_by` names it and this
+  /// falls: services/tools/robot_eval/robot_eval.hpp), set by walk-launch: then `verdict_by` names it and this
   /// evaluation's own check (CoP in the planned support boxes) is kept as plan_check_*.
   std::string verdict_by;
   bool plan_check_survived = false;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "common/scenario/scenario.hpp"
-#include "services/launcher/launcher.hpp"
+#include "services/tools/launcher/launcher.hpp"
 
 namespace walk::launcher {
 

@@ -6,7 +6,7 @@
 
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
-#include "services/launcher/evaluate.hpp"
+#include "services/tools/launcher/evaluate.hpp"
 #include "common/mcap/mcap.hpp"
 
 namespace {

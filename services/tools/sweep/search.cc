@@ -1,4 +1,4 @@
-#include "services/sweep/search.hpp"
+#include "services/tools/sweep/search.hpp"
 
 #include <algorithm>
 #include <cmath>

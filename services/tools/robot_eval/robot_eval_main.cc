@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 #include "common/service/process.hpp"
 
 int main(int argc, char** argv) {

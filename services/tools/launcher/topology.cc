@@ -1,4 +1,4 @@
-#include "services/launcher/topology.hpp"
+#include "services/tools/launcher/topology.hpp"
 
 #include "common/lipm/plant_period.hpp"
 #include <cmath>

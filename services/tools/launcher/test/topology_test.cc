@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/scenario/scenario.hpp"
-#include "services/launcher/topology.hpp"
+#include "services/tools/launcher/topology.hpp"
 
 namespace {
 

@@ -31,10 +31,10 @@
 #include "common/dds/topics.hpp"
 #include "common/scenario/scenario.hpp"
 #include "common/service/process.hpp"
-#include "services/launcher/evaluate.hpp"
-#include "services/launcher/launcher.hpp"
-#include "services/launcher/topology.hpp"
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/launcher/evaluate.hpp"
+#include "services/tools/launcher/launcher.hpp"
+#include "services/tools/launcher/topology.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 
 namespace fs = std::filesystem;
 using namespace walk;

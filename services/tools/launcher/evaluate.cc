@@ -1,4 +1,4 @@
-#include "services/launcher/evaluate.hpp"
+#include "services/tools/launcher/evaluate.hpp"
 
 #include <algorithm>
 #include <utility>

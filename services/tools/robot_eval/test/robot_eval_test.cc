@@ -23,7 +23,7 @@
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
 #include "common/mcap/mcap.hpp"
-#include "sim/plant/robot_eval.hpp"
+#include "services/tools/robot_eval/robot_eval.hpp"
 #include "common/robot/robot_config.hpp"
 #include "common/robot/robot_model.hpp"
 

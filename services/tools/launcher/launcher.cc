@@ -1,4 +1,4 @@
-#include "services/launcher/launcher.hpp"
+#include "services/tools/launcher/launcher.hpp"
 
 #include <cctype>
 #include <cerrno>
