@@ -11,7 +11,7 @@ target_compile_definitions(robot_system_test PRIVATE
   WALK_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")
 set_target_properties(robot_system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk-estimator walk-planner
-  walk-injector walk-recorder walk-robot-eval)
+  walk-injector walk-recorder walk-robot-eval walk-lipm)
 gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE
   TIMEOUT 400)
 # walk-compare-com A.mcap B.mcap: the largest ground-truth CoM difference of two robot runs.

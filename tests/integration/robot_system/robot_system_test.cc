@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/common/harness.hpp"
+#include "tests/integration/common/push_limits.hpp"
 #include "tests/integration/robot_system/com_trajectory.hpp"
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
@@ -67,6 +68,10 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
               static_cast<unsigned long long>(e.model_cop_ticks), e.max_model_cop_vs_lipm_y,
               e.max_model_cop_vs_lipm_y_time, e.max_model_cop_vs_lipm_x, e.max_model_cop_vs_lipm_x_time);
   ASSERT_EQ(e.ticks.size(), 10001u);
+  // This unpushed walk's capture point at 2.5 s against the physical limit gives the largest push
+  // any controller could survive from it; the limits robot_push_test locks must lie below.
+  walk::testing::expectLockedLimitsBelowThePhysicalLimit(
+      scheme, std::string(WALK_SOURCE_DIR) + "/deploy/scenarios/robot-canonical-" + scheme + ".yaml", e, out);
   // Every tick after the start transient has the whole model's CoP of the controller's reference.
   EXPECT_GE(e.model_cop_ticks, 9900u);
   // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
