@@ -401,9 +401,10 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime, "pace the plant by the wall clock (default: lockstep)");
   app.add_option("--spin-us", spin_us,
                  "how long every process polls for its next sample before it sleeps, in microseconds (env "
-                 "WALK_DDS_SPIN_US of the children; default 500 on the robot, where a tick is a chain of processes "
-                 "answering each other and polling takes the wake-up latency off each hop; 0 on the reduced plant, "
-                 "whose ticks are so short that polling processes only take the CPU from the others)")
+                 "WALK_DDS_SPIN_US of the children; default 500 on the robot in --realtime, where a tick is a chain "
+                 "of processes answering each other within 1 ms and polling takes the wake-up latency off each hop; "
+                 "0 in lockstep and on the reduced plant, where polling processes only take the CPU from the working "
+                 "ones: the robot's lockstep walk runs 10% faster without)")
       ->check(CLI::Range(0, 100000));
   app.add_option("--rt-priority", rt_priority,
                  "with --realtime: SCHED_FIFO priority of the 1 kHz chain (plant P, walk-wbc P-1, walk-estimator "

@@ -109,10 +109,12 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   priority(P.back(), 0);
   add(P.back().argv, o.plant_args);
 
-  // The children's environment. Polling before sleeping takes the wake-up latency off each hop of
-  // the robot's tick chain (README, speed); on the reduced plant (ticks of ~0.1 ms) and under FIFO
-  // (a spinning real-time process keeps a core from the others) readers block at once.
-  t.spin_us = o.spin_us >= 0 ? o.spin_us : (t.robot && !fifo ? 500 : 0);
+  // The children's environment. In real time on the robot, polling before sleeping takes the
+  // wake-up latency off each hop of the tick chain, which must fit in 1 ms (README, speed); in
+  // lockstep only throughput counts and polling processes take the two cores from the working
+  // ones, on the reduced plant (ticks of ~0.1 ms) too; under FIFO a spinning real-time process
+  // keeps a core from the others. Readers block at once there.
+  t.spin_us = o.spin_us >= 0 ? o.spin_us : (t.robot && o.realtime && !fifo ? 500 : 0);
   t.env["WALK_DDS_SPIN_US"] = std::to_string(t.spin_us);
   // In real time the plant runs on while a hot standby takes over: 20 ms is four plans missed. In
   // lockstep the wall-clock gaps between plans are not the robot's time: the QoS file's 50 ms.

@@ -82,8 +82,8 @@ TEST(Topology, RobotLockstepRunStartsTheChainWithTheRecorderFirstAndThePlantLast
     EXPECT_FALSE(has(p, "--rt-priority")) << p.name;
     EXPECT_EQ(p.env, t.env) << p.name;
   }
-  // Polling on the robot's tick chain; the QoS file's plan deadline in lockstep (unset).
-  EXPECT_EQ(t.env.at("WALK_DDS_SPIN_US"), "500");
+  // No polling in lockstep; the QoS file's plan deadline in lockstep (unset).
+  EXPECT_EQ(t.env.at("WALK_DDS_SPIN_US"), "0");
   EXPECT_EQ(t.env.at("WALK_OWNED_DEADLINE_MS"), "");
   EXPECT_EQ(t.env.count("WALK_DDS_NAMING"), 0u);
 }
@@ -174,7 +174,7 @@ TEST(Topology, DescribeStartsWithTheLineScriptsParse) {
       << first;
   EXPECT_NE(first.find("plant=walk-plant push=1 duration=10 ticks=10000"), std::string::npos) << first;
   EXPECT_NE(d.find("\nprocess walk-wbc controller /opt/walk/bin/walk-wbc --domain 42"), std::string::npos) << d;
-  EXPECT_NE(d.find("\nenv WALK_DDS_SPIN_US=500\n"), std::string::npos) << d;
+  EXPECT_NE(d.find("\nenv WALK_DDS_SPIN_US=0\n"), std::string::npos) << d;
 }
 
 TEST(Topology, FoxgloveBridgeIsStartedOnlyWhenAskedListensOnLoopbackAndIsNotWaitedFor) {
