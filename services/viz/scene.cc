@@ -220,11 +220,8 @@ std::vector<Sole> SceneBuilder::soles(const SceneInputs& in) {
   return out;
 }
 
-foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove::Time& stamp) {
-  foxglove::SceneUpdate u;
-  const double t = in.truth ? in.truth->time() : 0.0;
-  const auto sole_list = soles(in);  // poses the robot too
-
+// The robot's links as primitives, posed by ground truth and the encoders (soles() posed it).
+foxglove::SceneEntity SceneBuilder::robotEntity(const SceneInputs& in, const foxglove::Time& stamp) const {
   auto robot = entity("robot", stamp);
   if (model_ && in.truth && in.state) {
     const auto& d = model_->description();
@@ -265,7 +262,81 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
       }
     }
   }
-  u.entities().push_back(robot);
+  return robot;
+}
+
+// The push: an arrow at the impact point, scaled by the impulse, for the impact's duration.
+foxglove::SceneEntity SceneBuilder::pushEntity(const SceneInputs& in, double t, const foxglove::Time& stamp) const {
+  auto push = entity("push", stamp);
+  if (in.push && in.truth) {
+    const auto& p = *in.push;
+    const double shown = std::max(p.duration(), settings_.min_push_shown);
+    // Half a plant tick of tolerance: plant times are sums of 1 ms steps, not exact multiples.
+    constexpr double kHalfTick = 0.0005;
+    if (t >= in.push_time - kHalfTick && t < in.push_time + shown - kHalfTick) {
+      Eigen::Vector3d at = service::toEigen(in.truth->com_position());
+      if (model_ && !p.body().empty()) {
+        const auto& frames = model_->description().frames;
+        const std::string body = p.body() == "trunk" ? model_->config().trunk_frame : p.body();
+        for (std::size_t i = 0; i < frames.size(); ++i)
+          if (frames[i].name == body) at = model_->framePose(static_cast<int>(i)) * service::toEigen(p.point());
+      }
+      Eigen::Vector3d dir = service::toEigen(p.direction());
+      if (dir.norm() > 1e-9) {
+        dir.normalize();
+        const double len = std::max(0.02, settings_.arrow_per_impulse * p.impulse());
+        foxglove::ArrowPrimitive a;
+        a.pose(pose(at - len * dir, Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir)));
+        a.head_length(std::min(0.1, 0.3 * len));
+        a.shaft_length(len - a.head_length());
+        a.shaft_diameter(0.02);
+        a.head_diameter(0.05);
+        a.color(rgba(0.9, 0.1, 0.6));
+        push.arrows().push_back(a);
+      }
+      foxglove::KeyValuePair kv;
+      kv.key("impulse_Ns");
+      kv.value(std::to_string(p.impulse()));
+      push.metadata().push_back(kv);
+    }
+  }
+  return push;
+}
+
+// Time, tick, scheme and the plan's status above the CoM.
+foxglove::SceneEntity SceneBuilder::statusEntity(const SceneInputs& in, double t, const foxglove::Time& stamp) const {
+  auto status = entity("status", stamp);
+  if (in.truth) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "t = %.3f s  tick %llu%s%s%s%s", t,
+                  static_cast<unsigned long long>(in.truth->tick()), in.plan ? "  " : "",
+                  in.plan ? in.plan->scheme().c_str() : "", in.plan ? " " : "", in.plan ? in.plan->status().c_str() : "");
+    foxglove::TextPrimitive text;
+    const Eigen::Vector3d c = service::toEigen(in.truth->com_position());
+    text.pose(pose(Eigen::Vector3d(c.x(), c.y(), c.z() + 0.6)));
+    text.billboard(true);
+    text.font_size(14.0);
+    text.scale_invariant(true);
+    text.color(rgba(0.1, 0.1, 0.1));
+    text.text(buf);
+    status.texts().push_back(text);
+    foxglove::KeyValuePair kt, kk;
+    kt.key("time");
+    kt.value(std::to_string(t));
+    kk.key("tick");
+    kk.value(std::to_string(in.truth->tick()));
+    status.metadata().push_back(kt);
+    status.metadata().push_back(kk);
+  }
+  return status;
+}
+
+foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove::Time& stamp) {
+  foxglove::SceneUpdate u;
+  const double t = in.truth ? in.truth->time() : 0.0;
+  const auto sole_list = soles(in);  // poses the robot too
+
+  u.entities().push_back(robotEntity(in, stamp));
 
   auto soles = entity("soles", stamp);
   std::vector<Eigen::Vector2d> contact_points;
@@ -352,65 +423,9 @@ foxglove::SceneUpdate SceneBuilder::scene(const SceneInputs& in, const foxglove:
   }
   u.entities().push_back(steps);
 
-  auto push = entity("push", stamp);
-  if (in.push && in.truth) {
-    const auto& p = *in.push;
-    const double shown = std::max(p.duration(), settings_.min_push_shown);
-    // Half a plant tick of tolerance: plant times are sums of 1 ms steps, not exact multiples.
-    constexpr double kHalfTick = 0.0005;
-    if (t >= in.push_time - kHalfTick && t < in.push_time + shown - kHalfTick) {
-      Eigen::Vector3d at = service::toEigen(in.truth->com_position());
-      if (model_ && !p.body().empty()) {
-        const auto& frames = model_->description().frames;
-        const std::string body = p.body() == "trunk" ? model_->config().trunk_frame : p.body();
-        for (std::size_t i = 0; i < frames.size(); ++i)
-          if (frames[i].name == body) at = model_->framePose(static_cast<int>(i)) * service::toEigen(p.point());
-      }
-      Eigen::Vector3d dir = service::toEigen(p.direction());
-      if (dir.norm() > 1e-9) {
-        dir.normalize();
-        const double len = std::max(0.02, settings_.arrow_per_impulse * p.impulse());
-        foxglove::ArrowPrimitive a;
-        a.pose(pose(at - len * dir, Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), dir)));
-        a.head_length(std::min(0.1, 0.3 * len));
-        a.shaft_length(len - a.head_length());
-        a.shaft_diameter(0.02);
-        a.head_diameter(0.05);
-        a.color(rgba(0.9, 0.1, 0.6));
-        push.arrows().push_back(a);
-      }
-      foxglove::KeyValuePair kv;
-      kv.key("impulse_Ns");
-      kv.value(std::to_string(p.impulse()));
-      push.metadata().push_back(kv);
-    }
-  }
-  u.entities().push_back(push);
+  u.entities().push_back(pushEntity(in, t, stamp));
 
-  auto status = entity("status", stamp);
-  if (in.truth) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "t = %.3f s  tick %llu%s%s%s%s", t,
-                  static_cast<unsigned long long>(in.truth->tick()), in.plan ? "  " : "",
-                  in.plan ? in.plan->scheme().c_str() : "", in.plan ? " " : "", in.plan ? in.plan->status().c_str() : "");
-    foxglove::TextPrimitive text;
-    const Eigen::Vector3d c = service::toEigen(in.truth->com_position());
-    text.pose(pose(Eigen::Vector3d(c.x(), c.y(), c.z() + 0.6)));
-    text.billboard(true);
-    text.font_size(14.0);
-    text.scale_invariant(true);
-    text.color(rgba(0.1, 0.1, 0.1));
-    text.text(buf);
-    status.texts().push_back(text);
-    foxglove::KeyValuePair kt, kk;
-    kt.key("time");
-    kt.value(std::to_string(t));
-    kk.key("tick");
-    kk.value(std::to_string(in.truth->tick()));
-    status.metadata().push_back(kt);
-    status.metadata().push_back(kk);
-  }
-  u.entities().push_back(status);
+  u.entities().push_back(statusEntity(in, t, stamp));
   return u;
 }
 

@@ -90,6 +90,9 @@ class SceneBuilder {
   foxglove::FrameTransforms transforms(const SceneInputs& in, const foxglove::Time& stamp);
 
  private:
+  foxglove::SceneEntity robotEntity(const SceneInputs& in, const foxglove::Time& stamp) const;
+  foxglove::SceneEntity pushEntity(const SceneInputs& in, double t, const foxglove::Time& stamp) const;
+  foxglove::SceneEntity statusEntity(const SceneInputs& in, double t, const foxglove::Time& stamp) const;
   bool poseRobot(const SceneInputs& in);
 
   SceneSettings settings_;

@@ -84,8 +84,23 @@ std::string RobotEvaluation::toJson() const {
   return os.str();
 }
 
-RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
-                                       double start_transient, double edge_tolerance, bool cut_short) {
+namespace {
+
+// What a robot recording holds, per topic, as the evaluation reads it.
+struct Recorded {
+  std::map<std::uint64_t, RobotTick> ticks;  // the estimator's and walk-wbc's fields filled in
+  std::map<std::uint64_t, msg::GroundTruth> truth;
+  std::map<std::uint64_t, msg::PlantState> states;
+  std::vector<std::pair<double, double>> impacts;  // [start, end + impact window]
+  msg::FootstepPlan steps;                         // the last valid plan, feet as adapted last
+  bool have_steps = false;
+  lipm::SupportSchedule schedule;
+  std::map<std::uint64_t, msg::ComPlan> plans;
+  bool truncated = false;
+  std::string truncation;
+};
+
+Recorded readRecording(const std::string& path, double impact_window) {
   mcap::McapFile f;
   try {
     f = mcap::readMcap(path);
@@ -93,38 +108,23 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   } catch (const mcap::McapError& err) {
     throw std::runtime_error(path + ": not a readable MCAP recording: " + err.what());
   }
-  const robot::RobotConfig cfg =
-      robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config);
-  robot::RobotModel model(cfg);
-  const robot::RobotDescription& d = model.description();
-  const int sole[2] = {model.frameIndex(cfg.left.sole_frame), model.frameIndex(cfg.right.sole_frame)};
-  const robot::CollisionBox* box[2] = {&d.collisionBox(cfg.left.link), &d.collisionBox(cfg.right.link)};
-  double foot_mass[2];
-  for (int i = 0; i < 2; ++i) foot_mass[i] = d.bodies[static_cast<std::size_t>(box[i]->body)].mass;
-  const int foot_frame[2] = {model.frameIndex(cfg.left.link), model.frameIndex(cfg.right.link)};
-
-  std::map<std::uint64_t, RobotTick> ticks;
-  std::map<std::uint64_t, msg::GroundTruth> truth;
-  std::map<std::uint64_t, msg::PlantState> states;
-  std::vector<std::pair<double, double>> impacts;
-  msg::FootstepPlan steps;
-  bool have_steps = false;
-  lipm::SupportSchedule schedule;
-  std::map<std::uint64_t, msg::ComPlan> plans;
+  Recorded rec;
+  rec.truncated = f.truncated;
+  rec.truncation = f.truncation;
   for (const auto& m : f.messages) {
     const auto* ch = f.channel(m.channel_id);
     if (!ch) continue;
     const std::string& topic = ch->topic;
     if (topic == dds::topics::kGroundTruth) {
       msg::GroundTruth g;
-      if (dds::decodeCdr(m.data, g)) truth[g.tick()] = g;
+      if (dds::decodeCdr(m.data, g)) rec.truth[g.tick()] = g;
     } else if (topic == dds::topics::kPlantState) {
       msg::PlantState s;
-      if (dds::decodeCdr(m.data, s)) states[s.tick()] = s;
+      if (dds::decodeCdr(m.data, s)) rec.states[s.tick()] = s;
     } else if (topic == dds::topics::kComState) {
       msg::ComState s;
       if (dds::decodeCdr(m.data, s)) {
-        RobotTick& r = ticks[s.tick()];
+        RobotTick& r = rec.ticks[s.tick()];
         r.have_estimate = true;
         r.est_com = service::toEigen(s.com_position());
         r.est_vel = service::toEigen(s.com_velocity());
@@ -133,11 +133,11 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       }
     } else if (topic == dds::topics::kComPlan) {
       msg::ComPlan p;
-      if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) plans[p.tick()] = p;
+      if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) rec.plans[p.tick()] = p;
     } else if (topic == dds::topics::kWbcDiagnostics) {
       msg::WbcDiagnostics c;
       if (dds::decodeCdr(m.data, c)) {
-        RobotTick& r = ticks[c.tick()];
+        RobotTick& r = rec.ticks[c.tick()];
         r.have_model_cop = true;
         r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());
         r.model_lipm_cop = Eigen::Vector2d(c.model_lipm_cop().x(), c.model_lipm_cop().y());
@@ -147,222 +147,224 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
       msg::FootstepPlan p;
       if (dds::decodeCdr(m.data, p)) {
         try {
-          schedule = service::toSchedule(p);
-          steps = p;
-          have_steps = true;
+          rec.schedule = service::toSchedule(p);
+          rec.steps = p;
+          rec.have_steps = true;
         } catch (const std::invalid_argument&) {
         }
       }
     } else if (topic == dds::topics::kPerturbation) {
       msg::Perturbation p;
-      if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+      if (dds::decodeCdr(m.data, p)) rec.impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
     }
   }
-  if (truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
+  if (rec.truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
   // The adaptive scheme moves the footsteps: the last plan's adapted ones are where and when the
   // feet landed (touchdown windows, final feet).
-  if (have_steps && !plans.empty()) {
-    const auto& adapted = plans.rbegin()->second.footsteps();
-    if (!adapted.empty() && adapted.size() == steps.footsteps().size()) steps.footsteps(adapted);
+  if (rec.have_steps && !rec.plans.empty()) {
+    const auto& adapted = rec.plans.rbegin()->second.footsteps();
+    if (!adapted.empty() && adapted.size() == rec.steps.footsteps().size()) rec.steps.footsteps(adapted);
   }
-  RobotEvaluation e;
-  e.truncated = f.truncated;
-  e.truncation = f.truncation;
-  double sp = 0, sv = 0, sc = 0, sm = 0;
-  int np = 0, nc = 0;
-  const msg::ComPlan* plan = nullptr;
-  std::uint64_t plan_tick = 0;
-  Eigen::VectorXd q(model.nq()), v = Eigen::VectorXd::Zero(model.nv());
-  const double mg = model.totalMass() * 9.81;
-  for (const auto& [k, g] : truth) {
-    RobotTick& r = ticks[k];
-    r.tick = k;
-    r.t = g.time();
-    r.com = service::toEigen(g.com_position());
-    r.com_vel = service::toEigen(g.com_velocity());
-    r.cop = service::toEigen(g.cop()).head<2>();
-    r.fall = g.fall();
-    r.tilt = g.trunk_tilt();
-    r.truth_fz[0] = g.normal_force_left();
-    r.truth_fz[1] = g.normal_force_right();
-    for (const auto& [a, b] : impacts) r.in_impact = r.in_impact || (r.t >= a && r.t <= b);
-    e.fell = e.fell || r.fall;
-    e.max_tilt_deg = std::max(e.max_tilt_deg, r.tilt * 180 / M_PI);
-    e.min_com_height = std::min(e.min_com_height, r.com.z());
-    auto pit = plans.upper_bound(k);
-    if (pit != plans.begin()) {
-      --pit;
-      plan = &pit->second;
-      plan_tick = pit->first;
-    }
-    if (plan && k - plan_tick <= 100) {
-      const auto& h = plan->horizon()[0];
-      const double t = static_cast<double>(k - plan_tick) * kPlantPeriod;
-      // The plan's state k - plan_tick ticks on, by eq. (3) with the plan's jerk, and its CoP (1).
-      lipm::LipmParams lp;
-      lp.com_height = h.com_position().z();
-      const lipm::State x0(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
-      const lipm::State y0(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
-      const lipm::State xs = lipm::integrate(x0, plan->jerk().x(), t);
-      const lipm::State ys = lipm::integrate(y0, plan->jerk().y(), t);
-      r.lipm_com = Eigen::Vector2d(xs(0), ys(0));
-      r.lipm_cop = Eigen::Vector2d(lipm::cop(lp, xs), lipm::cop(lp, ys));
-      r.have_plan = true;
-    }
-    if (have_steps) {
-      const lipm::Box& b = schedule.boundsAt(r.t);
-      r.bound_min = Eigen::Vector2d(b.x_min, b.y_min);
-      r.bound_max = Eigen::Vector2d(b.x_max, b.y_max);
-    }
-    const auto sit = states.find(k);
-    if (sit != states.end() && static_cast<int>(sit->second.q().size()) == model.numJoints()) {
-      const msg::PlantState& s = sit->second;
-      r.have_state = true;
-      q.head<3>() = service::toEigen(g.base_position());
-      q.segment<4>(3) << g.base_orientation().w(), g.base_orientation().x(), g.base_orientation().y(),
-          g.base_orientation().z();
-      for (int j = 0; j < model.numJoints(); ++j) q(7 + j) = s.q()[static_cast<std::size_t>(j)];
-      model.setState(q, v);
-      std::vector<Eigen::Vector2d> corners;
-      const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
-      for (int i = 0; i < 2; ++i) {
-        const Eigen::Isometry3d xs = model.framePose(sole[i]);
-        e.final_feet[i] = xs.translation();
-        r.fz[i] = w[i]->force().z() + foot_mass[i] * 9.81;
-        if (r.fz[i] < 0.01 * mg) continue;
-        ++r.feet_in_contact;
-        // Sole corners: the collision box's bottom face, in the world.
-        const Eigen::Isometry3d xb = model.framePose(foot_frame[i]) *
-                                     d.frames[static_cast<std::size_t>(foot_frame[i])].body_to_frame.inverse() *
-                                     box[i]->body_to_box;
-        const Eigen::Vector3d hs = 0.5 * box[i]->size;
-        for (double sx : {-1.0, 1.0})
-          for (double sy : {-1.0, 1.0}) corners.push_back((xb * Eigen::Vector3d(sx * hs.x(), sy * hs.y(), -hs.z())).head<2>());
-      }
-      r.support_margin = corners.empty() ? -1.0 : hullMargin(corners, r.cop);
-      if (!r.in_impact && !corners.empty()) {
-        e.min_support_margin = std::min(e.min_support_margin, r.support_margin);
-        if (r.support_margin < -edge_tolerance) ++e.ticks_outside_support;
-      }
-    }
-    if (!r.in_impact && r.have_estimate) {
-      const double ep = (r.est_com - r.com).norm(), ev = (r.est_vel - r.com_vel).norm();
-      sp += ep * ep;
-      sv += ev * ev;
-      ++np;
-      e.max_com_position = std::max(e.max_com_position, ep);
-      e.max_com_velocity = std::max(e.max_com_velocity, ev);
-    }
-    if (!r.in_impact && r.have_model_cop && r.t >= start_transient) {
-      const Eigen::Vector2d dm = r.model_cop - r.model_lipm_cop;
-      const Eigen::Vector2d du = r.model_cop_uncorrected - r.model_lipm_cop;
-      e.max_uncorrected_cop_vs_lipm_x = std::max(e.max_uncorrected_cop_vs_lipm_x, std::fabs(du.x()));
-      e.max_uncorrected_cop_vs_lipm_y = std::max(e.max_uncorrected_cop_vs_lipm_y, std::fabs(du.y()));
-      const double mm = dm.cwiseAbs().maxCoeff();
-      sm += dm.squaredNorm();
-      ++e.model_cop_ticks;
-      if (mm > e.max_model_cop_vs_lipm) {
-        e.max_model_cop_vs_lipm = mm;
-        e.max_model_cop_vs_lipm_time = r.t;
-      }
-      if (std::fabs(dm.x()) > e.max_model_cop_vs_lipm_x) {
-        e.max_model_cop_vs_lipm_x = std::fabs(dm.x());
-        e.max_model_cop_vs_lipm_x_time = r.t;
-      }
-      if (std::fabs(dm.y()) > e.max_model_cop_vs_lipm_y) {
-        e.max_model_cop_vs_lipm_y = std::fabs(dm.y());
-        e.max_model_cop_vs_lipm_y_time = r.t;
-      }
-    }
-    if (!r.in_impact && r.have_plan && r.t >= start_transient) {
-      const Eigen::Vector2d dc = r.cop - r.lipm_cop;
-      const double m = dc.cwiseAbs().maxCoeff();
-      sc += dc.squaredNorm();
-      ++nc;
-      if (m > e.max_cop_vs_lipm) {
-        e.max_cop_vs_lipm = m;
-        e.max_cop_vs_lipm_time = r.t;
-      }
-      bool touchdown = false;
-      if (have_steps)
-        for (const auto& st : steps.footsteps())
-          touchdown = touchdown || (r.t >= st.touchdown_time() - 0.02 && r.t <= st.touchdown_time() + 0.06);
-      if (!touchdown && m > e.max_cop_vs_lipm_between_touchdowns) {
-        e.max_cop_vs_lipm_between_touchdowns = m;
-        e.max_cop_vs_lipm_between_touchdowns_time = r.t;
-      }
-    }
+  return rec;
+}
+
+// The plan in force at tick k (the last one at or before it), its state k - plan_tick ticks on by
+// eq. (3) with the plan's jerk, and its CoP (1); nothing when the plan is older than 100 ms.
+void planAt(const std::map<std::uint64_t, msg::ComPlan>& plans, std::uint64_t k, RobotTick& r) {
+  auto pit = plans.upper_bound(k);
+  if (pit == plans.begin()) return;
+  --pit;
+  const std::uint64_t plan_tick = pit->first;
+  const msg::ComPlan& plan = pit->second;
+  if (k - plan_tick > 100) return;
+  const auto& h = plan.horizon()[0];
+  const double t = static_cast<double>(k - plan_tick) * kPlantPeriod;
+  lipm::LipmParams lp;
+  lp.com_height = h.com_position().z();
+  const lipm::State x0(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
+  const lipm::State y0(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
+  const lipm::State xs = lipm::integrate(x0, plan.jerk().x(), t);
+  const lipm::State ys = lipm::integrate(y0, plan.jerk().y(), t);
+  r.lipm_com = Eigen::Vector2d(xs(0), ys(0));
+  r.lipm_cop = Eigen::Vector2d(lipm::cop(lp, xs), lipm::cop(lp, ys));
+  r.have_plan = true;
+}
+
+// The robot's true support at one tick: the model posed by ground truth and the encoders, the
+// feet loaded above 1% of the weight (ankle force plus the foot's own weight), their soles'
+// corners (the collision boxes' bottom faces) and the CoP's margin inside their hull.
+class Support {
+ public:
+  explicit Support(const std::string& robot_config)
+      : cfg_(robot::loadRobotConfig(robot_config.empty() ? robot::defaultRobotConfigPath() : robot_config)),
+        model_(cfg_),
+        q_(model_.nq()),
+        v_(Eigen::VectorXd::Zero(model_.nv())) {
+    const robot::RobotDescription& d = model_.description();
+    sole_[0] = model_.frameIndex(cfg_.left.sole_frame);
+    sole_[1] = model_.frameIndex(cfg_.right.sole_frame);
+    box_[0] = &d.collisionBox(cfg_.left.link);
+    box_[1] = &d.collisionBox(cfg_.right.link);
+    foot_frame_[0] = model_.frameIndex(cfg_.left.link);
+    foot_frame_[1] = model_.frameIndex(cfg_.right.link);
+    for (int i = 0; i < 2; ++i) foot_mass_[i] = d.bodies[static_cast<std::size_t>(box_[i]->body)].mass;
+    mg_ = model_.totalMass() * 9.81;
   }
-  {
-    // Touchdowns in the ground truth, and when the estimator saw each foot in contact.
-    std::vector<const RobotTick*> seq;
-    seq.reserve(ticks.size());
-    for (const auto& [k, r] : ticks)
-      if (k == r.tick) seq.push_back(&r);
-    const auto inContact = [](int stance, int foot) { return stance == 2 || stance == foot; };
+  int numJoints() const { return model_.numJoints(); }
+
+  /// Fills r's feet and support margin; `final_feet` gets the soles' positions. False when no
+  /// foot is loaded (no support: the margin is -1).
+  bool measure(const msg::GroundTruth& g, const msg::PlantState& s, RobotTick& r, Eigen::Vector3d final_feet[2]) {
+    const robot::RobotDescription& d = model_.description();
+    r.have_state = true;
+    q_.head<3>() = service::toEigen(g.base_position());
+    q_.segment<4>(3) << g.base_orientation().w(), g.base_orientation().x(), g.base_orientation().y(),
+        g.base_orientation().z();
+    for (int j = 0; j < model_.numJoints(); ++j) q_(7 + j) = s.q()[static_cast<std::size_t>(j)];
+    model_.setState(q_, v_);
+    std::vector<Eigen::Vector2d> corners;
+    const msg::Wrench* w[2] = {&s.ankle_left(), &s.ankle_right()};
     for (int i = 0; i < 2; ++i) {
-      double off_since = -1.0;
-      for (std::size_t n = 0; n < seq.size(); ++n) {
-        const RobotTick& r = *seq[n];
-        if (r.truth_fz[i] <= RobotEvaluation::kLiftoffForce) {
-          if (off_since < 0.0) off_since = r.t;
-          continue;
-        }
-        if (r.truth_fz[i] <= RobotEvaluation::kTouchdownForce) continue;  // touching, not yet loaded
-        if (off_since >= 0.0 && r.t - off_since >= 0.02 && !r.in_impact) {
-          RobotEvaluation::Touchdown td;
-          td.foot = i;
-          td.truth = r.t;
-          // The estimator's contact before the touchdown counts only if it began within 20 ms.
-          std::size_t m = n;
-          while (m > 0 && seq[m - 1]->t > r.t - 0.02 && seq[m - 1]->est_stance >= 0 &&
-                 inContact(seq[m - 1]->est_stance, i))
-            --m;
-          for (; m < seq.size() && seq[m]->t <= r.t + 0.1; ++m)
-            if (seq[m]->est_stance >= 0 && inContact(seq[m]->est_stance, i)) {
-              td.detected = seq[m]->t;
-              break;
-            }
-          if (td.detected < 0.0) {
-            ++e.touchdowns_missed;
-          } else {
-            td.delay = td.detected - td.truth;
-            e.max_touchdown_delay = std::max(e.max_touchdown_delay, std::fabs(td.delay));
+      const Eigen::Isometry3d xs = model_.framePose(sole_[i]);
+      final_feet[i] = xs.translation();
+      r.fz[i] = w[i]->force().z() + foot_mass_[i] * 9.81;
+      if (r.fz[i] < 0.01 * mg_) continue;
+      ++r.feet_in_contact;
+      const Eigen::Isometry3d xb = model_.framePose(foot_frame_[i]) *
+                                   d.frames[static_cast<std::size_t>(foot_frame_[i])].body_to_frame.inverse() *
+                                   box_[i]->body_to_box;
+      const Eigen::Vector3d hs = 0.5 * box_[i]->size;
+      for (double sx : {-1.0, 1.0})
+        for (double sy : {-1.0, 1.0}) corners.push_back((xb * Eigen::Vector3d(sx * hs.x(), sy * hs.y(), -hs.z())).head<2>());
+    }
+    r.support_margin = corners.empty() ? -1.0 : hullMargin(corners, r.cop);
+    return !corners.empty();
+  }
+
+ private:
+  robot::RobotConfig cfg_;
+  robot::RobotModel model_;
+  int sole_[2] = {-1, -1}, foot_frame_[2] = {-1, -1};
+  const robot::CollisionBox* box_[2] = {nullptr, nullptr};
+  double foot_mass_[2] = {0, 0};
+  double mg_ = 0;
+  Eigen::VectorXd q_, v_;
+};
+
+// Sums of squares for the RMS figures.
+struct Sums {
+  double com_position = 0, com_velocity = 0, cop = 0, model_cop = 0;
+  int estimates = 0, cops = 0;
+};
+
+// Fig. 2 and the contact CoP against the plan at one tick, outside the impacts and the start.
+void compareCops(const RobotTick& r, const Recorded& rec, double start_transient, RobotEvaluation& e, Sums& sums) {
+  if (r.in_impact || r.t < start_transient) return;
+  if (r.have_model_cop) {
+    const Eigen::Vector2d dm = r.model_cop - r.model_lipm_cop;
+    const Eigen::Vector2d du = r.model_cop_uncorrected - r.model_lipm_cop;
+    e.max_uncorrected_cop_vs_lipm_x = std::max(e.max_uncorrected_cop_vs_lipm_x, std::fabs(du.x()));
+    e.max_uncorrected_cop_vs_lipm_y = std::max(e.max_uncorrected_cop_vs_lipm_y, std::fabs(du.y()));
+    const double mm = dm.cwiseAbs().maxCoeff();
+    sums.model_cop += dm.squaredNorm();
+    ++e.model_cop_ticks;
+    if (mm > e.max_model_cop_vs_lipm) {
+      e.max_model_cop_vs_lipm = mm;
+      e.max_model_cop_vs_lipm_time = r.t;
+    }
+    if (std::fabs(dm.x()) > e.max_model_cop_vs_lipm_x) {
+      e.max_model_cop_vs_lipm_x = std::fabs(dm.x());
+      e.max_model_cop_vs_lipm_x_time = r.t;
+    }
+    if (std::fabs(dm.y()) > e.max_model_cop_vs_lipm_y) {
+      e.max_model_cop_vs_lipm_y = std::fabs(dm.y());
+      e.max_model_cop_vs_lipm_y_time = r.t;
+    }
+  }
+  if (r.have_plan) {
+    const Eigen::Vector2d dc = r.cop - r.lipm_cop;
+    const double m = dc.cwiseAbs().maxCoeff();
+    sums.cop += dc.squaredNorm();
+    ++sums.cops;
+    if (m > e.max_cop_vs_lipm) {
+      e.max_cop_vs_lipm = m;
+      e.max_cop_vs_lipm_time = r.t;
+    }
+    bool touchdown = false;
+    if (rec.have_steps)
+      for (const auto& st : rec.steps.footsteps())
+        touchdown = touchdown || (r.t >= st.touchdown_time() - 0.02 && r.t <= st.touchdown_time() + 0.06);
+    if (!touchdown && m > e.max_cop_vs_lipm_between_touchdowns) {
+      e.max_cop_vs_lipm_between_touchdowns = m;
+      e.max_cop_vs_lipm_between_touchdowns_time = r.t;
+    }
+  }
+}
+
+// Touchdowns in the ground truth, and when the estimator saw each foot in contact.
+void detectTouchdowns(const std::map<std::uint64_t, RobotTick>& ticks, RobotEvaluation& e) {
+  std::vector<const RobotTick*> seq;
+  seq.reserve(ticks.size());
+  for (const auto& [k, r] : ticks)
+    if (k == r.tick) seq.push_back(&r);
+  const auto inContact = [](int stance, int foot) { return stance == 2 || stance == foot; };
+  for (int i = 0; i < 2; ++i) {
+    double off_since = -1.0;
+    for (std::size_t n = 0; n < seq.size(); ++n) {
+      const RobotTick& r = *seq[n];
+      if (r.truth_fz[i] <= RobotEvaluation::kLiftoffForce) {
+        if (off_since < 0.0) off_since = r.t;
+        continue;
+      }
+      if (r.truth_fz[i] <= RobotEvaluation::kTouchdownForce) continue;  // touching, not yet loaded
+      if (off_since >= 0.0 && r.t - off_since >= 0.02 && !r.in_impact) {
+        RobotEvaluation::Touchdown td;
+        td.foot = i;
+        td.truth = r.t;
+        // The estimator's contact before the touchdown counts only if it began within 20 ms.
+        std::size_t m = n;
+        while (m > 0 && seq[m - 1]->t > r.t - 0.02 && seq[m - 1]->est_stance >= 0 &&
+               inContact(seq[m - 1]->est_stance, i))
+          --m;
+        for (; m < seq.size() && seq[m]->t <= r.t + 0.1; ++m)
+          if (seq[m]->est_stance >= 0 && inContact(seq[m]->est_stance, i)) {
+            td.detected = seq[m]->t;
+            break;
           }
-          e.touchdowns.push_back(td);
+        if (td.detected < 0.0) {
+          ++e.touchdowns_missed;
+        } else {
+          td.delay = td.detected - td.truth;
+          e.max_touchdown_delay = std::max(e.max_touchdown_delay, std::fabs(td.delay));
         }
-        off_since = -1.0;
+        e.touchdowns.push_back(td);
       }
+      off_since = -1.0;
     }
   }
-  e.rms_com_position = np ? std::sqrt(sp / np) : 0;
-  e.rms_com_velocity = np ? std::sqrt(sv / np) : 0;
-  e.rms_cop_vs_lipm = nc ? std::sqrt(sc / nc) : 0;
-  e.rms_model_cop_vs_lipm = e.model_cop_ticks ? std::sqrt(sm / static_cast<double>(e.model_cop_ticks)) : 0;
-  if (have_steps) {
-    e.planned_feet[0] = service::toEigen(steps.initial_left());
-    e.planned_feet[1] = service::toEigen(steps.initial_right());
-    for (const auto& s : steps.footsteps()) {
-      ++e.steps_planned;
-      e.planned_feet[s.side() == msg::SIDE_LEFT ? 0 : 1] = service::toEigen(s.position());
-    }
-    // The last footsteps of each foot land where planned: every step is done (earlier ones were
-    // needed to get there); otherwise count none of that foot's steps.
-    for (int i = 0; i < 2; ++i) {
-      const bool ok = (e.final_feet[i] - e.planned_feet[i]).head<2>().norm() < 0.03;
-      int n = 0;
-      for (const auto& s : steps.footsteps()) n += (s.side() == (i == 0 ? msg::SIDE_LEFT : msg::SIDE_RIGHT)) ? 1 : 0;
-      if (ok) e.steps_done += n;
-    }
+}
+
+// The planned feet and the steps done: the last footsteps of each foot land where planned: every
+// step is done (earlier ones were needed to get there); otherwise count none of that foot's steps.
+void countSteps(const msg::FootstepPlan& steps, RobotEvaluation& e) {
+  e.planned_feet[0] = service::toEigen(steps.initial_left());
+  e.planned_feet[1] = service::toEigen(steps.initial_right());
+  for (const auto& s : steps.footsteps()) {
+    ++e.steps_planned;
+    e.planned_feet[s.side() == msg::SIDE_LEFT ? 0 : 1] = service::toEigen(s.position());
   }
-  for (auto& [k, r] : ticks)
-    if (truth.count(k)) e.ticks.push_back(r);
-  e.final_com_speed = truth.rbegin()->second.com_velocity().x() * truth.rbegin()->second.com_velocity().x() +
-                      truth.rbegin()->second.com_velocity().y() * truth.rbegin()->second.com_velocity().y();
-  e.final_com_speed = std::sqrt(e.final_com_speed);
+  for (int i = 0; i < 2; ++i) {
+    const bool ok = (e.final_feet[i] - e.planned_feet[i]).head<2>().norm() < 0.03;
+    int n = 0;
+    for (const auto& s : steps.footsteps()) n += (s.side() == (i == 0 ? msg::SIDE_LEFT : msg::SIDE_RIGHT)) ? 1 : 0;
+    if (ok) e.steps_done += n;
+  }
+}
+
+// The verdict: every reason the run did not survive, or none.
+void judge(RobotEvaluation& e, bool have_steps, bool cut_short, double last_time) {
   std::ostringstream why;
-  if (e.truncated)
-    why << "recording truncated (" << e.truncation << "), judged up to t = " << truth.rbegin()->second.time() << " s; ";
+  if (e.truncated) why << "recording truncated (" << e.truncation << "), judged up to t = " << last_time << " s; ";
   if (e.fell) why << "fall flag raised; ";
   if (e.max_tilt_deg >= 20.0) why << "trunk tilt " << e.max_tilt_deg << " deg >= 20; ";
   if (e.min_com_height <= 0.6) why << "CoM height " << e.min_com_height << " m <= 0.6; ";
@@ -375,6 +377,69 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   e.reason = why.str();
   if (!e.reason.empty()) e.reason.resize(e.reason.size() - 2);
   e.survived = e.reason.empty();
+}
+
+}  // namespace
+
+RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
+                                       double start_transient, double edge_tolerance, bool cut_short) {
+  Recorded rec = readRecording(path, impact_window);
+  Support support(robot_config);
+  RobotEvaluation e;
+  e.truncated = rec.truncated;
+  e.truncation = rec.truncation;
+  Sums sums;
+  for (const auto& [k, g] : rec.truth) {
+    RobotTick& r = rec.ticks[k];
+    r.tick = k;
+    r.t = g.time();
+    r.com = service::toEigen(g.com_position());
+    r.com_vel = service::toEigen(g.com_velocity());
+    r.cop = service::toEigen(g.cop()).head<2>();
+    r.fall = g.fall();
+    r.tilt = g.trunk_tilt();
+    r.truth_fz[0] = g.normal_force_left();
+    r.truth_fz[1] = g.normal_force_right();
+    for (const auto& [a, b] : rec.impacts) r.in_impact = r.in_impact || (r.t >= a && r.t <= b);
+    e.fell = e.fell || r.fall;
+    e.max_tilt_deg = std::max(e.max_tilt_deg, r.tilt * 180 / M_PI);
+    e.min_com_height = std::min(e.min_com_height, r.com.z());
+    planAt(rec.plans, k, r);
+    if (rec.have_steps) {
+      const lipm::Box& b = rec.schedule.boundsAt(r.t);
+      r.bound_min = Eigen::Vector2d(b.x_min, b.y_min);
+      r.bound_max = Eigen::Vector2d(b.x_max, b.y_max);
+    }
+    const auto sit = rec.states.find(k);
+    if (sit != rec.states.end() && static_cast<int>(sit->second.q().size()) == support.numJoints()) {
+      const bool supported = support.measure(g, sit->second, r, e.final_feet);
+      if (!r.in_impact && supported) {
+        e.min_support_margin = std::min(e.min_support_margin, r.support_margin);
+        if (r.support_margin < -edge_tolerance) ++e.ticks_outside_support;
+      }
+    }
+    if (!r.in_impact && r.have_estimate) {
+      const double ep = (r.est_com - r.com).norm(), ev = (r.est_vel - r.com_vel).norm();
+      sums.com_position += ep * ep;
+      sums.com_velocity += ev * ev;
+      ++sums.estimates;
+      e.max_com_position = std::max(e.max_com_position, ep);
+      e.max_com_velocity = std::max(e.max_com_velocity, ev);
+    }
+    compareCops(r, rec, start_transient, e, sums);
+  }
+  detectTouchdowns(rec.ticks, e);
+  e.rms_com_position = sums.estimates ? std::sqrt(sums.com_position / sums.estimates) : 0;
+  e.rms_com_velocity = sums.estimates ? std::sqrt(sums.com_velocity / sums.estimates) : 0;
+  e.rms_cop_vs_lipm = sums.cops ? std::sqrt(sums.cop / sums.cops) : 0;
+  e.rms_model_cop_vs_lipm = e.model_cop_ticks ? std::sqrt(sums.model_cop / static_cast<double>(e.model_cop_ticks)) : 0;
+  if (rec.have_steps) countSteps(rec.steps, e);
+  for (auto& [k, r] : rec.ticks)
+    if (rec.truth.count(k)) e.ticks.push_back(r);
+  const auto& last = rec.truth.rbegin()->second;
+  e.final_com_speed = std::sqrt(last.com_velocity().x() * last.com_velocity().x() +
+                                last.com_velocity().y() * last.com_velocity().y());
+  judge(e, rec.have_steps, cut_short, last.time());
   return e;
 }
 

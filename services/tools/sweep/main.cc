@@ -309,6 +309,278 @@ std::string num(double v) {
   return o.str();
 }
 
+// A sweep's inputs and results, shared by its stages.
+struct Sweep {
+  sweep::SearchSettings ss;
+  scenario::Scenario sc0;
+  std::vector<std::string> schemes, models, dir_names;
+  std::vector<Combo> combos;
+  std::vector<SchemeLimit> limits;
+  int runs_done = 0;
+  double wall = 0;
+  std::string out;
+};
+
+const char* modeDescription(sweep::Mode mode) {
+  return mode == sweep::Mode::Scan     ? "monotonicity scan"
+         : mode == sweep::Mode::Verify ? "bisection, then a scan below its result"
+                                       : "bisection";
+}
+
+// Searches every combination to its end, `jobs` runs at a time, each run the whole system
+// (runOnce). Rethrows the first error of a worker; stops at a stop request.
+void runSearches(Sweep& w, const std::string& bin, double timeout, bool keep, int jobs, Clock::time_point t0) {
+  std::mutex mu;
+  int& runs_done = w.runs_done;
+  auto& combos = w.combos;
+  const auto& sc0 = w.sc0;
+  const std::string& out = w.out;
+  auto estimate = [&] {  // under mu
+    int n = runs_done;
+    for (const auto& c : combos) n += c.search.remainingEstimate();
+    return n;
+  };
+  // Each worker takes the next combination and searches it to the end.
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; !service::stopRequested() && (i = next++) < combos.size();) {
+      Combo& c = combos[i];
+      const auto c0 = Clock::now();
+      for (;;) {
+        std::optional<double> f;
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          f = c.search.next();
+        }
+        if (!f || service::stopRequested()) break;
+        scenario::Scenario sc = sc0;
+        scenario::switchScheme(sc, lipm::parseScheme(c.scheme));
+        sc.push.push.fraction = *f;
+        sc.push.push.axis = c.push.axis;
+        sc.push.push.direction = c.push.direction;
+        sc.push.model = c.model;
+        std::ostringstream id;
+        id << c.scheme << "-" << c.model << "-" << dirSlug(c.dir) << "-" << std::fixed << std::setprecision(3) << *f;
+        sc.name = "sweep-" + id.str();
+        const std::string dir = out + "/runs/" + id.str();
+        const int rc = runOnce(bin, sc, dir, timeout);
+        if (service::stopRequested()) break;
+        if (!keep) fs::remove(dir + "/run.mcap");
+        if (const std::string why = pushRejected(dir); !why.empty())
+          throw std::runtime_error(c.label() + " " + pct(*f) + ": the push was not applied (" + why + "), see " + dir +
+                                   "/logs; the sweep stops rather than count an unpushed run");
+        // A run that failed (a process died or the run timed out, e.g. the integrator stuck after a
+        // violent fall) counts as not survived; its folder keeps the logs.
+        std::lock_guard<std::mutex> lock(mu);
+        c.search.record(*f, rc == 0);
+        ++runs_done;
+        std::fprintf(stderr, "walk-sweep: [%7.1f s] %-24s %5.1f%%: %-9s (run %d of ~%d)\n", secondsSince(t0),
+                     c.label().c_str(), 100 * *f,
+                     rc == 0 ? "survived" : rc == 4 ? "fell" : ("run failed (exit " + std::to_string(rc) + ")").c_str(),
+                     runs_done, estimate());
+      }
+      if (service::stopRequested()) break;
+      std::lock_guard<std::mutex> lock(mu);
+      c.wall_s = secondsSince(c0);
+      const auto o = c.search.outcome();
+      std::string extra;
+      for (double v : o.contradictions) extra += (extra.empty() ? "" : ", ") + pct(v);
+      std::fprintf(stderr, "walk-sweep: [%7.1f s] %-24s largest survivable push %s (first fall %s%s%s), %d runs, %.0f s\n",
+                   secondsSince(t0), c.label().c_str(), pct(o.limit).c_str(), pct(o.first_fall < 0 ? NAN : o.first_fall).c_str(),
+                   extra.empty() ? "" : "; survived above it: ", extra.c_str(), o.runs, c.wall_s);
+    }
+  };
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  std::mutex err_mu;
+  for (int j = 0; j < jobs; ++j)
+    pool.emplace_back([&] {
+      try {
+        worker();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(err_mu);
+        error = std::current_exception();
+        service::requestStop();
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// sweep.md: the limits per scheme x model x direction, the searches, the physical limits.
+void writeMarkdown(std::ostream& md, const Sweep& w) {
+  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
+  (void)out;
+  const bool have_limits = !limits.empty();
+  md << std::fixed << std::setprecision(1);
+  const char* how = modeDescription(ss.mode);
+  md << "Largest survivable push (mass fraction of the robot; " << how;
+  if (ss.mode != sweep::Mode::Scan) md << ", tolerance " << 100 * ss.tolerance << "%";
+  if (ss.mode != sweep::Mode::Bisect) md << ", step " << 100 * ss.step << "%";
+  if (ss.mode == sweep::Mode::Scan) md << ", " << ss.beyond << " beyond the first fall";
+  md << "), plant " << sc0.plant.type << " (" << sc0.plant.mode << "), push at t = " << sc0.push.push.time
+     << " s, " << runs_done << " runs in " << wall << " s\n\n";
+  md << "| scheme | model |";
+  for (const auto& d : dir_names) md << " " << d << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < dir_names.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& s : schemes)
+    for (const auto& m : models) {
+      md << "| " << s << " | " << m << " |";
+      for (const auto& d : dir_names)
+        for (const auto& c : combos)
+          if (c.scheme == s && c.model == m && c.dir == d) {
+            const auto o = c.search.outcome();
+            md << " " << pct(o.limit) << (o.monotonic() ? "" : " (not monotonic)");
+            if (have_limits) md << " of " << pct(c.physical_limit);
+            md << " |";
+          }
+      md << "\n";
+    }
+  if (have_limits) md << "\n(x of y: survived of the physical limit y.)\n";
+  md << "\n| scheme | model | direction | largest survived | first fall | survived above the first fall |";
+  if (ss.mode != sweep::Mode::Scan) md << " bisection |";
+  md << " runs | wall [s] |";
+  if (have_limits) md << " physical limit | ratio |";
+  md << "\n|---|---|---|---|---|---|";
+  if (ss.mode != sweep::Mode::Scan) md << "---|";
+  md << "---|---|";
+  if (have_limits) md << "---|---|";
+  md << "\n";
+  for (const auto& c : combos) {
+    const auto o = c.search.outcome();
+    std::string extra;
+    for (double v : o.contradictions) extra += (extra.empty() ? "" : ", ") + pct(v);
+    md << "| " << c.scheme << " | " << c.model << " | " << c.dir << " | " << pct(o.limit) << " | "
+       << (o.first_fall < 0 ? std::string("none up to ") + pct(ss.max) : pct(o.first_fall)) << " | "
+       << (extra.empty() ? "none" : extra) << " |";
+    if (ss.mode != sweep::Mode::Scan)
+      md << " " << pct(c.search.bisectionLo()) << " survived, " << pct(c.search.bisectionHi()) << " fell |";
+    md << " " << o.runs << " | " << std::setprecision(0) << c.wall_s << std::setprecision(1) << " |";
+    if (have_limits)
+      md << " " << pct(c.physical_limit) << " | "
+         << (std::isfinite(c.physical_limit) && c.physical_limit > 0 ? pct(o.limit / c.physical_limit, 0) : "-") << " |";
+    md << "\n";
+  }
+  if (have_limits) {
+    md << "\nPhysical limit (walk-lipm --viability, true soles, from the scheme's own capture point at the push "
+          "time, ground truth of its unpushed run): largest push any controller of the LIPM could survive\n\n"
+       << "| scheme | class | xi_x [m] | xi_y [m] |";
+    for (const auto& d : dir_names) md << " " << d << " |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t i = 0; i < dir_names.size(); ++i) md << "---|";
+    md << "\n";
+    for (const auto& L : limits) {
+      md << "| " << L.scheme << " | " << L.footstep_class << " | " << std::setprecision(4) << L.xi_x << " | "
+         << L.xi_y << " |" << std::setprecision(1);
+      for (const auto& d : dir_names) {
+        md << " " << (L.fraction.count(d) ? pct(L.fraction.at(d)) : "-");
+        if (L.dv.count(d)) md << " (" << std::setprecision(3) << L.dv.at(d) << " m/s)" << std::setprecision(1);
+        md << " |";
+      }
+      md << "\n";
+    }
+  }
+
+}
+
+// sweep.json: the same as data.
+void writeJson(std::ostream& js, const Sweep& w) {
+  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
+  (void)schemes;
+  (void)models;
+  (void)dir_names;
+  (void)out;
+  const bool have_limits = !limits.empty();
+  js << "{\"plant\":\"" << sc0.plant.type << "\",\"mode\":\"" << sweep::to_string(ss.mode) << "\",\"max\":" << ss.max
+     << ",\"tolerance\":" << ss.tolerance << ",\"step\":" << ss.step << ",\"scan_beyond\":" << ss.beyond
+     << ",\"push_time\":" << sc0.push.push.time << ",\"runs\":" << runs_done << ",\"wall_s\":" << wall
+     << ",\"results\":[";
+  bool first = true;
+  for (const auto& c : combos) {
+    const auto o = c.search.outcome();
+    js << (first ? "" : ",") << "{\"scheme\":\"" << c.scheme << "\",\"model\":\"" << c.model << "\",\"direction\":\""
+       << c.dir << "\",\"largest_survived\":" << num(o.limit)
+       << ",\"smallest_fell\":" << num(o.first_fall < 0 ? NAN : o.first_fall) << ",\"monotonic\":"
+       << (o.monotonic() ? "true" : "false") << ",\"survived_above_first_fall\":[";
+    for (std::size_t k = 0; k < o.contradictions.size(); ++k) js << (k ? "," : "") << num(o.contradictions[k]);
+    js << "]";
+    if (ss.mode != sweep::Mode::Scan)
+      js << ",\"bisection\":{\"survived\":" << num(c.search.bisectionLo()) << ",\"fell\":" << num(c.search.bisectionHi())
+         << "}";
+    js << ",\"runs\":" << o.runs << ",\"wall_s\":" << num(c.wall_s) << ",\"tried\":[";
+    bool f1 = true;
+    for (const auto& [f, ok] : c.search.results()) {
+      js << (f1 ? "" : ",") << "{\"fraction\":" << num(f) << ",\"survived\":" << (ok ? "true" : "false") << "}";
+      f1 = false;
+    }
+    js << "],\"physical_limit\":" << num(c.physical_limit) << ",\"ratio\":"
+       << num(std::isfinite(c.physical_limit) && c.physical_limit > 0 ? o.limit / c.physical_limit : NAN) << "}";
+    first = false;
+  }
+  js << "]";
+  if (have_limits) {
+    js << ",\"physical_limits\":[";
+    for (std::size_t i = 0; i < limits.size(); ++i) {
+      const auto& L = limits[i];
+      js << (i ? "," : "") << "{\"scheme\":\"" << L.scheme << "\",\"class\":\"" << L.footstep_class
+         << "\",\"cop\":\"soles\",\"t\":" << num(L.t) << ",\"xi_x\":" << num(L.xi_x) << ",\"xi_y\":" << num(L.xi_y)
+         << ",\"dv\":{";
+      bool f1 = true;
+      for (const auto& [d, v] : L.dv) {
+        js << (f1 ? "" : ",") << "\"" << d << "\":" << num(v);
+        f1 = false;
+      }
+      js << "},\"fraction\":{";
+      f1 = true;
+      for (const auto& [d, v] : L.fraction) {
+        js << (f1 ? "" : ",") << "\"" << d << "\":" << num(v);
+        f1 = false;
+      }
+      js << "}}";
+    }
+    js << "]";
+  }
+  js << "}\n";
+
+}
+
+// sweep.png: groups = directions, a bar per scheme (x model), the physical limits as markers.
+void drawFigure(const std::string& path, const Sweep& w) {
+  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
+  (void)limits;
+  (void)runs_done;
+  (void)wall;
+  (void)out;
+  const char* how = modeDescription(ss.mode);
+  plot::Figure fig(1000, 560);
+  auto& bc = fig.barChart();
+  std::ostringstream title;
+  title << "Largest survivable push (" << sc0.plant.type << " plant, " << how << ", push at t = " << std::setprecision(3)
+        << sc0.push.push.time << " s)";
+  bc.title = title.str();
+  bc.ylabel = "mass fraction [%]";
+  bc.groups = dir_names;
+  bc.value_format = "%.1f";
+  bc.marker_label = "physical limit (LIPM)";
+  const walk::plot::Color palette[] = {{0.1, 0.3, 0.75}, {0.85, 0.4, 0.1}, {0.2, 0.6, 0.3},
+                                       {0.55, 0.2, 0.6}, {0.5, 0.5, 0.5},  {0.8, 0.2, 0.3}};
+  int ci = 0;
+  for (const auto& s : schemes)
+    for (const auto& m : models) {
+      plot::BarSeries bs{models.size() > 1 ? s + " " + m : s, palette[ci++ % 6], {}, {}};
+      for (const auto& d : dir_names)
+        for (const auto& c : combos)
+          if (c.scheme == s && c.model == m && c.dir == d) {
+            bs.values.push_back(100 * c.search.outcome().limit);
+            bs.markers.push_back(100 * c.physical_limit);
+          }
+      bc.series.push_back(bs);
+    }
+  fig.save(path);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -357,8 +629,14 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("--max/--tolerance/--step/--scan-beyond: ") + e.what());
     }
-    const scenario::Scenario sc0 = scenario::loadScenarioFile(base);
-    std::vector<std::string> dir_names;
+    Sweep w;
+    w.ss = ss;
+    w.schemes = schemes;
+    w.models = models;
+    w.out = out;
+    w.sc0 = scenario::loadScenarioFile(base);
+    const scenario::Scenario& sc0 = w.sc0;
+    std::vector<std::string>& dir_names = w.dir_names;
     for (const auto& d : dirs) {
       const std::string n = parseDirection(d).directionName();
       if (std::find(dir_names.begin(), dir_names.end(), n) == dir_names.end()) dir_names.push_back(n);
@@ -373,7 +651,7 @@ int main(int argc, char** argv) {
     for (const auto& m : models)
       if (m != "impulse" && m != "impactor")
         throw std::invalid_argument("--models: unknown model '" + m + "', expected impulse or impactor");
-    std::vector<Combo> combos;
+    std::vector<Combo>& combos = w.combos;
     for (const auto& s : schemes)
       for (const auto& m : models)
         for (const auto& d : dir_names) combos.push_back({s, m, d, parseDirection(d), sweep::Search(ss)});
@@ -381,7 +659,7 @@ int main(int argc, char** argv) {
     service::installStopHandlers(30.0, 130);
     const auto t0 = Clock::now();
 
-    std::vector<SchemeLimit> limits;
+    std::vector<SchemeLimit>& limits = w.limits;
     if (want_limits) limits = physicalLimits(bin, base, sc0, schemes, dir_names, out, timeout, keep, jobs, t0);
     if (!limits_file.empty()) limits = readLimits(limits_file);
     if (service::stopRequested()) throw std::runtime_error("interrupted");
@@ -389,237 +667,17 @@ int main(int argc, char** argv) {
       for (const auto& L : limits)
         if (L.scheme == c.scheme && L.fraction.count(c.dir)) c.physical_limit = L.fraction.at(c.dir);
 
-    std::mutex mu;
-    int runs_done = 0;
-    auto estimate = [&] {  // under mu
-      int n = runs_done;
-      for (const auto& c : combos) n += c.search.remainingEstimate();
-      return n;
-    };
-    // Each worker takes the next combination and searches it to the end.
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i; !service::stopRequested() && (i = next++) < combos.size();) {
-        Combo& c = combos[i];
-        const auto c0 = Clock::now();
-        for (;;) {
-          std::optional<double> f;
-          {
-            std::lock_guard<std::mutex> lock(mu);
-            f = c.search.next();
-          }
-          if (!f || service::stopRequested()) break;
-          scenario::Scenario sc = sc0;
-          scenario::switchScheme(sc, lipm::parseScheme(c.scheme));
-          sc.push.push.fraction = *f;
-          sc.push.push.axis = c.push.axis;
-          sc.push.push.direction = c.push.direction;
-          sc.push.model = c.model;
-          std::ostringstream id;
-          id << c.scheme << "-" << c.model << "-" << dirSlug(c.dir) << "-" << std::fixed << std::setprecision(3) << *f;
-          sc.name = "sweep-" + id.str();
-          const std::string dir = out + "/runs/" + id.str();
-          const int rc = runOnce(bin, sc, dir, timeout);
-          if (service::stopRequested()) break;
-          if (!keep) fs::remove(dir + "/run.mcap");
-          if (const std::string why = pushRejected(dir); !why.empty())
-            throw std::runtime_error(c.label() + " " + pct(*f) + ": the push was not applied (" + why + "), see " + dir +
-                                     "/logs; the sweep stops rather than count an unpushed run");
-          // A run that failed (a process died or the run timed out, e.g. the integrator stuck after a
-          // violent fall) counts as not survived; its folder keeps the logs.
-          std::lock_guard<std::mutex> lock(mu);
-          c.search.record(*f, rc == 0);
-          ++runs_done;
-          std::fprintf(stderr, "walk-sweep: [%7.1f s] %-24s %5.1f%%: %-9s (run %d of ~%d)\n", secondsSince(t0),
-                       c.label().c_str(), 100 * *f,
-                       rc == 0 ? "survived" : rc == 4 ? "fell" : ("run failed (exit " + std::to_string(rc) + ")").c_str(),
-                       runs_done, estimate());
-        }
-        if (service::stopRequested()) break;
-        std::lock_guard<std::mutex> lock(mu);
-        c.wall_s = secondsSince(c0);
-        const auto o = c.search.outcome();
-        std::string extra;
-        for (double v : o.contradictions) extra += (extra.empty() ? "" : ", ") + pct(v);
-        std::fprintf(stderr, "walk-sweep: [%7.1f s] %-24s largest survivable push %s (first fall %s%s%s), %d runs, %.0f s\n",
-                     secondsSince(t0), c.label().c_str(), pct(o.limit).c_str(), pct(o.first_fall < 0 ? NAN : o.first_fall).c_str(),
-                     extra.empty() ? "" : "; survived above it: ", extra.c_str(), o.runs, c.wall_s);
-      }
-    };
-    std::vector<std::thread> pool;
-    std::exception_ptr error;
-    std::mutex err_mu;
-    for (int j = 0; j < jobs; ++j)
-      pool.emplace_back([&] {
-        try {
-          worker();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(err_mu);
-          error = std::current_exception();
-          service::requestStop();
-        }
-      });
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    runSearches(w, bin, timeout, keep, jobs, t0);
     if (service::stopRequested()) throw std::runtime_error("interrupted");
-    const double wall = secondsSince(t0);
+    w.wall = secondsSince(t0);
 
-    // sweep.md
-    const bool have_limits = !limits.empty();
+    // sweep.md, sweep.json, sweep.png
     std::ofstream md(out + "/sweep.md"), js(out + "/sweep.json");
-    md << std::fixed << std::setprecision(1);
-    const char* how = ss.mode == sweep::Mode::Scan     ? "monotonicity scan"
-                      : ss.mode == sweep::Mode::Verify ? "bisection, then a scan below its result"
-                                                       : "bisection";
-    md << "Largest survivable push (mass fraction of the robot; " << how;
-    if (ss.mode != sweep::Mode::Scan) md << ", tolerance " << 100 * ss.tolerance << "%";
-    if (ss.mode != sweep::Mode::Bisect) md << ", step " << 100 * ss.step << "%";
-    if (ss.mode == sweep::Mode::Scan) md << ", " << ss.beyond << " beyond the first fall";
-    md << "), plant " << sc0.plant.type << " (" << sc0.plant.mode << "), push at t = " << sc0.push.push.time
-       << " s, " << runs_done << " runs in " << wall << " s\n\n";
-    md << "| scheme | model |";
-    for (const auto& d : dir_names) md << " " << d << " |";
-    md << "\n|---|---|";
-    for (std::size_t i = 0; i < dir_names.size(); ++i) md << "---|";
-    md << "\n";
-    for (const auto& s : schemes)
-      for (const auto& m : models) {
-        md << "| " << s << " | " << m << " |";
-        for (const auto& d : dir_names)
-          for (const auto& c : combos)
-            if (c.scheme == s && c.model == m && c.dir == d) {
-              const auto o = c.search.outcome();
-              md << " " << pct(o.limit) << (o.monotonic() ? "" : " (not monotonic)");
-              if (have_limits) md << " of " << pct(c.physical_limit);
-              md << " |";
-            }
-        md << "\n";
-      }
-    if (have_limits) md << "\n(x of y: survived of the physical limit y.)\n";
-    md << "\n| scheme | model | direction | largest survived | first fall | survived above the first fall |";
-    if (ss.mode != sweep::Mode::Scan) md << " bisection |";
-    md << " runs | wall [s] |";
-    if (have_limits) md << " physical limit | ratio |";
-    md << "\n|---|---|---|---|---|---|";
-    if (ss.mode != sweep::Mode::Scan) md << "---|";
-    md << "---|---|";
-    if (have_limits) md << "---|---|";
-    md << "\n";
-    for (const auto& c : combos) {
-      const auto o = c.search.outcome();
-      std::string extra;
-      for (double v : o.contradictions) extra += (extra.empty() ? "" : ", ") + pct(v);
-      md << "| " << c.scheme << " | " << c.model << " | " << c.dir << " | " << pct(o.limit) << " | "
-         << (o.first_fall < 0 ? std::string("none up to ") + pct(ss.max) : pct(o.first_fall)) << " | "
-         << (extra.empty() ? "none" : extra) << " |";
-      if (ss.mode != sweep::Mode::Scan)
-        md << " " << pct(c.search.bisectionLo()) << " survived, " << pct(c.search.bisectionHi()) << " fell |";
-      md << " " << o.runs << " | " << std::setprecision(0) << c.wall_s << std::setprecision(1) << " |";
-      if (have_limits)
-        md << " " << pct(c.physical_limit) << " | "
-           << (std::isfinite(c.physical_limit) && c.physical_limit > 0 ? pct(o.limit / c.physical_limit, 0) : "-") << " |";
-      md << "\n";
-    }
-    if (have_limits) {
-      md << "\nPhysical limit (walk-lipm --viability, true soles, from the scheme's own capture point at the push "
-            "time, ground truth of its unpushed run): largest push any controller of the LIPM could survive\n\n"
-         << "| scheme | class | xi_x [m] | xi_y [m] |";
-      for (const auto& d : dir_names) md << " " << d << " |";
-      md << "\n|---|---|---|---|";
-      for (std::size_t i = 0; i < dir_names.size(); ++i) md << "---|";
-      md << "\n";
-      for (const auto& L : limits) {
-        md << "| " << L.scheme << " | " << L.footstep_class << " | " << std::setprecision(4) << L.xi_x << " | "
-           << L.xi_y << " |" << std::setprecision(1);
-        for (const auto& d : dir_names) {
-          md << " " << (L.fraction.count(d) ? pct(L.fraction.at(d)) : "-");
-          if (L.dv.count(d)) md << " (" << std::setprecision(3) << L.dv.at(d) << " m/s)" << std::setprecision(1);
-          md << " |";
-        }
-        md << "\n";
-      }
-    }
-
-    // sweep.json
-    js << "{\"plant\":\"" << sc0.plant.type << "\",\"mode\":\"" << sweep::to_string(ss.mode) << "\",\"max\":" << ss.max
-       << ",\"tolerance\":" << ss.tolerance << ",\"step\":" << ss.step << ",\"scan_beyond\":" << ss.beyond
-       << ",\"push_time\":" << sc0.push.push.time << ",\"runs\":" << runs_done << ",\"wall_s\":" << wall
-       << ",\"results\":[";
-    bool first = true;
-    for (const auto& c : combos) {
-      const auto o = c.search.outcome();
-      js << (first ? "" : ",") << "{\"scheme\":\"" << c.scheme << "\",\"model\":\"" << c.model << "\",\"direction\":\""
-         << c.dir << "\",\"largest_survived\":" << num(o.limit)
-         << ",\"smallest_fell\":" << num(o.first_fall < 0 ? NAN : o.first_fall) << ",\"monotonic\":"
-         << (o.monotonic() ? "true" : "false") << ",\"survived_above_first_fall\":[";
-      for (std::size_t k = 0; k < o.contradictions.size(); ++k) js << (k ? "," : "") << num(o.contradictions[k]);
-      js << "]";
-      if (ss.mode != sweep::Mode::Scan)
-        js << ",\"bisection\":{\"survived\":" << num(c.search.bisectionLo()) << ",\"fell\":" << num(c.search.bisectionHi())
-           << "}";
-      js << ",\"runs\":" << o.runs << ",\"wall_s\":" << num(c.wall_s) << ",\"tried\":[";
-      bool f1 = true;
-      for (const auto& [f, ok] : c.search.results()) {
-        js << (f1 ? "" : ",") << "{\"fraction\":" << num(f) << ",\"survived\":" << (ok ? "true" : "false") << "}";
-        f1 = false;
-      }
-      js << "],\"physical_limit\":" << num(c.physical_limit) << ",\"ratio\":"
-         << num(std::isfinite(c.physical_limit) && c.physical_limit > 0 ? o.limit / c.physical_limit : NAN) << "}";
-      first = false;
-    }
-    js << "]";
-    if (have_limits) {
-      js << ",\"physical_limits\":[";
-      for (std::size_t i = 0; i < limits.size(); ++i) {
-        const auto& L = limits[i];
-        js << (i ? "," : "") << "{\"scheme\":\"" << L.scheme << "\",\"class\":\"" << L.footstep_class
-           << "\",\"cop\":\"soles\",\"t\":" << num(L.t) << ",\"xi_x\":" << num(L.xi_x) << ",\"xi_y\":" << num(L.xi_y)
-           << ",\"dv\":{";
-        bool f1 = true;
-        for (const auto& [d, v] : L.dv) {
-          js << (f1 ? "" : ",") << "\"" << d << "\":" << num(v);
-          f1 = false;
-        }
-        js << "},\"fraction\":{";
-        f1 = true;
-        for (const auto& [d, v] : L.fraction) {
-          js << (f1 ? "" : ",") << "\"" << d << "\":" << num(v);
-          f1 = false;
-        }
-        js << "}}";
-      }
-      js << "]";
-    }
-    js << "}\n";
+    writeMarkdown(md, w);
+    writeJson(js, w);
     js.close();
-
-    // sweep.png: groups = directions, a bar per scheme (x model), the physical limits as markers.
-    plot::Figure fig(1000, 560);
-    auto& bc = fig.barChart();
-    std::ostringstream title;
-    title << "Largest survivable push (" << sc0.plant.type << " plant, " << how << ", push at t = " << std::setprecision(3)
-          << sc0.push.push.time << " s)";
-    bc.title = title.str();
-    bc.ylabel = "mass fraction [%]";
-    bc.groups = dir_names;
-    bc.value_format = "%.1f";
-    bc.marker_label = "physical limit (LIPM)";
-    const walk::plot::Color palette[] = {{0.1, 0.3, 0.75}, {0.85, 0.4, 0.1}, {0.2, 0.6, 0.3},
-                                         {0.55, 0.2, 0.6}, {0.5, 0.5, 0.5},  {0.8, 0.2, 0.3}};
-    int ci = 0;
-    for (const auto& s : schemes)
-      for (const auto& m : models) {
-        plot::BarSeries bs{models.size() > 1 ? s + " " + m : s, palette[ci++ % 6], {}, {}};
-        for (const auto& d : dir_names)
-          for (const auto& c : combos)
-            if (c.scheme == s && c.model == m && c.dir == d) {
-              bs.values.push_back(100 * c.search.outcome().limit);
-              bs.markers.push_back(100 * c.physical_limit);
-            }
-        bc.series.push_back(bs);
-      }
-    fig.save(out + "/sweep.png");
-    md << "\nWall time " << wall << " s; sweep.json, sweep.png and the runs in " << out << "\n";
+    drawFigure(out + "/sweep.png", w);
+    md << "\nWall time " << w.wall << " s; sweep.json, sweep.png and the runs in " << out << "\n";
     md.close();
     std::ifstream in(out + "/sweep.md");
     std::cout << in.rdbuf();
