@@ -226,6 +226,25 @@ TEST(LipmSystem, KilledServiceStopsEverythingAndIsNamed) {
   while (f >> n >> pid) EXPECT_FALSE(walk::testing::alive(pid)) << n << " " << pid;
 }
 
+// Real time on the reduced plant: the primary MPC kills itself at 2.5 s (--mpc-die-at), the
+// standby's plans take over after the 20 ms deadline walk-launch sets in real time (README, 20-50
+// ms), the plant runs on through the hand-over and the walk completes.
+TEST(LipmSystem, RealTimeHotStandbyTakesOverWhenThePrimaryDies) {
+  const std::string out = outDir("rt-standby-lipm");
+  const auto r = run({kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/canonical-qp.yaml", "--out", out,
+                      "--realtime", "--standby", "--mpc-die-at", "2.5"},
+                     120, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_NE(r.output.find("FAILOVER: walk-mpc (pid"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary = walk::testing::readFile(out + "/summary.json");
+  ASSERT_NE(summary.find("\"failover_ms\":"), std::string::npos) << summary;
+  const double failover_ms = std::stod(summary.substr(summary.find("\"failover_ms\":") + 14));
+  std::printf("reduced plant, real time, standby: failover %.1f ms of wall time\n", failover_ms);
+  EXPECT_GT(failover_ms, 5.0);    // at least one plan period without a plan
+  EXPECT_LT(failover_ms, 100.0);  // README: 20-50 ms
+}
+
 TEST(LipmSystem, DeadPlannerLeavesItsPlanInForceDeadEstimatorStopsTheRun) {
   // The planner's plan is TRANSIENT_LOCAL and already delivered: the walk completes without it.
   {
