@@ -117,6 +117,11 @@ AxisStates toLipmStates(const msg::ComState& s) {
                     lipm::State(s.com_position().y(), s.com_velocity().y(), s.com_acceleration().y())};
 }
 
+AxisStates toLipmStates(const msg::HorizonSample& h) {
+  return AxisStates{lipm::State(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x()),
+                    lipm::State(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y())};
+}
+
 AxisStates toLipmStates(const msg::GroundTruth& g) {
   return AxisStates{lipm::State(g.com_position().x(), g.com_velocity().x(), 0.0),
                     lipm::State(g.com_position().y(), g.com_velocity().y(), 0.0)};

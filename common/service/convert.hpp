@@ -35,6 +35,8 @@ struct AxisStates {
 AxisStates toLipmStates(const msg::ComState& s);
 /// The plant's ground truth (it carries no acceleration: 0).
 AxisStates toLipmStates(const msg::GroundTruth& g);
+/// One sample of an MPC plan's horizon.
+AxisStates toLipmStates(const msg::HorizonSample& h);
 
 msg::Vec3 vec3(double x, double y, double z);
 Eigen::Vector3d toEigen(const msg::Vec3& v);

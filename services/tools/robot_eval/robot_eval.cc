@@ -181,10 +181,9 @@ void planAt(const std::map<std::uint64_t, msg::ComPlan>& plans, std::uint64_t k,
   const double t = static_cast<double>(k - plan_tick) * kPlantPeriod;
   lipm::LipmParams lp;
   lp.com_height = h.com_position().z();
-  const lipm::State x0(h.com_position().x(), h.com_velocity().x(), h.com_acceleration().x());
-  const lipm::State y0(h.com_position().y(), h.com_velocity().y(), h.com_acceleration().y());
-  const lipm::State xs = lipm::integrate(x0, plan.jerk().x(), t);
-  const lipm::State ys = lipm::integrate(y0, plan.jerk().y(), t);
+  const service::AxisStates s0 = service::toLipmStates(h);
+  const lipm::State xs = lipm::integrate(s0.x, plan.jerk().x(), t);
+  const lipm::State ys = lipm::integrate(s0.y, plan.jerk().y(), t);
   r.lipm_com = Eigen::Vector2d(xs(0), ys(0));
   r.lipm_cop = Eigen::Vector2d(lipm::cop(lp, xs), lipm::cop(lp, ys));
   r.have_plan = true;

@@ -409,8 +409,15 @@ void runSearches(Sweep& w, const std::string& bin, double timeout, bool keep, in
 
 // sweep.md: the limits per scheme x model x direction, the searches, the physical limits.
 void writeMarkdown(std::ostream& md, const Sweep& w) {
-  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
-  (void)out;
+  const auto& ss = w.ss;
+  const auto& sc0 = w.sc0;
+  const auto& schemes = w.schemes;
+  const auto& models = w.models;
+  const auto& dir_names = w.dir_names;
+  const auto& combos = w.combos;
+  const auto& limits = w.limits;
+  const auto& runs_done = w.runs_done;
+  const auto& wall = w.wall;
   const bool have_limits = !limits.empty();
   md << std::fixed << std::setprecision(1);
   const char* how = modeDescription(ss.mode);
@@ -487,11 +494,12 @@ void writeMarkdown(std::ostream& md, const Sweep& w) {
 
 // sweep.json: the same as data.
 void writeJson(std::ostream& js, const Sweep& w) {
-  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
-  (void)schemes;
-  (void)models;
-  (void)dir_names;
-  (void)out;
+  const auto& ss = w.ss;
+  const auto& sc0 = w.sc0;
+  const auto& combos = w.combos;
+  const auto& limits = w.limits;
+  const auto& runs_done = w.runs_done;
+  const auto& wall = w.wall;
   const bool have_limits = !limits.empty();
   js << "{\"plant\":\"" << sc0.plant.type << "\",\"mode\":\"" << sweep::to_string(ss.mode) << "\",\"max\":" << ss.max
      << ",\"tolerance\":" << ss.tolerance << ",\"step\":" << ss.step << ",\"scan_beyond\":" << ss.beyond
@@ -548,11 +556,12 @@ void writeJson(std::ostream& js, const Sweep& w) {
 
 // sweep.png: groups = directions, a bar per scheme (x model), the physical limits as markers.
 void drawFigure(const std::string& path, const Sweep& w) {
-  const auto& [ss, sc0, schemes, models, dir_names, combos, limits, runs_done, wall, out] = w;
-  (void)limits;
-  (void)runs_done;
-  (void)wall;
-  (void)out;
+  const auto& ss = w.ss;
+  const auto& sc0 = w.sc0;
+  const auto& schemes = w.schemes;
+  const auto& models = w.models;
+  const auto& dir_names = w.dir_names;
+  const auto& combos = w.combos;
   const char* how = modeDescription(ss.mode);
   plot::Figure fig(1000, 560);
   auto& bc = fig.barChart();
