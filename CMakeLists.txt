@@ -35,7 +35,7 @@ foreach(dir
     services/mpc services/state_estimator services/footstep_planner services/wbc
     services/perturbation_injector services/recorder services/walkctl services/viz services/foxglove_bridge
     sim sim/lipm_plant sim/plant sim/models
-    services/tools/robot_eval services/tools/launcher services/tools/report services/tools/sweep
+    services/tools/recording services/tools/robot_eval services/tools/launcher services/tools/report services/tools/sweep
     services/tools/lipm
     tests/support tests/integration tests/bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

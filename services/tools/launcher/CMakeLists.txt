@@ -1,6 +1,6 @@
 add_library(walk_launcher launcher.cc evaluate.cc topology.cc)
 target_include_directories(walk_launcher PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walk_launcher PUBLIC walk_service walk_mcap walk_plot)
+target_link_libraries(walk_launcher PUBLIC walk_service walk_recording walk_plot)
 walk_warnings(walk_launcher)
 add_executable(walk-launch main.cc)
 target_link_libraries(walk-launch PRIVATE walk_launcher walk_robot_eval)

@@ -11,7 +11,6 @@
 #include "common/lipm/plant_period.hpp"
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
-#include "common/mcap/mcap.hpp"
 #include "common/plot/figure.hpp"
 #include "common/service/convert.hpp"
 
@@ -109,164 +108,117 @@ Evaluation evaluateRecording(const std::string& path, double inset, double impac
 }
 
 Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inset, double impact_window) {
-  Evaluation e;
-  mcap::McapFile f;
-  for (const auto& path : paths) {
-    e.file += (e.file.empty() ? "" : ",") + path;
-    mcap::McapFile part = mcap::readMcap(path);
-    mcap::usePlainNames(part);
-    e.truncated = e.truncated || part.truncated;
-    // Channel ids are per file: renumber this file's channels after the ones seen so far.
-    const std::uint16_t offset = static_cast<std::uint16_t>(f.channels.empty() ? 0 : f.channels.rbegin()->first + 1);
-    for (auto [id, ch] : part.channels) {
-      ch.id = static_cast<std::uint16_t>(id + offset);
-      ch.schema_id = 0;
-      f.channels[ch.id] = ch;
-    }
-    for (auto& m : part.messages) {
-      m.channel_id = static_cast<std::uint16_t>(m.channel_id + offset);
-      f.messages.push_back(std::move(m));
-    }
-  }
-  std::map<std::string, TickSet> ticksets;
+  return evaluate(recording::read(paths), inset, impact_window);
+}
+
+namespace {
+
+// The footstep plan in force while walking through the recording: the last valid one recorded
+// before a sample.
+struct PlanInForce {
   lipm::SupportSchedule schedule;
   bool have_plan = false;
   msg::FootstepPlan steps_msg;
-  std::vector<msg::Footstep> adapted;  // the adaptive scheme: the last plan's adapted footsteps
+  std::size_t next = 0;
+  void upTo(const recording::Recording& rec, std::size_t seq) {
+    for (; next < rec.footstep_plans.size() && rec.footstep_plans[next].seq < seq; ++next) {
+      try {
+        schedule = service::toSchedule(rec.footstep_plans[next].msg);
+        have_plan = true;
+        steps_msg = rec.footstep_plans[next].msg;
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  }
+};
+
+// One record per ground-truth sample, with the support of the plan in force and the jerk the MPC
+// chose at that tick; the fall criteria on the way.
+void readSamples(const recording::Recording& rec, double inset, PlanInForce& plan, Evaluation& e) {
+  for (const auto& s : rec.truth) {
+    const msg::GroundTruth& gt = s.msg;
+    plan.upTo(rec, s.seq);
+    lipm::TickRecord r;
+    r.t = gt.time();
+    const service::AxisStates c = service::toLipmStates(gt);
+    r.x = c.x;
+    r.y = c.y;
+    r.cop_x = gt.cop().x();
+    r.cop_y = gt.cop().y();
+    if (plan.have_plan) {
+      r.bounds_true = plan.schedule.boundsAt(r.t);
+      r.bounds = r.bounds_true.inset(inset);
+    }
+    if (const msg::ComPlan* p = rec.planOfTick(gt.tick()); p != nullptr && std::fabs(p->time() - r.t) < 1e-9) {
+      r.jerk_x = p->jerk().x();
+      r.jerk_y = p->jerk().y();
+    }
+    e.samples.push_back(r);
+    e.fell = e.fell || gt.fall();
+    e.max_tilt_deg = std::max(e.max_tilt_deg, gt.trunk_tilt() * 180.0 / M_PI);
+    e.min_com_height = std::min(e.min_com_height, gt.com_position().z());
+  }
+  plan.upTo(rec, static_cast<std::size_t>(-1));
+}
+
+// The command's latency: from the plant's state of a tick to the answer the plant waits for (the
+// joint command on the robot, the plan on the reduced plant), by the writers' source timestamps
+// (one clock on one host).
+CommandLatency commandLatency(const std::map<std::string, TickSet>& ticksets) {
+  CommandLatency l;
+  const auto state = ticksets.find(dds::topics::kPlantState);
+  auto answer = ticksets.find(dds::topics::kJointCommand);
+  if (answer == ticksets.end()) answer = ticksets.find(dds::topics::kComPlan);
+  if (state == ticksets.end() || answer == ticksets.end()) return l;
+  std::vector<double> ms;
+  for (const auto& [tick, pub] : answer->second.published) {
+    const auto it = state->second.published.find(tick);
+    if (it == state->second.published.end() || pub < it->second) continue;
+    ms.push_back(static_cast<double>(pub - it->second) / 1e6);
+  }
+  l.topic = answer->first;
+  l.count = ms.size();
+  if (ms.empty()) return l;
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))];
+  };
+  l.median_ms = at(0.5);
+  l.p99_ms = at(0.99);
+  l.max_ms = ms.back();
+  for (const double v : ms) l.over_1ms += v > 1.0 ? 1 : 0;
+  return l;
+}
+
+// The adaptive scheme moved the footsteps: the support is the adapted plan's (where and when the
+// feet landed), the walk's kept for the figure. True if the samples are judged on adapted steps.
+bool useAdaptedSupport(const recording::Recording& rec, PlanInForce& plan, Evaluation& e) {
+  std::vector<msg::Footstep> adapted;  // the last plan's adapted footsteps
   std::uint64_t adapted_tick = 0;
-  std::vector<std::pair<double, double>> impacts;
-  int period = 5;
-  for (const auto& m : f.messages) {
-    const auto* ch = f.channel(m.channel_id);
-    if (!ch) continue;
-    const std::string& topic = ch->topic;
-    ++e.messages[topic];
-    if (topic == dds::topics::kGroundTruth) {
-      msg::GroundTruth gt;
-      if (!dds::decodeCdr(m.data, gt)) continue;
-      ticksets[topic].add(gt.tick(), m.log_time, m.publish_time);
-      lipm::TickRecord r;
-      r.t = gt.time();
-      const service::AxisStates c = service::toLipmStates(gt);
-      r.x = c.x;
-      r.y = c.y;
-      r.cop_x = gt.cop().x();
-      r.cop_y = gt.cop().y();
-      if (have_plan) {
-        r.bounds_true = schedule.boundsAt(r.t);
-        r.bounds = r.bounds_true.inset(inset);
-      }
-      e.samples.push_back(r);
-      e.fell = e.fell || gt.fall();
-      e.max_tilt_deg = std::max(e.max_tilt_deg, gt.trunk_tilt() * 180.0 / M_PI);
-      e.min_com_height = std::min(e.min_com_height, gt.com_position().z());
-    } else if (topic == dds::topics::kPlantState) {
-      msg::PlantState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time, m.publish_time);
-    } else if (topic == dds::topics::kComState) {
-      msg::ComState s;
-      if (dds::decodeCdr(m.data, s)) ticksets[topic].add(s.tick(), m.log_time, m.publish_time);
-    } else if (topic == dds::topics::kComPlan) {
-      msg::ComPlan p;
-      if (dds::decodeCdr(m.data, p)) {
-        ticksets[topic].add(p.tick(), m.log_time, m.publish_time);
-        period = std::max(1, static_cast<int>(std::lround(p.control_period() / kPlantPeriod)));
-        if (p.status() == "relaxed") ++e.relaxed_plans;
-        if (p.status() == "failed" || p.status() == "invalid_input") ++e.failed_plans;
-        if (!p.footsteps().empty() && p.tick() >= adapted_tick) {
-          adapted = p.footsteps();
-          adapted_tick = p.tick();
-        }
-        if (!e.samples.empty() && std::fabs(e.samples.back().t - p.time()) < 1e-9) {
-          e.samples.back().jerk_x = p.jerk().x();
-          e.samples.back().jerk_y = p.jerk().y();
-        }
-      }
-    } else if (topic == dds::topics::kJointCommand) {
-      msg::JointCommand c;
-      if (dds::decodeCdr(m.data, c)) ticksets[topic].add(c.tick(), m.log_time, m.publish_time);
-    } else if (topic == dds::topics::kFootstepPlan) {
-      msg::FootstepPlan p;
-      if (dds::decodeCdr(m.data, p)) {
-        try {
-          schedule = service::toSchedule(p);
-          have_plan = true;
-          steps_msg = p;
-        } catch (const std::invalid_argument&) {
-        }
-      }
-    } else if (topic == dds::topics::kPerturbation) {
-      msg::Perturbation p;
-      if (dds::decodeCdr(m.data, p)) impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+  for (const auto& s : rec.plans)
+    if (!s.msg.footsteps().empty() && s.msg.tick() >= adapted_tick) {
+      adapted = s.msg.footsteps();
+      adapted_tick = s.msg.tick();
     }
+  if (!plan.have_plan || adapted.empty() || adapted.size() != plan.steps_msg.footsteps().size()) return false;
+  std::vector<lipm::Footstep> fs;
+  for (const auto& a : adapted) fs.push_back(service::toLipmFootstep(a));
+  const msg::FootstepPlan& m = plan.steps_msg;
+  try {
+    const lipm::SupportSchedule walk = plan.schedule;
+    plan.schedule = lipm::scheduleFromFootsteps({m.initial_left().x(), m.initial_left().y()},
+                                                {m.initial_right().x(), m.initial_right().y()}, fs, m.foot_length(),
+                                                m.foot_width(), walk.endTime());
+    e.walk_bounds.reserve(e.samples.size());
+    for (const auto& r : e.samples) e.walk_bounds.push_back(walk.boundsAt(r.t));
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;  // inconsistent adapted steps: judged against the walk's support
   }
-  // The command's latency: from the plant's state of a tick to the answer the plant waits for
-  // (the joint command on the robot, the plan on the reduced plant), by the writers' source
-  // timestamps (one clock on one host).
-  {
-    const auto state = ticksets.find(dds::topics::kPlantState);
-    auto answer = ticksets.find(dds::topics::kJointCommand);
-    if (answer == ticksets.end()) answer = ticksets.find(dds::topics::kComPlan);
-    if (state != ticksets.end() && answer != ticksets.end()) {
-      std::vector<double> ms;
-      for (const auto& [tick, pub] : answer->second.published) {
-        const auto it = state->second.published.find(tick);
-        if (it == state->second.published.end() || pub < it->second) continue;
-        ms.push_back(static_cast<double>(pub - it->second) / 1e6);
-      }
-      e.command_latency.topic = answer->first;
-      e.command_latency.count = ms.size();
-      if (!ms.empty()) {
-        std::sort(ms.begin(), ms.end());
-        const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ms.size())))]; };
-        e.command_latency.median_ms = at(0.5);
-        e.command_latency.p99_ms = at(0.99);
-        e.command_latency.max_ms = ms.back();
-        for (const double v : ms) e.command_latency.over_1ms += v > 1.0 ? 1 : 0;
-      }
-    }
-  }
-  for (auto& [t, ts] : ticksets)
-    e.ticks[t] = ts.finish(t == dds::topics::kComPlan ? static_cast<std::uint64_t>(period) : 1u);
-  if (!impacts.empty()) {
-    e.impact_start = impacts.front().first;
-    e.impact_end = impacts.front().second;
-  }
-  // The adaptive scheme moved the footsteps: the support is the adapted plan's (where and when
-  // the feet landed), the walk's kept for the figure.
-  bool adapted_support = false;
-  if (have_plan && !adapted.empty() && adapted.size() == steps_msg.footsteps().size()) {
-    std::vector<lipm::Footstep> fs;
-    for (const auto& a : adapted) fs.push_back(service::toLipmFootstep(a));
-    try {
-      const lipm::SupportSchedule walk = schedule;
-      schedule = lipm::scheduleFromFootsteps({steps_msg.initial_left().x(), steps_msg.initial_left().y()},
-                                             {steps_msg.initial_right().x(), steps_msg.initial_right().y()}, fs,
-                                             steps_msg.foot_length(), steps_msg.foot_width(), walk.endTime());
-      adapted_support = true;
-      e.walk_bounds.reserve(e.samples.size());
-      for (const auto& r : e.samples) e.walk_bounds.push_back(walk.boundsAt(r.t));
-    } catch (const std::invalid_argument&) {
-      // Inconsistent adapted steps: judged against the walk's support.
-    }
-  }
-  // Samples recorded before the first plan get the first plan's bounds.
-  if (have_plan)
-    for (auto& r : e.samples)
-      if (adapted_support || (r.bounds_true.x_max == 0 && r.bounds_true.x_min == 0)) {
-        r.bounds_true = schedule.boundsAt(r.t);
-        r.bounds = r.bounds_true.inset(inset);
-      }
-  const lipm::Box final_support = have_plan ? schedule.phases().back().bounds : lipm::Box{};
-  e.summary = lipm::summarize("recorded", e.samples, final_support);
-  for (const auto& r : e.samples) {
-    bool in_impact = false;
-    for (const auto& [a, b] : impacts) in_impact = in_impact || (r.t >= a && r.t <= b);
-    if (in_impact) continue;
-    const double m = std::min({r.cop_x - r.bounds_true.x_min, r.bounds_true.x_max - r.cop_x,
-                               r.cop_y - r.bounds_true.y_min, r.bounds_true.y_max - r.cop_y});
-    e.min_margin_true_outside_impact = std::min(e.min_margin_true_outside_impact, m);
-  }
+}
+
+// The verdict of DESIGN.md's survival criteria.
+void judge(bool have_plan, Evaluation& e) {
   std::ostringstream why;
   if (!have_plan) why << "no footstep plan recorded; ";
   if (e.samples.empty()) why << "no ground truth recorded; ";
@@ -279,6 +231,61 @@ Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inse
   e.reason = why.str();
   if (!e.reason.empty()) e.reason.resize(e.reason.size() - 2);
   e.survived = e.reason.empty();
+}
+
+}  // namespace
+
+Evaluation evaluate(const recording::Recording& rec, double inset, double impact_window) {
+  Evaluation e;
+  for (const auto& path : rec.files) e.file += (e.file.empty() ? "" : ",") + path;
+  e.truncated = rec.truncated;
+  for (const auto& [topic, info] : rec.topics) e.messages[topic] = info.count;
+  std::map<std::string, TickSet> ticksets;
+  const auto count = [&](const char* topic, const auto& stream) {
+    for (const auto& s : stream) ticksets[topic].add(s.msg.tick(), s.log_ns, s.publish_ns);
+  };
+  count(dds::topics::kGroundTruth, rec.truth);
+  count(dds::topics::kPlantState, rec.states);
+  count(dds::topics::kComState, rec.estimates);
+  count(dds::topics::kComPlan, rec.plans);
+  count(dds::topics::kJointCommand, rec.commands);
+  PlanInForce plan;
+  readSamples(rec, inset, plan, e);
+  int period = 5;  // the MPC's, in plant ticks
+  for (const auto& s : rec.plans) {
+    period = std::max(1, static_cast<int>(std::lround(s.msg.control_period() / kPlantPeriod)));
+    if (s.msg.status() == "relaxed") ++e.relaxed_plans;
+    if (s.msg.status() == "failed" || s.msg.status() == "invalid_input") ++e.failed_plans;
+  }
+  e.command_latency = commandLatency(ticksets);
+  for (auto& [t, ts] : ticksets)
+    e.ticks[t] = ts.finish(t == dds::topics::kComPlan ? static_cast<std::uint64_t>(period) : 1u);
+  std::vector<std::pair<double, double>> impacts;
+  for (const auto& s : rec.perturbations)
+    impacts.emplace_back(s.msg.time(), s.msg.time() + s.msg.duration() + impact_window);
+  if (!impacts.empty()) {
+    e.impact_start = impacts.front().first;
+    e.impact_end = impacts.front().second;
+  }
+  const bool adapted_support = useAdaptedSupport(rec, plan, e);
+  // Samples recorded before the first plan get the first plan's bounds.
+  if (plan.have_plan)
+    for (auto& r : e.samples)
+      if (adapted_support || (r.bounds_true.x_max == 0 && r.bounds_true.x_min == 0)) {
+        r.bounds_true = plan.schedule.boundsAt(r.t);
+        r.bounds = r.bounds_true.inset(inset);
+      }
+  const lipm::Box final_support = plan.have_plan ? plan.schedule.phases().back().bounds : lipm::Box{};
+  e.summary = lipm::summarize("recorded", e.samples, final_support);
+  for (const auto& r : e.samples) {
+    bool in_impact = false;
+    for (const auto& [a, b] : impacts) in_impact = in_impact || (r.t >= a && r.t <= b);
+    if (in_impact) continue;
+    const double m = std::min({r.cop_x - r.bounds_true.x_min, r.bounds_true.x_max - r.cop_x,
+                               r.cop_y - r.bounds_true.y_min, r.bounds_true.y_max - r.cop_y});
+    e.min_margin_true_outside_impact = std::min(e.min_margin_true_outside_impact, m);
+  }
+  judge(plan.have_plan, e);
   return e;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/lipm/simulate.hpp"
+#include "services/tools/recording/recording.hpp"
 
 namespace walk::launcher {
 
@@ -71,6 +72,8 @@ struct Evaluation {
 Evaluation evaluateRecording(const std::string& path, double inset, double impact_window = 0.05);
 /// The same over several files of one run (a recorder restarted after a crash), in order.
 Evaluation evaluateRecordings(const std::vector<std::string>& paths, double inset, double impact_window = 0.05);
+/// The same on a recording already read (services/tools/recording).
+Evaluation evaluate(const recording::Recording& rec, double inset, double impact_window = 0.05);
 
 /// Writes the paper-style figure of a run: CoM thick, CoP thin, limits dashed, lateral and
 /// sagittal, with the MPC's planned CoP when present.

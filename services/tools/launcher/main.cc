@@ -162,7 +162,8 @@ struct RunContext {
 /// ticks.csv, robot_summary.json); prints one verdict. 0 survived, 4 did not.
 int evaluateRun(const RunContext& run, const std::vector<std::string>& files, bool cut_short) {
   const auto& sc = run.sc;
-  auto ev = launcher::evaluateRecordings(files, sc.mpc.inset, 0.05);
+  const recording::Recording rec = recording::read(files);
+  auto ev = launcher::evaluate(rec, sc.mpc.inset, 0.05);
   if (run.failover_at >= 0 && ev.ticks.count(dds::topics::kComPlan)) {
     // The failover: the longest wait for a new plan tick around the kill (the primary's last plan
     // to the standby's first), in wall time.
@@ -174,7 +175,7 @@ int evaluateRun(const RunContext& run, const std::vector<std::string>& files, bo
   if (run.topo.robot) {
     // On the robot the true support is the soles in contact, not the plan's boxes: the robot
     // evaluation gives the verdict (and Fig. 2).
-    const auto e = sim::evaluateRobotRecording(files.front(), "", 0.05, 0.05, 5e-4, cut_short);
+    const auto e = sim::evaluateRobot(rec, "", 0.05, 0.05, 5e-4, cut_short);
     try {
       sim::plotFig2(e, run.path("fig2.png"), "Fig. 2, " + sc.name);
     } catch (const std::exception& x) {

@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED)
 add_library(walk_report_lib report.cc)
 walk_warnings(walk_report_lib)
 target_include_directories(walk_report_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(walk_report_lib PUBLIC walk_mcap walk_dds walk_dds_json)
+target_link_libraries(walk_report_lib PUBLIC walk_recording walk_dds walk_dds_json)
 
 add_executable(walk-report main.cc)
 walk_warnings(walk-report)

@@ -14,24 +14,6 @@
 
 namespace walk::report {
 
-namespace {
-
-std::string typeOf(const mcap::McapFile& f, const mcap::Channel& c) {
-  if (const auto* s = f.schemaOf(c)) return s->name;
-  auto it = c.metadata.find("dds.type_name");
-  return it == c.metadata.end() ? std::string() : it->second;
-}
-
-/// The tick of a message of one of our types (every type with a tick has it as first member).
-template <class T>
-std::optional<std::uint64_t> tickOf(const std::vector<std::uint8_t>& data) {
-  T v;
-  if (!dds::decodeCdr(data, v)) return std::nullopt;
-  return v.tick();
-}
-
-}  // namespace
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -41,58 +23,32 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-Report analyze(const mcap::McapFile& f, const std::string& path) {
+Report analyze(const recording::Recording& rec) {
   Report r;
-  r.file = path;
-  r.truncated = f.truncated;
-  r.truncation = f.truncation;
-  std::map<std::uint16_t, TopicStats> by_channel;
-  for (const auto& [id, c] : f.channels) {
-    auto& s = by_channel[id];
-    s.topic = c.topic;
-    s.type_name = typeOf(f, c);
-  }
-  // plant/state log time by tick, then the first answer of each downstream topic per tick.
-  std::map<std::uint64_t, std::uint64_t> state_log;
-  std::map<std::string, std::map<std::uint64_t, std::uint64_t>> answer_log;
-  for (const auto& m : f.messages) {
-    auto& s = by_channel[m.channel_id];
-    if (s.count == 0) s.first_ns = s.last_ns = m.log_time;
-    s.first_ns = std::min(s.first_ns, m.log_time);
-    s.last_ns = std::max(s.last_ns, m.log_time);
-    ++s.count;
-    std::optional<std::uint64_t> tick;
-    if (s.type_name == dds::MsgType<msg::PlantState>::kName && s.topic == dds::topics::kPlantState) {
-      tick = tickOf<msg::PlantState>(m.data);
-      if (tick) state_log.emplace(*tick, m.log_time);
-    } else if (s.type_name == dds::MsgType<msg::JointCommand>::kName) {
-      tick = tickOf<msg::JointCommand>(m.data);
-      if (tick) answer_log[s.topic].emplace(*tick, m.log_time);
-    } else if (s.type_name == dds::MsgType<msg::ComPlan>::kName) {
-      tick = tickOf<msg::ComPlan>(m.data);
-      if (tick) answer_log[s.topic].emplace(*tick, m.log_time);
-    } else if (s.type_name == dds::MsgType<msg::ComState>::kName) {
-      tick = tickOf<msg::ComState>(m.data);
-      if (tick) answer_log[s.topic].emplace(*tick, m.log_time);
-    } else {
-      tick = std::uint64_t{0};  // not needed
-    }
-    if (!tick) ++s.undecodable;
-  }
-  for (auto& [id, s] : by_channel) {
+  for (const auto& path : rec.files) r.file += (r.file.empty() ? "" : ",") + path;
+  r.truncated = rec.truncated;
+  r.truncation = rec.truncation;
+  for (const auto& [topic, info] : rec.topics) {
+    TopicStats s;
+    s.topic = topic;
+    s.type_name = info.type;
+    s.count = info.count;
+    s.first_ns = info.first_ns;
+    s.last_ns = info.last_ns;
+    s.undecodable = info.undecodable;
     s.span_s = static_cast<double>(s.last_ns - s.first_ns) * 1e-9;
     if (s.count >= 2 && s.span_s > 0.0) s.rate_hz = static_cast<double>(s.count - 1) / s.span_s;
     r.topics.push_back(s);
   }
-  std::sort(r.topics.begin(), r.topics.end(), [](const TopicStats& a, const TopicStats& b) { return a.topic < b.topic; });
-  for (const auto& [topic, answers] : answer_log) {
+  // From the log time of a tick's first plant/state to the first answer of that tick.
+  const auto latency = [&](const char* topic, std::size_t recording::TickRow::*answer, const auto& stream) {
     std::vector<double> lat;
-    for (const auto& [tick, log] : answers) {
-      auto it = state_log.find(tick);
-      if (it == state_log.end()) continue;
-      lat.push_back(static_cast<double>(static_cast<std::int64_t>(log - it->second)) * 1e-3);
+    for (const auto& [tick, row] : rec.ticks) {
+      if (row.state == recording::TickRow::kNone || row.*answer == recording::TickRow::kNone) continue;
+      const std::uint64_t state_ns = rec.states[row.state].log_ns, answer_ns = stream[row.*answer].log_ns;
+      lat.push_back(static_cast<double>(static_cast<std::int64_t>(answer_ns - state_ns)) * 1e-3);
     }
-    if (lat.empty()) continue;
+    if (lat.empty()) return;
     LatencyStats l;
     l.topic = topic;
     l.n = lat.size();
@@ -100,7 +56,11 @@ Report analyze(const mcap::McapFile& f, const std::string& path) {
     l.p99_us = quantile(lat, 0.99);
     l.max_us = *std::max_element(lat.begin(), lat.end());
     r.latency.push_back(l);
-  }
+  };
+  // In the order of the topics' names, as before.
+  latency(dds::topics::kComState, &recording::TickRow::estimate, rec.estimates);
+  latency(dds::topics::kComPlan, &recording::TickRow::plan, rec.plans);
+  latency(dds::topics::kJointCommand, &recording::TickRow::command, rec.commands);
   return r;
 }
 
@@ -151,14 +111,16 @@ std::string toText(const Report& r) {
   return os.str();
 }
 
-std::vector<std::string> writeCsv(const mcap::McapFile& f, const std::string& dir) {
+std::vector<std::string> writeCsv(const recording::Recording& rec, const std::string& dir) {
+  const mcap::McapFile& f = rec.raw;
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw std::runtime_error("--csv: cannot create directory '" + dir + "'");
   std::vector<std::string> written;
   for (const auto& [id, c] : f.channels) {
-    const std::string type = typeOf(f, c);
+    const auto meta = c.metadata.find("dds.type_name");
+    const std::string type = meta == c.metadata.end() ? std::string() : meta->second;
     if (!dds::isKnownType(type)) continue;
     std::vector<std::string> columns;
     std::map<std::string, std::size_t> index;
@@ -213,31 +175,20 @@ std::vector<std::string> writeCsv(const mcap::McapFile& f, const std::string& di
   return written;
 }
 
-LateralSeries lateralSeries(const mcap::McapFile& f) {
+LateralSeries lateralSeries(const recording::Recording& rec) {
   LateralSeries s;
   std::vector<double> gt_t, gt_com, gt_cop, est_t, est_com, est_cop;
-  const msg::FootstepPlan* plan = nullptr;
-  msg::FootstepPlan plan_storage;
-  for (const auto& m : f.messages) {
-    const auto* c = f.channel(m.channel_id);
-    if (c == nullptr) continue;
-    const std::string type = typeOf(f, *c);
-    if (c->topic == dds::topics::kGroundTruth && type == dds::MsgType<msg::GroundTruth>::kName) {
-      msg::GroundTruth g;
-      if (!dds::decodeCdr(m.data, g)) continue;
-      gt_t.push_back(g.time());
-      gt_com.push_back(g.com_position().y());
-      gt_cop.push_back(g.cop().y());
-    } else if (c->topic == dds::topics::kComState && type == dds::MsgType<msg::ComState>::kName) {
-      msg::ComState e;
-      if (!dds::decodeCdr(m.data, e)) continue;
-      est_t.push_back(e.time());
-      est_com.push_back(e.com_position().y());
-      est_cop.push_back(e.cop().y());
-    } else if (c->topic == dds::topics::kFootstepPlan && type == dds::MsgType<msg::FootstepPlan>::kName) {
-      if (dds::decodeCdr(m.data, plan_storage)) plan = &plan_storage;
-    }
+  for (const auto& g : rec.truth) {
+    gt_t.push_back(g.msg.time());
+    gt_com.push_back(g.msg.com_position().y());
+    gt_cop.push_back(g.msg.cop().y());
   }
+  for (const auto& e : rec.estimates) {
+    est_t.push_back(e.msg.time());
+    est_com.push_back(e.msg.com_position().y());
+    est_cop.push_back(e.msg.cop().y());
+  }
+  const msg::FootstepPlan* plan = rec.footstep_plans.empty() ? nullptr : &rec.footstep_plans.back().msg;
   if (!est_t.empty()) {
     s.t_com = est_t;
     s.com_y = est_com;

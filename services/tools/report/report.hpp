@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/mcap/mcap.hpp"
+#include "services/tools/recording/recording.hpp"
 
 namespace walk::report {
 
@@ -42,8 +42,8 @@ struct Report {
   std::vector<LatencyStats> latency;
 };
 
-/// Builds the report of a read file. Setup/offline only.
-Report analyze(const mcap::McapFile& f, const std::string& path);
+/// Builds the report of a read recording (one file, or the files of one run). Offline only.
+Report analyze(const recording::Recording& rec);
 /// Quantile q in [0, 1] of `v` by linear interpolation between order statistics (v is sorted).
 double quantile(std::vector<double> v, double q);
 nlohmann::json toJson(const Report& r);
@@ -51,7 +51,7 @@ nlohmann::json toJson(const Report& r);
 std::string toText(const Report& r);
 /// One CSV per topic of a known type: log_time_ns, publish_time_ns, then every field (flattened,
 /// union over the messages; missing cells empty). Returns the files written.
-std::vector<std::string> writeCsv(const mcap::McapFile& f, const std::string& dir);
+std::vector<std::string> writeCsv(const recording::Recording& rec, const std::string& dir);
 
 /// Time series for the CoM/CoP figure: CoM y (estimator/com_state, else plant/ground_truth),
 /// CoP y (ground truth, else the estimator's), CoP y bounds from the latest footstep plan.
@@ -61,6 +61,6 @@ struct LateralSeries {
   std::vector<double> t_bounds, y_min, y_max;
   std::string com_source, cop_source;
 };
-LateralSeries lateralSeries(const mcap::McapFile& f);
+LateralSeries lateralSeries(const recording::Recording& rec);
 
 }  // namespace walk::report

@@ -12,10 +12,10 @@
 #include "common/lipm/plant_period.hpp"
 #include "common/dds/topics.hpp"
 #include "common/dds/types.hpp"
-#include "common/mcap/mcap.hpp"
 #include "common/plot/figure.hpp"
 #include "common/robot/robot_model.hpp"
 #include "common/service/convert.hpp"
+#include "services/tools/recording/recording.hpp"
 
 namespace walk::sim {
 
@@ -86,83 +86,60 @@ std::string RobotEvaluation::toJson() const {
 
 namespace {
 
-// What a robot recording holds, per topic, as the evaluation reads it.
+// What the evaluation takes from a robot recording: the shared reader's streams and tick table,
+// the estimator's and walk-wbc's fields per tick, the impacts and the footstep plan.
 struct Recorded {
-  std::map<std::uint64_t, RobotTick> ticks;  // the estimator's and walk-wbc's fields filled in
-  std::map<std::uint64_t, msg::GroundTruth> truth;
-  std::map<std::uint64_t, msg::PlantState> states;
+  const recording::Recording& in;
+  std::map<std::uint64_t, RobotTick> ticks;        // the estimator's and walk-wbc's fields filled in
   std::vector<std::pair<double, double>> impacts;  // [start, end + impact window]
   msg::FootstepPlan steps;                         // the last valid plan, feet as adapted last
   bool have_steps = false;
   lipm::SupportSchedule schedule;
-  std::map<std::uint64_t, msg::ComPlan> plans;
-  bool truncated = false;
-  std::string truncation;
 };
 
-Recorded readRecording(const std::string& path, double impact_window) {
-  mcap::McapFile f;
-  try {
-    f = mcap::readMcap(path);
-    mcap::usePlainNames(f);
-  } catch (const mcap::McapError& err) {
-    throw std::runtime_error(path + ": not a readable MCAP recording: " + err.what());
+Recorded prepare(const recording::Recording& in, double impact_window) {
+  Recorded rec{in, {}, {}, {}, false, {}};
+  if (in.truth.empty()) {
+    std::string files;
+    for (const auto& f : in.files) files += (files.empty() ? "" : ",") + f;
+    throw std::runtime_error(files + ": no plant/ground_truth samples");
   }
-  Recorded rec;
-  rec.truncated = f.truncated;
-  rec.truncation = f.truncation;
-  for (const auto& m : f.messages) {
-    const auto* ch = f.channel(m.channel_id);
-    if (!ch) continue;
-    const std::string& topic = ch->topic;
-    if (topic == dds::topics::kGroundTruth) {
-      msg::GroundTruth g;
-      if (dds::decodeCdr(m.data, g)) rec.truth[g.tick()] = g;
-    } else if (topic == dds::topics::kPlantState) {
-      msg::PlantState s;
-      if (dds::decodeCdr(m.data, s)) rec.states[s.tick()] = s;
-    } else if (topic == dds::topics::kComState) {
-      msg::ComState s;
-      if (dds::decodeCdr(m.data, s)) {
-        RobotTick& r = rec.ticks[s.tick()];
-        r.have_estimate = true;
-        r.est_com = service::toEigen(s.com_position());
-        r.est_vel = service::toEigen(s.com_velocity());
-        r.est_cop = service::toEigen(s.cop()).head<2>();
-        r.est_stance = s.stance();
-      }
-    } else if (topic == dds::topics::kComPlan) {
-      msg::ComPlan p;
-      if (dds::decodeCdr(m.data, p) && !p.horizon().empty()) rec.plans[p.tick()] = p;
-    } else if (topic == dds::topics::kWbcDiagnostics) {
-      msg::WbcDiagnostics c;
-      if (dds::decodeCdr(m.data, c)) {
-        RobotTick& r = rec.ticks[c.tick()];
-        r.have_model_cop = true;
-        r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());
-        r.model_lipm_cop = Eigen::Vector2d(c.model_lipm_cop().x(), c.model_lipm_cop().y());
-        r.model_cop_uncorrected = Eigen::Vector2d(c.model_cop_uncorrected().x(), c.model_cop_uncorrected().y());
-      }
-    } else if (topic == dds::topics::kFootstepPlan) {
-      msg::FootstepPlan p;
-      if (dds::decodeCdr(m.data, p)) {
-        try {
-          rec.schedule = service::toSchedule(p);
-          rec.steps = p;
-          rec.have_steps = true;
-        } catch (const std::invalid_argument&) {
-        }
-      }
-    } else if (topic == dds::topics::kPerturbation) {
-      msg::Perturbation p;
-      if (dds::decodeCdr(m.data, p)) rec.impacts.emplace_back(p.time(), p.time() + p.duration() + impact_window);
+  for (const auto& [k, row] : rec.in.ticks) {
+    if (row.estimate != recording::TickRow::kNone) {
+      const msg::ComState& s = rec.in.estimates[row.estimate].msg;
+      RobotTick& r = rec.ticks[k];
+      r.have_estimate = true;
+      r.est_com = service::toEigen(s.com_position());
+      r.est_vel = service::toEigen(s.com_velocity());
+      r.est_cop = service::toEigen(s.cop()).head<2>();
+      r.est_stance = s.stance();
+    }
+    if (row.diagnostics != recording::TickRow::kNone) {
+      const msg::WbcDiagnostics& c = rec.in.diagnostics[row.diagnostics].msg;
+      RobotTick& r = rec.ticks[k];
+      r.have_model_cop = true;
+      r.model_cop = Eigen::Vector2d(c.model_cop().x(), c.model_cop().y());
+      r.model_lipm_cop = Eigen::Vector2d(c.model_lipm_cop().x(), c.model_lipm_cop().y());
+      r.model_cop_uncorrected = Eigen::Vector2d(c.model_cop_uncorrected().x(), c.model_cop_uncorrected().y());
     }
   }
-  if (rec.truth.empty()) throw std::runtime_error(path + ": no plant/ground_truth samples");
+  for (const auto& s : rec.in.footstep_plans) {
+    try {
+      rec.schedule = service::toSchedule(s.msg);
+      rec.steps = s.msg;
+      rec.have_steps = true;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  for (const auto& s : rec.in.perturbations)
+    rec.impacts.emplace_back(s.msg.time(), s.msg.time() + s.msg.duration() + impact_window);
   // The adaptive scheme moves the footsteps: the last plan's adapted ones are where and when the
   // feet landed (touchdown windows, final feet).
-  if (rec.have_steps && !rec.plans.empty()) {
-    const auto& adapted = rec.plans.rbegin()->second.footsteps();
+  const recording::Sample<msg::ComPlan>* last_plan = nullptr;
+  for (const auto& s : rec.in.plans)
+    if (!s.msg.horizon().empty() && (last_plan == nullptr || s.msg.tick() >= last_plan->msg.tick())) last_plan = &s;
+  if (rec.have_steps && last_plan != nullptr) {
+    const auto& adapted = last_plan->msg.footsteps();
     if (!adapted.empty() && adapted.size() == rec.steps.footsteps().size()) rec.steps.footsteps(adapted);
   }
   return rec;
@@ -170,13 +147,11 @@ Recorded readRecording(const std::string& path, double impact_window) {
 
 // The plan in force at tick k (the last one at or before it), its state k - plan_tick ticks on by
 // eq. (3) with the plan's jerk, and its CoP (1); nothing when the plan is older than 100 ms.
-void planAt(const std::map<std::uint64_t, msg::ComPlan>& plans, std::uint64_t k, RobotTick& r) {
-  auto pit = plans.upper_bound(k);
-  if (pit == plans.begin()) return;
-  --pit;
-  const std::uint64_t plan_tick = pit->first;
-  const msg::ComPlan& plan = pit->second;
-  if (k - plan_tick > 100) return;
+void planAt(const recording::Recording& in, std::uint64_t k, RobotTick& r) {
+  const recording::Sample<msg::ComPlan>* s = in.planInForce(k, 100);
+  if (s == nullptr) return;
+  const std::uint64_t plan_tick = s->msg.tick();
+  const msg::ComPlan& plan = s->msg;
   const auto& h = plan.horizon()[0];
   const double t = static_cast<double>(k - plan_tick) * kPlantPeriod;
   lipm::LipmParams lp;
@@ -382,13 +357,22 @@ void judge(RobotEvaluation& e, bool have_steps, bool cut_short, double last_time
 
 RobotEvaluation evaluateRobotRecording(const std::string& path, const std::string& robot_config, double impact_window,
                                        double start_transient, double edge_tolerance, bool cut_short) {
-  Recorded rec = readRecording(path, impact_window);
+  return evaluateRobot(recording::read(path), robot_config, impact_window, start_transient, edge_tolerance, cut_short);
+}
+
+RobotEvaluation evaluateRobot(const recording::Recording& in, const std::string& robot_config, double impact_window,
+                              double start_transient, double edge_tolerance, bool cut_short) {
+  Recorded rec = prepare(in, impact_window);
   Support support(robot_config);
   RobotEvaluation e;
-  e.truncated = rec.truncated;
-  e.truncation = rec.truncation;
+  e.truncated = rec.in.truncated;
+  e.truncation = rec.in.truncation;
   Sums sums;
-  for (const auto& [k, g] : rec.truth) {
+  const msg::GroundTruth* last = nullptr;
+  for (const auto& [k, row] : rec.in.ticks) {
+    if (row.truth == recording::TickRow::kNone) continue;
+    const msg::GroundTruth& g = rec.in.truth[row.truth].msg;
+    last = &g;
     RobotTick& r = rec.ticks[k];
     r.tick = k;
     r.t = g.time();
@@ -403,15 +387,15 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
     e.fell = e.fell || r.fall;
     e.max_tilt_deg = std::max(e.max_tilt_deg, r.tilt * 180 / M_PI);
     e.min_com_height = std::min(e.min_com_height, r.com.z());
-    planAt(rec.plans, k, r);
+    planAt(rec.in, k, r);
     if (rec.have_steps) {
       const lipm::Box& b = rec.schedule.boundsAt(r.t);
       r.bound_min = Eigen::Vector2d(b.x_min, b.y_min);
       r.bound_max = Eigen::Vector2d(b.x_max, b.y_max);
     }
-    const auto sit = rec.states.find(k);
-    if (sit != rec.states.end() && static_cast<int>(sit->second.q().size()) == support.numJoints()) {
-      const bool supported = support.measure(g, sit->second, r, e.final_feet);
+    const msg::PlantState* state = rec.in.stateAt(k);
+    if (state != nullptr && static_cast<int>(state->q().size()) == support.numJoints()) {
+      const bool supported = support.measure(g, *state, r, e.final_feet);
       if (!r.in_impact && supported) {
         e.min_support_margin = std::min(e.min_support_margin, r.support_margin);
         if (r.support_margin < -edge_tolerance) ++e.ticks_outside_support;
@@ -434,11 +418,10 @@ RobotEvaluation evaluateRobotRecording(const std::string& path, const std::strin
   e.rms_model_cop_vs_lipm = e.model_cop_ticks ? std::sqrt(sums.model_cop / static_cast<double>(e.model_cop_ticks)) : 0;
   if (rec.have_steps) countSteps(rec.steps, e);
   for (auto& [k, r] : rec.ticks)
-    if (rec.truth.count(k)) e.ticks.push_back(r);
-  const auto& last = rec.truth.rbegin()->second;
-  e.final_com_speed = std::sqrt(last.com_velocity().x() * last.com_velocity().x() +
-                                last.com_velocity().y() * last.com_velocity().y());
-  judge(e, rec.have_steps, cut_short, last.time());
+    if (rec.in.truthAt(k) != nullptr) e.ticks.push_back(r);
+  e.final_com_speed = std::sqrt(last->com_velocity().x() * last->com_velocity().x() +
+                                last->com_velocity().y() * last->com_velocity().y());
+  judge(e, rec.have_steps, cut_short, last->time());
   return e;
 }
 

@@ -21,6 +21,8 @@
 
 #include <Eigen/Dense>
 
+#include "services/tools/recording/recording.hpp"
+
 namespace walk::sim {
 
 struct RobotTick {
@@ -120,6 +122,10 @@ struct RobotEvaluation {
 RobotEvaluation evaluateRobotRecording(const std::string& mcap_path, const std::string& robot_config = "",
                                        double impact_window = 0.05, double start_transient = 0.05,
                                        double edge_tolerance = 5e-4, bool cut_short = false);
+/// The same on a recording already read (services/tools/recording): every file of the run.
+RobotEvaluation evaluateRobot(const recording::Recording& rec, const std::string& robot_config = "",
+                              double impact_window = 0.05, double start_transient = 0.05, double edge_tolerance = 5e-4,
+                              bool cut_short = false);
 
 /// Fig. 2: CoM thick, CoPs thin (ground truth and the MPC's LIPM CoP), the plan's bounds dashed;
 /// lateral and sagittal.

@@ -1,20 +1,25 @@
 // walk-robot-eval: evaluates a robot run's recording (see robot_eval.hpp): prints a JSON summary,
 // writes the per-tick CSV and the Fig. 2 figure. Exit code 0 survived, 4 did not, 1 unreadable.
-//   walk-robot-eval RUN.mcap [--png fig2.png] [--csv ticks.csv] [--json summary.json] [--title T]
+//   walk-robot-eval RUN.mcap [RUN-1.mcap ...] [--png fig2.png] [--csv ticks.csv] [--json summary.json] [--title T]
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "services/tools/robot_eval/robot_eval.hpp"
 #include "common/service/process.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"walk-robot-eval: CoP vs true support, Fig. 2 (multibody CoP vs LIPM CoP), estimator accuracy"};
-  std::string mcap, png, csv, json, title = "Fig. 2 on the robot", robot;
+  std::vector<std::string> files;
+  std::string png, csv, json, title = "Fig. 2 on the robot", robot;
   double impact_window = 0.05;
   bool cut_short = false;
-  app.add_option("recording", mcap, "MCAP of a robot run")->required()->check(CLI::ExistingFile);
+  app.add_option("recording", files, "MCAP of a robot run (several: the files of one run in order, a restarted recorder's)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--png", png, "write the Fig. 2 figure here");
   app.add_option("--csv", csv, "write one row per tick here");
   app.add_option("--title", title, "figure title");
@@ -27,7 +32,7 @@ int main(int argc, char** argv) {
                "steps are not required, being at rest at the end (CoM speed < 0.05 m/s) is");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-robot-eval", [&] {
-    const auto e = walk::sim::evaluateRobotRecording(mcap, robot, impact_window, 0.05, 5e-4, cut_short);
+    const auto e = walk::sim::evaluateRobot(walk::recording::read(files), robot, impact_window, 0.05, 5e-4, cut_short);
     if (!png.empty()) walk::sim::plotFig2(e, png, title);
     if (!csv.empty()) walk::sim::writeCsv(e, csv);
     std::printf("%s\n", e.toJson().c_str());

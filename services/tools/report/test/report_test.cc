@@ -42,8 +42,8 @@ TEST(Report, CountsRatesAndLatency) {
     }
     w.close();
   }
-  const auto f = mcap::readMcap(path);
-  const auto r = analyze(f, path);
+  const auto rec = recording::read(path);
+  const auto r = analyze(rec);
   ASSERT_EQ(r.topics.size(), 2u);
   EXPECT_EQ(r.topics[0].topic, "plant/state");
   EXPECT_EQ(r.topics[0].count, 100u);
@@ -58,7 +58,7 @@ TEST(Report, CountsRatesAndLatency) {
   EXPECT_NEAR(r.latency[0].max_us, 199.0, 1e-3);
 
   const std::string dir = tempPath("report_csv");
-  const auto files = writeCsv(f, dir);
+  const auto files = writeCsv(rec, dir);
   ASSERT_EQ(files.size(), 2u);
   std::ifstream in(dir + "/plant_state.csv");
   std::string header;
@@ -104,7 +104,7 @@ TEST(Report, LateralSeriesFromGroundTruthAndPlan) {
     w.write(cp, 0, 2000, 2000, b.data(), b.size());
     w.close();
   }
-  const auto s = lateralSeries(mcap::readMcap(path));
+  const auto s = lateralSeries(recording::read(path));
   ASSERT_EQ(s.t_com.size(), 10u);
   EXPECT_EQ(s.com_source, "plant/ground_truth");
   EXPECT_DOUBLE_EQ(s.com_y[4], 0.04);

@@ -363,7 +363,9 @@ TEST_F(RobotEvalTest, TruncatedFileGetsADefinedVerdictAndGarbageAClearError) {
   EXPECT_FALSE(e.survived);
   EXPECT_GT(e.ticks.size(), 100u);
   EXPECT_LT(e.ticks.size(), 1001u);
-  EXPECT_EQ(e.reason.rfind("recording truncated (file ends inside a", 0), 0u) << e.reason;
+  // The reason names the truncated file (a run may have several) and where it ends.
+  EXPECT_EQ(e.reason.rfind("recording truncated (" + (dir_ / "truncated.mcap").string() + ": file ends inside a", 0), 0u)
+      << e.reason;
   EXPECT_NE(e.reason.find("judged up to t = "), std::string::npos) << e.reason;
   EXPECT_NE(e.toJson().find("\"truncated\":true"), std::string::npos);
   // Not MCAP at all: an error that names the file.
