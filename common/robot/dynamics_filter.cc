@@ -35,6 +35,10 @@ void validate(const DynamicsFilterSettings& s, double dt) {
     os << "dynamics filter: max_error " << s.max_error << " m must be > 0";
   else if (!(s.com_height > 0.0) || !std::isfinite(s.com_height))
     os << "dynamics filter: com_height " << s.com_height << " m must be > 0";
+  else if (!(s.residual_gain >= 0.0 && s.residual_gain <= 1.0))
+    os << "dynamics filter: residual_gain " << s.residual_gain << " must be in [0, 1]";
+  else if (!(s.residual_time > 0.0) || !std::isfinite(s.residual_time))
+    os << "dynamics filter: residual_time " << s.residual_time << " s must be > 0";
   if (!os.str().empty()) throw std::invalid_argument(os.str());
 }
 
@@ -87,6 +91,9 @@ DynamicsFilter::DynamicsFilter(const DynamicsFilterSettings& settings, const lip
   s_.recent.assign(static_cast<std::size_t>(n_ * per_ + 1), Eigen::Vector2d::Zero());
   zref_x_.resize(n_);
   zref_y_.resize(n_);
+  // Sample i of the window is for (i + 1) periods ahead.
+  fade_.resize(n_);
+  for (int i = 0; i < n_; ++i) fade_(i) = std::exp(-(i + 1) * settings.period / settings.residual_time);
   reset();
 }
 
@@ -94,6 +101,7 @@ void DynamicsFilter::reset() {
   s_.x.setZero();
   s_.y.setZero();
   s_.jerk.setZero();
+  s_.bias.setZero();
   for (auto& w : s_.window) w.setZero();
   for (auto& r : s_.recent) r.setZero();
   s_.head = s_.recent_head = s_.phase = 0;
@@ -103,6 +111,17 @@ void DynamicsFilter::reset() {
 
 void DynamicsFilter::save(State& s) const { s = s_; }
 void DynamicsFilter::restore(const State& s) { s_ = s; }
+
+void DynamicsFilter::observe(const Eigen::Vector2d& residual) {
+  if (settings_.residual_gain <= 0.0) return;
+  if (!residual.allFinite() || residual.cwiseAbs().maxCoeff() > settings_.max_error) return;
+  // The uncorrected motion's error now, to first order: the corrected reference's residual less
+  // what the correction's own cart-table CoP put there; its difference from what the lookahead
+  // foresaw for now is what the window has missed.
+  const Eigen::Vector2d missed = residual - out_.cop - errorNow();
+  s_.bias = (1.0 - settings_.residual_gain) * s_.bias + settings_.residual_gain * missed;
+  for (int a = 0; a < 2; ++a) s_.bias(a) = std::clamp(s_.bias(a), -settings_.max_error, settings_.max_error);
+}
 
 Eigen::Vector2d DynamicsFilter::errorNow() const { return s_.recent[static_cast<std::size_t>(s_.recent_head)]; }
 
@@ -122,7 +141,7 @@ const ComCorrection& DynamicsFilter::tick(const Eigen::Vector2d& error) {
     s_.window[static_cast<std::size_t>(s_.head)] = e;
     s_.head = (s_.head + 1) % n_;
     for (int i = 0; i < n_; ++i) {
-      const Eigen::Vector2d& w = s_.window[static_cast<std::size_t>((s_.head + i) % n_)];
+      const Eigen::Vector2d w = s_.window[static_cast<std::size_t>((s_.head + i) % n_)] + fade_(i) * s_.bias;
       zref_x_(i) = -w.x();
       zref_y_(i) = -w.y();
     }

@@ -48,6 +48,18 @@ struct DynamicsFilterSettings {
   double transfer = 0.1;      ///< [s] the nominal CoP's transfer to the first stance foot
   double final_transfer = 1.0;  ///< [s] and back to the middle of the feet after the last step
   double com_height = 0.8;    ///< [m] h of the correction's cart-table model (the plan's CoM height)
+  /// Feedback on what the lookahead did not foresee (the closed loop's own motion: the plan's
+  /// reaction to a landing or a push). After each tick, observe() takes the difference r that
+  /// remains between the whole model's CoP and (1) on the corrected reference; to first order
+  /// (the correction obeys the cart-table model) the uncorrected motion's error now is r less
+  /// the correction's cart-table CoP, and its difference m from the error the lookahead
+  /// foresaw for now is what the window missed: b <- (1 - gain) b + gain m, and b, fading with
+  /// `residual_time` over the window, is added to the window's samples. 0: off.
+  double residual_gain = 1.0;
+  double residual_time = 0.05;   ///< [s] how fast b's share fades over the preview window
+  /// false: no lookahead (the footsteps are not known ahead: the adaptive scheme moves them);
+  /// the correction then answers the residual feedback alone.
+  bool lookahead = true;
 };
 
 /// The CoM correction d (x, y) at one tick: position [m], velocity [m/s], acceleration [m/s^2].
@@ -82,6 +94,12 @@ class DynamicsFilter {
   /// `preview` ahead of this tick (non-finite or above max_error: taken as 0 and counted). Returns the correction
   /// at this tick (before the tick's integration: the state the tick's command uses). Loop-safe.
   const ComCorrection& tick(const Eigen::Vector2d& error);
+  /// After a tick: `residual` [m] = CoP(whole) - CoP(1 of the plan) of the corrected reference
+  /// at this tick, what the correction did not cancel (non-finite or above max_error: ignored).
+  /// Updates the bias the next window update adds. Loop-safe.
+  void observe(const Eigen::Vector2d& residual);
+  /// The bias the residual feedback adds to the window's samples now [m].
+  const Eigen::Vector2d& residualBias() const { return s_.bias; }
   const ComCorrection& correction() const { return out_; }
   /// The CoM this preview controller makes of a CoP reference (`cop[i]` at i period, held past
   /// the end), starting at rest over cop[0]: the footstep plan's nominal CoM. Setup-only.
@@ -103,6 +121,7 @@ class DynamicsFilter {
   struct State {
     lipm::State x = lipm::State::Zero(), y = lipm::State::Zero();
     Eigen::Vector2d jerk = Eigen::Vector2d::Zero();
+    Eigen::Vector2d bias = Eigen::Vector2d::Zero();  // the residual feedback's (observe)
     std::vector<Eigen::Vector2d> window;   // preview window, ring buffer of n_ samples
     std::vector<Eigen::Vector2d> recent;   // the lookahead's samples of the last `preview` + 1 tick
     int head = 0, recent_head = 0, phase = 0;
@@ -120,6 +139,7 @@ class DynamicsFilter {
   double radius_ = 0.0;
   State s_;
   Eigen::VectorXd zref_x_, zref_y_;  // the window in time order (work buffers)
+  Eigen::VectorXd fade_;             // residual_time's fading over the window, per sample
   ComCorrection out_;
 };
 

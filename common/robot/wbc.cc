@@ -177,7 +177,7 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
     WbcSettings la = settings;
     la.dynamics_filter.enabled = false;
     la.stabilizer = false;
-    lookahead_ = std::make_unique<WholeBodyController>(config, la);
+    if (settings.dynamics_filter.lookahead) lookahead_ = std::make_unique<WholeBodyController>(config, la);
   }
   reset(model_.startConfiguration());
 }
@@ -202,8 +202,10 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
   cop_tracking_.reset();
   if (filter_) {
     filter_->reset();
-    lookahead_->reset(q);
-    computeNominal();
+    if (lookahead_) {
+      lookahead_->reset(q);
+      computeNominal();
+    }
   }
   swing_turn_[0].setZero();
   swing_turn_[1].setZero();
@@ -211,7 +213,7 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
 }
 
 bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cutoff) {
-  if (filter_ || plan.steps.size() != plan_.steps.size()) return false;
+  if (lookahead_ || plan.steps.size() != plan_.steps.size()) return false;
   for (std::size_t i = 0; i < plan.steps.size(); ++i)
     if (plan.steps[i].side != plan_.steps[i].side) return false;
   // The feet in the air now, on the plan in force, and their state on it.
@@ -328,9 +330,12 @@ void WholeBodyController::save(Snapshot& s) const {
   s.com_filtered = com_filtered_;
   s.first = first_;
   if (filter_) {
-    if (!s.lookahead) s.lookahead = std::make_unique<Snapshot>();
-    lookahead_->save(*s.lookahead);
+    if (lookahead_) {
+      if (!s.lookahead) s.lookahead = std::make_unique<Snapshot>();
+      lookahead_->save(*s.lookahead);
+    }
     filter_->save(s.filter);
+    s.has_filter = true;
   }
 }
 
@@ -340,8 +345,8 @@ void WholeBodyController::restore(const Snapshot& s) {
   v_prev_ = s.v_prev;
   com_filtered_ = s.com_filtered;
   first_ = s.first;
-  if (filter_ && s.lookahead) {
-    lookahead_->restore(*s.lookahead);
+  if (filter_ && s.has_filter) {
+    if (lookahead_ && s.lookahead) lookahead_->restore(*s.lookahead);
     filter_->restore(s.filter);
   }
 }
@@ -370,7 +375,7 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   // CoM correction that answers the errors of the preview window.
   if (filter_) {
     Eigen::Vector2d e = Eigen::Vector2d::Zero();
-    if (in.lookahead_valid) {
+    if (lookahead_ && in.lookahead_valid) {
       // The planned motion `preview` ahead: the footstep plan's swing feet and the nominal CoM
       // there, moved by the reference's offset from the nominal CoM now.
       const double tau = in.time + filter_->settings().preview;
@@ -491,7 +496,11 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     ++out_.model_cop_undefined;
   }
   out_.model_cop_uncorrected = out_.model_cop;
-  if (filter_) out_.model_cop_uncorrected.head<2>() = out_.model_lipm_cop.head<2>() + filter_->errorNow();
+  if (filter_) {
+    out_.model_cop_uncorrected.head<2>() = out_.model_lipm_cop.head<2>() + filter_->errorNow();
+    // What the correction left: fed back into the next window update (residual feedback).
+    filter_->observe((out_.model_cop - out_.model_lipm_cop).head<2>());
+  }
   for (int j = 0; j < nj; ++j) out_.tau_ff[static_cast<size_t>(j)] = tau_(6 + j);
   integrate(q_ik_, v_ik_, dt);
   return out_;

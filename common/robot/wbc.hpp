@@ -159,7 +159,7 @@ class WholeBodyController {
   /// is re-targeted (SwingReplan), keeping its lift-off; within `cutoff` of its touchdown it
   /// keeps the step it is on, and a touchdown is never moved closer than `cutoff` to t. Steps not
   /// yet lifted are taken as they are. Returns false (plan unchanged) if the plan does not match
-  /// the one in force (count or sides) or the dynamics filter is on (its lookahead follows a
+  /// the one in force (count or sides) or the dynamics filter's lookahead is on (it follows a
   /// fixed plan).
   bool replan(const FootstepPlan& plan, double t, double cutoff = 0.03);
   const FootstepPlan& plan() const { return plan_; }
@@ -212,6 +212,7 @@ class WholeBodyController {
     bool first = true;
     std::unique_ptr<Snapshot> lookahead;  // the dynamics filter's lookahead controller
     DynamicsFilter::State filter;
+    bool has_filter = false;
   };
   /// Loop-safe once `s` has been sized by a first save (no allocation).
   void save(Snapshot& s) const;

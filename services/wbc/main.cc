@@ -91,6 +91,12 @@ int main(int argc, char** argv) {
                  "dynamics filter: how far ahead the planned motion is evaluated [s] (a multiple of 5 ms)")
       ->check(CLI::Range(0.005, 1.5))
       ->capture_default_str();
+  app.add_option("--dynamics-filter-feedback", o.settings.dynamics_filter.residual_gain,
+                 "gain of the dynamics filter's feedback on the CoP difference its correction left (0 off)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--dynamics-filter-feedback-time", o.settings.dynamics_filter.residual_time,
+                 "[s] how fast that feedback's share fades over the preview window")
+      ->check(CLI::Range(0.001, 2.0));
   app.add_option("--dynamics-filter-rq", o.settings.dynamics_filter.r_over_q,
                  "dynamics filter: R/Q of its preview controller")
       ->check(CLI::Range(1e-12, 1.0))

@@ -126,8 +126,8 @@ robot::WbcSettings wbcSettings(const WbcServiceOptions& o) {
   w.gravity = o.scenario.mpc.lipm.gravity;
   w.dynamics_filter.com_height = o.scenario.mpc.lipm.com_height;
   // The filter's lookahead follows a fixed footstep plan 1.6 s ahead; the adaptive scheme moves
-  // the footsteps under it.
-  if (o.scenario.mpc.scheme == lipm::Scheme::Adaptive) w.dynamics_filter.enabled = false;
+  // the footsteps under it: there the correction answers the residual feedback alone.
+  if (o.scenario.mpc.scheme == lipm::Scheme::Adaptive) w.dynamics_filter.lookahead = false;
   return w;
 }
 
