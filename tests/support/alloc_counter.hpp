@@ -6,8 +6,8 @@
 // its definitions replace the C++ runtime's and interpose glibc's, which they call through
 // __libc_malloc and friends). Allocations of other threads are not counted.
 //
-// WALK_ALLOC_TRACE=N (environment): the first N allocations counted print a backtrace on
-// stderr (run under the environment variable to find where a loop allocates).
+// WALK_ALLOC_TRACE=N (environment): the first N allocations counted outside Simbody print a
+// backtrace on stderr (run under the environment variable to find where a loop allocates).
 
 #include <cstdint>
 
@@ -19,11 +19,18 @@ struct AllocationCount {
   std::uint64_t new_calls = 0;
   std::uint64_t malloc_calls = 0;
   std::uint64_t bytes = 0;
+  /// Of these, the ones called from Simbody's own libraries (libSimTK*: its kinematics and
+  /// integrator allocate internally); allocations by Simbody templates our code instantiates
+  /// count as ours.
+  std::uint64_t in_simbody = 0;
   std::uint64_t total() const { return new_calls + malloc_calls; }
+  /// The allocations that are not Simbody's.
+  std::uint64_t outsideSimbody() const { return total() - in_simbody; }
   AllocationCount& operator+=(const AllocationCount& o) {
     new_calls += o.new_calls;
     malloc_calls += o.malloc_calls;
     bytes += o.bytes;
+    in_simbody += o.in_simbody;
     return *this;
   }
 };
