@@ -31,4 +31,6 @@ if(WALK_BUILD_TESTS)
     SOURCES test/robot_description_test.cc test/robot_model_test.cc test/cop_tracking_test.cc
             test/dynamics_filter_test.cc test/swing_replan_test.cc
     LIBS walk_robot)
+  # Allocation check of the controller's tick: every heap allocation of the loop counted.
+  walk_gtest(robot_no_alloc_test SOURCES test/no_alloc_test.cc LIBS walk_robot walk_reference walk_alloc_counter)
 endif()

@@ -209,6 +209,17 @@ void RobotModel::inverseDynamics(const Eigen::VectorXd& vd, const std::vector<Fr
 }
 
 RobotModel::Cop RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double ground_z) const {
+  Cop out;
+  if (!wholeBodyCop(vd, ground_z, out)) {
+    std::ostringstream os;
+    os << "wholeBodyCop: the motion needs a vertical contact force of " << impl_->scratch_tau(5)
+       << " N, less than 1% of the weight (no meaningful CoP)";
+    throw ModelError(os.str());
+  }
+  return out;
+}
+
+bool RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double ground_z, Cop& out) const {
   // With no contact wrench, the residual on the Free base mobilizer is the wrench the contacts
   // must supply: [moment about the base origin; force], ground axes (Simbody's Free mobilizer
   // with identity frames, whose generalized speeds are the angular and linear velocity in ground).
@@ -216,17 +227,11 @@ RobotModel::Cop RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double groun
   inverseDynamics(vd, {}, impl_->scratch_tau);
   const Eigen::Vector3d moment = impl_->scratch_tau.segment<3>(0);
   const Eigen::Vector3d force = impl_->scratch_tau.segment<3>(3);
-  if (!(force.z() > 0.01 * impl_->mass * g)) {
-    std::ostringstream os;
-    os << "wholeBodyCop: the motion needs a vertical contact force of " << force.z()
-       << " N, less than 1% of the weight (no meaningful CoP)";
-    throw ModelError(os.str());
-  }
+  if (!(force.z() > 0.01 * impl_->mass * g)) return false;
   // Moment about p on the plane: M_p = M_o + (o - p) x F; its x and y components vanish at
   //   p_x = o_x - (M_o,y + (o_z - p_z) F_x) / F_z,  p_y = o_y + (M_o,x - (o_z - p_z) F_y) / F_z.
   const Eigen::Vector3d o = impl_->q.head<3>();
   const double h = o.z() - ground_z;
-  Cop out;
   out.whole = Eigen::Vector3d(o.x() - (moment.y() + h * force.x()) / force.z(),
                               o.y() + (moment.x() - h * force.y()) / force.z(), ground_z);
   // (1) on the same motion: Newton for the whole system gives its CoM acceleration, F / m - g.
@@ -234,7 +239,7 @@ RobotModel::Cop RobotModel::wholeBodyCop(const Eigen::VectorXd& vd, double groun
   const Eigen::Vector3d cdd = force / impl_->mass - Eigen::Vector3d(0, 0, g);
   const double hc = c.z() - ground_z;
   out.lipm = Eigen::Vector3d(c.x() - hc / g * cdd.x(), c.y() - hc / g * cdd.y(), ground_z);
-  return out;
+  return true;
 }
 
 const RobotConfig& RobotModel::config() const {

@@ -81,6 +81,9 @@ class RobotModel {
     Eigen::Vector3d lipm = Eigen::Vector3d::Zero();
   };
   Cop wholeBodyCop(const Eigen::VectorXd& vd, double ground_z) const;
+  /// The same without the exception, for the loop: false (and `out` unchanged) where
+  /// wholeBodyCop throws.
+  bool wholeBodyCop(const Eigen::VectorXd& vd, double ground_z, Cop& out) const;
 
   /// The start posture of the config as a full configuration: joints from the config, base
   /// upright and placed so that the two sole frames' mean is at the world origin (soles at z = 0).

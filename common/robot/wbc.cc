@@ -148,6 +148,7 @@ WholeBodyController::WholeBodyController(const RobotConfig& config, const WbcSet
   jac_.resize(18, nv);
   jjt_.resize(18, 18);
   rhs_.resize(18);
+  ik_dual_.resize(18);
   vd_ = Eigen::VectorXd::Zero(nv);
   zero_v_ = Eigen::VectorXd::Zero(nv);
   out_.q_ref.resize(static_cast<size_t>(nj));
@@ -424,7 +425,8 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   jjt_.noalias() = jac_ * jac_.transpose();
   jjt_.diagonal().array() += settings_.damping;
   ldlt_.compute(jjt_);
-  v_ik_.noalias() = jac_.transpose() * ldlt_.solve(rhs_);
+  ik_dual_ = ldlt_.solve(rhs_);  // into a sized buffer: a solve inside the product allocates its result
+  v_ik_.noalias() = jac_.transpose() * ik_dual_;
   // Reference acceleration by finite differences of the IK velocity.
   if (first_) {
     vd_.setZero();
@@ -481,12 +483,12 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
     w.torque = (cop - sole).cross(w.force);
   }
   model_.inverseDynamics(vd_, wrenches_, tau_);
-  try {
-    const RobotModel::Cop cop = model_.wholeBodyCop(vd_, ground_z);
+  RobotModel::Cop cop;
+  if (model_.wholeBodyCop(vd_, ground_z, cop)) {
     out_.model_cop = cop.whole;
     out_.model_lipm_cop = cop.lipm;
     out_.model_lipm_cop.head<2>() -= out_.com_correction.cop;
-  } catch (const ModelError&) {
+  } else {
     // A reference accelerating down faster than gravity has no CoP: keep the last one, counted.
     ++out_.model_cop_undefined;
   }

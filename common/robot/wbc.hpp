@@ -227,7 +227,7 @@ class WholeBodyController {
   Eigen::Vector3d ankle_to_foot_com_[2];  // foot body's CoM in the ankle frame
   Eigen::Vector3d initial_[2];
   double initial_yaw_[2] = {0.0, 0.0};
-  Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, zero_v_;
+  Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, ik_dual_, zero_v_;
   Eigen::MatrixXd jac_, jjt_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jframe_;
