@@ -5,3 +5,7 @@ walk_warnings(walk_mpc_service)
 add_executable(walk-mpc main.cc)
 target_link_libraries(walk-mpc PRIVATE walk_mpc_service)
 walk_warnings(walk-mpc)
+if(WALK_BUILD_TESTS)
+  # Allocation check of the tick: the messages in and out around the LIPM core's step.
+  walk_gtest(mpc_service_no_alloc_test SOURCES test/no_alloc_test.cc LIBS walk_mpc_service walk_alloc_counter)
+endif()

@@ -20,6 +20,33 @@ namespace walk::mpc {
 
 using service::vec3;
 
+void toComPlanMsg(const lipm::Mpc& mpc, const lipm::MpcResult& r, double com_height, std::uint32_t plan_id,
+                  std::vector<lipm::Footstep>& adapted, msg::ComPlan& out) {
+  out.jerk(vec3(r.jerk_x, r.jerk_y, 0.0));
+  out.next_com_position(vec3(r.next_x(0), r.next_y(0), com_height));
+  out.next_com_velocity(vec3(r.next_x(1), r.next_y(1), 0.0));
+  out.next_com_acceleration(vec3(r.next_x(2), r.next_y(2), 0.0));
+  const auto& h = mpc.horizon();
+  out.horizon().resize(h.t.size());
+  for (std::size_t i = 0; i < out.horizon().size(); ++i) {
+    auto& hs = out.horizon()[i];
+    hs.t(h.t[i]);
+    hs.com_position(vec3(h.x[i](0), h.y[i](0), com_height));
+    hs.com_velocity(vec3(h.x[i](1), h.y[i](1), 0));
+    hs.com_acceleration(vec3(h.x[i](2), h.y[i](2), 0));
+    hs.cop_x(h.cop_x[i]);
+    hs.cop_y(h.cop_y[i]);
+  }
+  if (const lipm::AdaptiveMpc* a = mpc.adaptive()) {
+    // The walk as adapted: the whole-body controller lands the feet there and then.
+    a->adaptedFootsteps(adapted);
+    out.footstep_plan_id(plan_id);
+    auto& fs = out.footsteps();
+    fs.resize(adapted.size());
+    for (std::size_t i = 0; i < adapted.size(); ++i) fs[i] = service::toFootstepMsg(adapted[i]);
+  }
+}
+
 MpcService::MpcService(dds::Participant& participant, const scenario::Scenario& sc, const std::string& name,
                        int strength)
     : sc_(sc),
@@ -101,28 +128,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
       ys(2) = result_.next_y(2);
     }
     st = mpc_.step(static_cast<std::int64_t>(s.tick()) / period_ticks_, xs, ys, result_);
-    out_.jerk(vec3(result_.jerk_x, result_.jerk_y, 0.0));
-    out_.next_com_position(vec3(result_.next_x(0), result_.next_y(0), sc_.mpc.lipm.com_height));
-    out_.next_com_velocity(vec3(result_.next_x(1), result_.next_y(1), 0.0));
-    out_.next_com_acceleration(vec3(result_.next_x(2), result_.next_y(2), 0.0));
-    const auto& h = mpc_.horizon();
-    for (std::size_t i = 0; i < out_.horizon().size(); ++i) {
-      auto& hs = out_.horizon()[i];
-      hs.t(h.t[i]);
-      hs.com_position(vec3(h.x[i](0), h.y[i](0), sc_.mpc.lipm.com_height));
-      hs.com_velocity(vec3(h.x[i](1), h.y[i](1), 0));
-      hs.com_acceleration(vec3(h.x[i](2), h.y[i](2), 0));
-      hs.cop_x(h.cop_x[i]);
-      hs.cop_y(h.cop_y[i]);
-    }
-    if (const lipm::AdaptiveMpc* a = mpc_.adaptive()) {
-      // The walk as adapted: the whole-body controller lands the feet there and then.
-      a->adaptedFootsteps(adapted_);
-      out_.footstep_plan_id(plan_id_);
-      auto& fs = out_.footsteps();
-      fs.resize(adapted_.size());
-      for (std::size_t i = 0; i < adapted_.size(); ++i) fs[i] = service::toFootstepMsg(adapted_[i]);
-    }
+    toComPlanMsg(mpc_, result_, sc_.mpc.lipm.com_height, plan_id_, adapted_, out_);
   }
   out_.tick(s.tick());
   out_.time(s.time());

@@ -29,6 +29,14 @@
 
 namespace walk::mpc {
 
+/// One MPC step's answer into the plan message: the jerk, the state one control period ahead,
+/// the predicted horizon (CoM at `com_height` [m]) and, for the adaptive scheme, the adapted
+/// footsteps (through `adapted`, a buffer) with `plan_id`. Tick, time, status and the solver's
+/// numbers are the caller's. Loop-safe once `out` and `adapted` have held a plan of the same
+/// horizon length and step count (no allocation).
+void toComPlanMsg(const lipm::Mpc& mpc, const lipm::MpcResult& r, double com_height, std::uint32_t plan_id,
+                  std::vector<lipm::Footstep>& adapted, msg::ComPlan& out);
+
 class MpcService {
  public:
   /// Setup-only. Allocates the MPC workspace.
