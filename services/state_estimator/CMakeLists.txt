@@ -7,4 +7,7 @@ target_link_libraries(walk-estimator PRIVATE walk_estimator_service)
 walk_warnings(walk-estimator)
 if(WALK_BUILD_TESTS)
   walk_gtest(robot_source_test SOURCES test/robot_source_test.cc LIBS walk_estimator_service walk_plant)
+  # Allocation check of the estimator's tick, and the plant's step measured, on a walking robot.
+  walk_gtest(estimator_no_alloc_test SOURCES test/no_alloc_test.cc
+    LIBS walk_estimator_service walk_plant walk_reference walk_alloc_counter)
 endif()

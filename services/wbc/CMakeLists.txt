@@ -8,4 +8,6 @@ target_link_libraries(walk-wbc PRIVATE walk_wbc_service)
 walk_warnings(walk-wbc)
 if(WALK_BUILD_TESTS)
   walk_gtest(wbc_service_test SOURCES test/wbc_service_test.cc LIBS walk_wbc_service)
+  # Allocation check of the tick's conversions (the controller's own tick: robot_no_alloc_test).
+  walk_gtest(wbc_service_no_alloc_test SOURCES test/no_alloc_test.cc LIBS walk_wbc_service walk_alloc_counter)
 endif()
