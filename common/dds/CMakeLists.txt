@@ -22,6 +22,9 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/walk_qos.xml DESTINATION share/wa
 
 if(WALK_BUILD_TESTS)
   walk_gtest(walk_dds_test SOURCES test/dds_test.cc LIBS walk_dds walk_dds_json walk_test_support LABELS dds)
+  # What the loop thread allocates in the DDS layer (take: nothing; write: measured).
+  walk_gtest(dds_loop_alloc_test SOURCES test/loop_alloc_test.cc LIBS walk_dds walk_test_support walk_alloc_counter
+    LABELS dds)
   walk_gtest(walk_dds_security_test SOURCES test/security_test.cc LIBS walk_dds walk_test_support LABELS "dds;security")
   target_compile_definitions(walk_dds_security_test PRIVATE WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
