@@ -8,7 +8,8 @@
 // reset()); balance comes from the CoM reference (the MPC), not from this controller, unless
 // the optional stabilizer is on; trackCop (CoP tracking) makes the contact CoP follow a desired one.
 // Setup-only: constructor, reset, setPlan. Loop: step, trackCop (about 70-170 us per tick on this machine;
-// work buffers are sized at construction, but no test proves it allocation-free yet).
+// work buffers are sized at construction: nothing is allocated outside Simbody, whose kinematics
+// and dynamics allocate internally, 321 times a step: robot_no_alloc_test, README "Tests").
 
 #include <vector>
 
