@@ -5,7 +5,7 @@
 // and the whole-body controller with its dynamics filter, as the services chain them in lockstep,
 // pushed by 2% of the robot's mass at 2.5 s. After 2.4 s of warm-up every heap allocation of this
 // thread is counted (tests/support/alloc_counter.hpp) over the 2000 ticks from 2.4 s to 4.4 s:
-// the push, two lift-offs and two touchdowns seen by the estimator.
+// the push, two lift-offs and two touchdowns seen by the estimator. And the reduced plant's path.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +16,7 @@
 #include "common/robot/wbc.hpp"
 #include "common/service/convert.hpp"
 #include "common/service/validate.hpp"
+#include "services/state_estimator/estimator.hpp"
 #include "services/state_estimator/robot_source.hpp"
 #include "sim/plant/plant.hpp"
 #include "tests/support/alloc_counter.hpp"
@@ -164,6 +165,52 @@ TEST(EstimatorNoAlloc, RobotSourceTickOnAWalkingRobotAndThePlantsStep) {
       << estimator.in_simbody << " of them in Simbody; WALK_ALLOC_TRACE=5 prints where";
   EXPECT_EQ(plant_step.outsideSimbody(), 0u)
       << "Plant::step outside Simbody: " << plant_step.outsideSimbody() << "; WALK_ALLOC_TRACE=5 prints where";
+}
+
+TEST(EstimatorNoAlloc, ReducedPlantTick) {
+  // The reduced plant's path of Estimator::step: the cart encoders and IMU (cartComSource), the
+  // CoP of the ankle wrenches (copFromWrenches), the stance of the footstep plan's phase, the
+  // check; 2000 ticks through the canonical walk's single and double supports.
+  const lipm::SupportSchedule schedule = lipm::makeWalk(lipm::WalkParams{});
+  msg::PlantState s;
+  s.joint_names({"cart_x", "cart_y"});
+  s.q().assign(2, 0.0);
+  s.qd().assign(2, 0.0);
+  msg::ComState out;
+  AllocationCount count, scratch;
+  int stances = 0, last = -1;
+  for (int k = 0; k < 100 + 2000; ++k) {
+    const double t = 2.4 + 1e-3 * k;
+    s.tick(static_cast<std::uint64_t>(k));
+    s.time(t);
+    s.q()[0] = 0.1 * t;
+    s.q()[1] = 0.05 * std::sin(4.0 * t);
+    s.qd()[1] = 0.2 * std::cos(4.0 * t);
+    s.imu_linear_acceleration(vec3(0.0, -0.8 * std::sin(4.0 * t), 9.81));
+    s.ankle_left().force(vec3(0.0, 0.0, 300.0 + 200.0 * std::sin(4.0 * t)));
+    s.ankle_right().force(vec3(0.0, 0.0, 300.0 - 200.0 * std::sin(4.0 * t)));
+    std::string err;
+    bool contact = false;
+    {
+      CountAllocations c(k >= 100 ? count : scratch);
+      out.tick(s.tick());
+      out.time(s.time());
+      const bool cart = s.joint_names().size() == 2 && s.joint_names()[0] == "cart_x";
+      if (cart) err = cartComSource(s, out, 0.8);
+      double zx = 0, zy = 0, fz = 0;
+      contact = copFromWrenches(s.ankle_left(), s.ankle_left_position(), s.ankle_right(), s.ankle_right_position(),
+                                zx, zy, fz);
+      out.cop(vec3(zx, zy, 0.0));
+      out.stance(static_cast<int32_t>(schedule.phases()[static_cast<std::size_t>(schedule.phaseAt(t))].stance));
+      if (err.empty()) err = service::checkComState(out);
+    }
+    ASSERT_EQ(err, "") << "tick " << k;
+    ASSERT_TRUE(contact);
+    stances += out.stance() != last;
+    last = out.stance();
+  }
+  EXPECT_GE(stances, 4) << "the ticks went through single and double supports";
+  EXPECT_EQ(count.total(), 0u) << count.new_calls << " operator new, " << count.malloc_calls << " malloc";
 }
 
 }  // namespace
