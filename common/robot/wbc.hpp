@@ -8,7 +8,8 @@
 // reset()); balance comes from the CoM reference (the MPC), not from this controller, unless
 // the optional stabilizer is on; trackCop (CoP tracking) makes the contact CoP follow a desired one.
 // Setup-only: constructor, reset, setPlan. Loop: step, trackCop (about 70-170 us per tick on this machine;
-// work buffers are sized at construction, but no test proves it allocation-free yet).
+// work buffers are sized at construction: nothing is allocated outside Simbody, whose kinematics
+// and dynamics allocate internally, 321 times a step: robot_no_alloc_test, README "Tests").
 
 #include <vector>
 
@@ -228,7 +229,7 @@ class WholeBodyController {
   Eigen::Vector3d ankle_to_foot_com_[2];  // foot body's CoM in the ankle frame
   Eigen::Vector3d initial_[2];
   double initial_yaw_[2] = {0.0, 0.0};
-  Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, zero_v_;
+  Eigen::VectorXd q_ik_, v_ik_, v_prev_, vd_, tau_, rhs_, ik_dual_, zero_v_;
   Eigen::MatrixXd jac_, jjt_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jframe_;
