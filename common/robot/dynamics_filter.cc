@@ -37,8 +37,8 @@ void validate(const DynamicsFilterSettings& s, double dt) {
     os << "dynamics filter: com_height " << s.com_height << " m must be > 0";
   else if (!(s.residual_gain >= 0.0 && s.residual_gain <= 1.0))
     os << "dynamics filter: residual_gain " << s.residual_gain << " must be in [0, 1]";
-  else if (!(s.residual_time > 0.0) || !std::isfinite(s.residual_time))
-    os << "dynamics filter: residual_time " << s.residual_time << " s must be > 0";
+  else if (!(s.residual_time >= 0.0) || !std::isfinite(s.residual_time))
+    os << "dynamics filter: residual_time " << s.residual_time << " s must be > 0 (or 0: the default)";
   if (!os.str().empty()) throw std::invalid_argument(os.str());
 }
 
@@ -93,7 +93,8 @@ DynamicsFilter::DynamicsFilter(const DynamicsFilterSettings& settings, const lip
   zref_y_.resize(n_);
   // Sample i of the window is for (i + 1) periods ahead.
   fade_.resize(n_);
-  for (int i = 0; i < n_; ++i) fade_(i) = std::exp(-(i + 1) * settings.period / settings.residual_time);
+  const double fade_time = settings.residual_time > 0.0 ? settings.residual_time : settings.lookahead ? 0.05 : 0.02;
+  for (int i = 0; i < n_; ++i) fade_(i) = std::exp(-(i + 1) * settings.period / fade_time);
   reset();
 }
 

@@ -56,7 +56,10 @@ struct DynamicsFilterSettings {
   /// foresaw for now is what the window missed: b <- (1 - gain) b + gain m, and b, fading with
   /// `residual_time` over the window, is added to the window's samples. 0: off.
   double residual_gain = 1.0;
-  double residual_time = 0.05;   ///< [s] how fast b's share fades over the preview window
+  /// [s] how fast b's share fades over the preview window; 0: 50 ms with the lookahead, 20 ms
+  /// without it (the feedback alone; measured on the adaptive walk: with 50 ms a swing foot
+  /// grazed the ground 25 ms before it landed)
+  double residual_time = 0.0;
   /// false: no lookahead (the footsteps are not known ahead: the adaptive scheme moves them);
   /// the correction then answers the residual feedback alone.
   bool lookahead = true;

@@ -499,7 +499,13 @@ const WbcOutput& WholeBodyController::step(const WbcInput& in) {
   }
   out_.model_cop_uncorrected = out_.model_cop;
   if (filter_) {
-    out_.model_cop_uncorrected.head<2>() = out_.model_lipm_cop.head<2>() + filter_->errorNow();
+    // The uncorrected motion's whole-model CoP: as the lookahead evaluated it `preview` earlier
+    // (to 0.34 mm on the footstep plan's motion, DynamicsFilterOnTheRobot); without a lookahead,
+    // the whole model's less the correction's cart-table CoP (within 5.5 mm there).
+    if (lookahead_)
+      out_.model_cop_uncorrected.head<2>() = out_.model_lipm_cop.head<2>() + filter_->errorNow();
+    else
+      out_.model_cop_uncorrected.head<2>() -= out_.com_correction.cop;
     // What the correction left: fed back into the next window update (residual feedback).
     filter_->observe((out_.model_cop - out_.model_lipm_cop).head<2>());
   }

@@ -101,7 +101,8 @@ struct WbcOutput {
   /// the plan, which the whole model's CoP should meet.
   Eigen::Vector3d model_lipm_cop = Eigen::Vector3d::Zero();
   /// Dynamics filter: the whole model's CoP the uncorrected motion has at this tick, as the
-  /// lookahead evaluated it `preview` earlier (model_lipm_cop + that error); model_cop otherwise.
+  /// lookahead evaluated it `preview` earlier (model_lipm_cop + that error); without a lookahead
+  /// (the adaptive scheme) model_cop less the correction's cart-table CoP; model_cop otherwise.
   Eigen::Vector3d model_cop_uncorrected = Eigen::Vector3d::Zero();
   ComCorrection com_correction;  ///< the dynamics filter's CoM correction at this tick (zero when off)
   long model_cop_undefined = 0;  ///< ticks whose reference needed no upward force (model_cop kept)

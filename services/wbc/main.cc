@@ -95,8 +95,9 @@ int main(int argc, char** argv) {
                  "gain of the dynamics filter's feedback on the CoP difference its correction left (0 off)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--dynamics-filter-feedback-time", o.settings.dynamics_filter.residual_time,
-                 "[s] how fast that feedback's share fades over the preview window")
-      ->check(CLI::Range(0.001, 2.0));
+                 "[s] how fast that feedback's share fades over the preview window (0: 0.05 s with the lookahead, "
+                 "0.02 s without it, the adaptive scheme)")
+      ->check(CLI::Range(0.0, 2.0));
   app.add_option("--dynamics-filter-rq", o.settings.dynamics_filter.r_over_q,
                  "dynamics filter: R/Q of its preview controller")
       ->check(CLI::Range(1e-12, 1.0))

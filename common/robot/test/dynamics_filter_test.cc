@@ -85,6 +85,68 @@ TEST(DynamicsFilter, CorrectionsCopCancelsTheErrorItWasToldOfAhead) {
   EXPECT_LT(last.norm(), 1e-4);
 }
 
+// An error the lookahead does not foresee (the closed loop's own motion: on the robot the
+// preview plan's 5 Hz sway after the last landing): a 3 cm, 5 Hz sinusoid on y and a 2 cm bump on
+// x, told to the filter only as it happens, through observe(). The reference: a whole model whose
+// CoP leaves (1) by exactly that error, the correction acting by the cart-table model, so the
+// residual is error + the correction's cart-table CoP, computed here independently of the filter.
+struct Unforeseen {
+  double start = 1.0, end = 3.0;
+  Eigen::Vector2d operator()(double t) const {
+    if (t < start || t > end) return Eigen::Vector2d::Zero();
+    const double u = (t - 2.0) / 0.04;
+    return Eigen::Vector2d(0.02 * std::exp(-0.5 * u * u), 0.03 * std::sin(2 * M_PI * 5.0 * (t - start)));
+  }
+};
+
+// Runs 5 s; returns the residual's largest |component| and its RMS over the error's, both over
+// 1.3-3 s (after the first period), and the correction at the end.
+struct Residual {
+  double max = 0.0, rms_ratio = 0.0, last = 0.0;
+};
+Residual residualOfUnforeseen(double gain) {
+  DynamicsFilterSettings s;
+  s.enabled = true;
+  s.residual_gain = gain;
+  DynamicsFilter f(s, lipm08(), kDt);
+  const Unforeseen error;
+  const double hg = 0.8 / 9.81;
+  Residual out;
+  double sq_res = 0.0, sq_err = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * kDt;
+    const ComCorrection& c = f.tick(Eigen::Vector2d::Zero());  // the lookahead saw nothing
+    const Eigen::Vector2d cop = c.position - hg * c.acceleration;
+    const Eigen::Vector2d res = error(t) + cop;
+    if (t >= 1.3 && t <= error.end) {
+      out.max = std::max(out.max, res.cwiseAbs().maxCoeff());
+      sq_res += res.squaredNorm();
+      sq_err += error(t).squaredNorm();
+    }
+    f.observe(res);
+    out.last = c.position.norm();
+  }
+  out.rms_ratio = std::sqrt(sq_res / sq_err);
+  return out;
+}
+
+TEST(DynamicsFilter, ResidualFeedbackCancelsWhatTheLookaheadDidNotForesee) {
+  const Residual off = residualOfUnforeseen(0.0), on = residualOfUnforeseen(1.0);
+  std::printf("unforeseen 3 cm at 5 Hz: residual max %.2f mm, RMS %.0f%% of the error's without the feedback; "
+              "%.2f mm, %.0f%% with it\n",
+              1e3 * off.max, 100 * off.rms_ratio, 1e3 * on.max, 100 * on.rms_ratio);
+  EXPECT_NEAR(off.max, 0.03, 1e-4);  // nothing corrected: the error itself
+  EXPECT_NEAR(off.rms_ratio, 1.0, 1e-12);
+  EXPECT_EQ(off.last, 0.0);
+  // Measured 16.9 mm and 55%: about half. The error is known only as it happens (1 ms late), and
+  // a cart-table CoP cannot follow a reference it is not told of ahead without lag (it must move
+  // the CoM the other way first); the lookahead is what cancels the rest of the error, ahead.
+  EXPECT_LT(on.max, 0.6 * 0.03);
+  EXPECT_LT(on.rms_ratio, 0.6);
+  // Bounded, and back to nothing once the error is over.
+  EXPECT_LT(on.last, 1e-4);
+}
+
 TEST(DynamicsFilter, BadSamplesCountAsZeroAndBadSettingsNameTheirKey) {
   DynamicsFilterSettings s;
   s.enabled = true;

@@ -40,6 +40,7 @@ struct FilterRun {
   double max_on[2] = {0, 0};        // the same with the filter on (against the plan's (1))
   double max_lookahead_diff = 0;    // |lookahead's error for t - the filter-off controller's at t|
   double max_correction = 0;
+  double max_uncorrected_diff = 0;  // |published uncorrected CoP - the filter-off controller's whole CoP|
 };
 
 FilterRun runBoth() {
@@ -86,6 +87,11 @@ FilterRun runBoth() {
     res.max_correction = std::max(res.max_correction, ob.com_correction.position.norm());
     // The published uncorrected CoP is (1) of the plan plus what the lookahead told.
     EXPECT_NEAR((ob.model_cop_uncorrected - ob.model_lipm_cop).head<2>().norm(), told.norm(), 1e-12);
+    // The residual feedback's estimate of the uncorrected motion's CoP (the corrected motion's
+    // less the correction's cart-table CoP, first order in d) against that motion's own, the
+    // controller without the filter.
+    const Eigen::Vector2d first_order = ob.model_cop.head<2>() - ob.com_correction.cop;
+    res.max_uncorrected_diff = std::max(res.max_uncorrected_diff, (first_order - oa.model_cop.head<2>()).norm());
   }
   return res;
 }
@@ -93,9 +99,10 @@ FilterRun runBoth() {
 TEST(DynamicsFilterOnTheRobot, LookaheadsErrorIsTheOneTheMotionHasWhenItComesAndTheFilterCancelsIt) {
   const FilterRun r = runBoth();
   std::printf("whole model vs (1), filter off: max %.2f / %.2f cm (x / y); on: %.2f / %.2f cm; lookahead vs "
-              "recomputed: max %.3f mm; largest correction %.1f mm\n",
+              "recomputed: max %.3f mm; largest correction %.1f mm; first-order uncorrected CoP vs the uncorrected "
+              "motion's: max %.3f mm\n",
               100 * r.max_err[0], 100 * r.max_err[1], 100 * r.max_on[0], 100 * r.max_on[1],
-              1e3 * r.max_lookahead_diff, 1e3 * r.max_correction);
+              1e3 * r.max_lookahead_diff, 1e3 * r.max_correction, 1e3 * r.max_uncorrected_diff);
   // The swing leg's error is there without the filter (sagittally above 2 cm)...
   EXPECT_GT(r.max_err[0], 0.02);
   // ...the lookahead saw it coming, to a millimetre...
@@ -104,6 +111,9 @@ TEST(DynamicsFilterOnTheRobot, LookaheadsErrorIsTheOneTheMotionHasWhenItComesAnd
   EXPECT_LT(r.max_on[0], 0.01);
   EXPECT_LT(r.max_on[1], 0.01);
   EXPECT_LT(r.max_correction, 0.03);
+  // Measured 5.5 mm (the limbs' share of d's effect, which the cart-table model leaves out): the
+  // residual feedback's loop gain is off by that much, a fraction of the errors it answers.
+  EXPECT_LT(r.max_uncorrected_diff, 0.008);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@ if(NOT WALK_BUILD_TESTS)
 endif()
 add_executable(lipm_system_test lipm_system_test.cc)
 walk_warnings(lipm_system_test)
-target_link_libraries(lipm_system_test PRIVATE walk_launcher walk_dds nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_link_libraries(lipm_system_test PRIVATE walk_launcher walk_dds walk_test_support nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(lipm_system_test PRIVATE
   WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALK_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   WALK_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")

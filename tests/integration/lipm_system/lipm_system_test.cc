@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "tests/integration/common/harness.hpp"
+#include "tests/support/test_domain.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/raw.hpp"
 #include "common/dds/status_publisher.hpp"
@@ -141,7 +142,7 @@ std::string realtimeScenario(const std::string& out, double duration, double pus
 
 TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
   const std::string out = outDir("walkctl-push");
-  const int domain = 200 + static_cast<int>(getpid() % 30);
+  const int domain = walk::testing::uniqueTestDomainId();
   auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 5.0), "--out", out, "--realtime", "--domain",
                        std::to_string(domain)},
                       out + "/launch.txt");
@@ -173,7 +174,7 @@ TEST(LipmSystem, PushThroughWalkctlReachesThePlantAndTheRecording) {
 
 TEST(LipmSystem, UnrelatedParticipantTopicIsRecorded) {
   const std::string out = outDir("foreign-topic");
-  const int domain = 170 + static_cast<int>(getpid() % 30);
+  const int domain = walk::testing::uniqueTestDomainId();
   auto launch = start({kSrc + "/deploy/launch.sh", realtimeScenario(out, 4.0), "--out", out, "--realtime", "--domain",
                        std::to_string(domain)},
                       out + "/launch.txt");
@@ -602,7 +603,7 @@ bool stopAndWait(pid_t pid) {
 // again a stall waits 0.5 s again (README, "Hot standby": the stall after a failover).
 TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseconds) {
   const std::string out = outDir("flow-control");
-  const int domain = 205 + static_cast<int>(getpid() % 25);
+  const int domain = walk::testing::uniqueTestDomainId();
   auto rec = start({kBin + "/walk-recorder", "--domain", std::to_string(domain), "--out", out + "/run.mcap"},
                    out + "/recorder.txt");
   double waits[6] = {0, 0, 0, 0, 0, 0};
@@ -672,7 +673,7 @@ TEST(LipmSystem, MalformedSamplesFromAForeignWriterAreRefusedAndCounted) {
   const std::string ref_csv = out + "/walk-lipm.csv";
   ASSERT_EQ(run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", ref_csv}, 60, ref_csv + ".txt").exit_code, 0);
   const auto rows = readCsv(ref_csv);
-  const int domain = 205 + static_cast<int>((getpid() + 11) % 25);
+  const int domain = walk::testing::uniqueTestDomainId();
   auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out + "/run", "--domain", std::to_string(domain)},
                       out + "/launch.txt");
   std::uint64_t sent = 0;

@@ -5,7 +5,7 @@ endif()
 find_package(nlohmann_json REQUIRED)
 add_executable(robot_system_test robot_system_test.cc)
 walk_warnings(robot_system_test)
-target_link_libraries(robot_system_test PRIVATE walk_robot_eval walk_dds nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_link_libraries(robot_system_test PRIVATE walk_robot_eval walk_dds walk_test_support nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(robot_system_test PRIVATE
   WALK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WALK_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   WALK_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/common/harness.hpp"
+#include "tests/support/test_domain.hpp"
 #include "tests/integration/common/push_limits.hpp"
 #include "tests/integration/robot_system/com_trajectory.hpp"
 #include "common/dds/topics.hpp"
@@ -76,28 +77,31 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   EXPECT_GE(e.model_cop_ticks, 9900u);
   // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
   // the whole model's CoP of the motion followed against (1) of the plan. Without it (the
-  // lookahead's uncorrected motion, same run) the swing leg gives 4.3-4.9 cm sagittally; with it
-  // (README, Fig. 2): x 0.81 / 1.56 / 1.34 cm, y 1.04 / 2.73 / 0.55 cm (tracking / preview / qp;
-  // preview's lateral peak is its plan's reaction to the last landing, which no lookahead of the
-  // footstep plan foresees). Lockstep runs are repeatable (LockstepRunsAreRepeatable), so these
-  // are the README's numbers with 3 mm of margin, not a statistical bound.
-  // The adaptive scheme runs without the filter (its footsteps move under the lookahead): its
-  // numbers are the uncorrected motion's (README, "The fourth scheme on the robot").
-  EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.03);
+  // uncorrected motion to first order, same run) the swing leg gives 3.0-4.3 cm sagittally; with
+  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.15 cm, y 0.50 / 1.31 / 0.45 / 1.19 cm (tracking /
+  // preview / qp / adaptive: its lookahead and the feedback on what the lookahead missed;
+  // adaptive, whose footsteps move, the feedback alone). Issue 12's goal, 1.5 cm on both axes,
+  // for the paper's three schemes; lockstep runs are repeatable (LockstepRunsAreRepeatable), so
+  // the others are the README's numbers with 3 mm of margin, not a statistical bound.
+  EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.025);
   const std::map<std::string, double> sagittal_max = {
-      {"tracking", 0.0081}, {"preview", 0.0156}, {"qp", 0.0134}, {"adaptive", 0.0374}};
+      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0215}};
   const std::map<std::string, double> lateral_max = {
-      {"tracking", 0.0104}, {"preview", 0.0273}, {"qp", 0.0055}, {"adaptive", 0.0130}};
+      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0119}};
   EXPECT_LT(e.max_model_cop_vs_lipm_x, sagittal_max.at(scheme) + 0.003);
   EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.003);
-  EXPECT_LT(e.max_model_cop_vs_lipm, scheme == "adaptive" ? 0.045 : 0.03);
-  // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 20.2 /
-  // 8.8 / 23.7 cm at early touchdowns, RMS 3.1 / 1.7 / 2.7 cm). What the CoP inset has to absorb;
-  // 1 cm and 5 mm of margin.
+  if (scheme != "adaptive") {
+    EXPECT_LE(e.max_model_cop_vs_lipm_x, 0.015);  // the goal
+    EXPECT_LE(e.max_model_cop_vs_lipm_y, 0.015);
+  }
+  EXPECT_LT(e.max_model_cop_vs_lipm, scheme == "adaptive" ? 0.03 : 0.015);
+  // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 18.3 /
+  // 8.9 / 23.2 / 9.0 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 2.5 cm). What the CoP inset has
+  // to absorb; 1 cm and 5 mm of margin.
   const std::map<std::string, double> contact_max = {
-      {"tracking", 0.202}, {"preview", 0.088}, {"qp", 0.237}, {"adaptive", 0.182}};
+      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.090}};
   const std::map<std::string, double> contact_rms = {
-      {"tracking", 0.031}, {"preview", 0.017}, {"qp", 0.027}, {"adaptive", 0.037}};
+      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.025}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // Touchdowns: the estimator's stance (ankle sensors, 10 N) against the ground truth's (10 N on
@@ -130,8 +134,9 @@ INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "pr
 // CoP, from the plant's contact forces, against the MPC's planned LIPM CoP on the canonical walk.
 // Issue 15's goal is RMS <= 1 cm and max <= 4 cm away from the touchdowns (walk-robot-eval's
 // window: 20 ms before to 60 ms after each planned touchdown). README: preview 0.55 cm RMS, 5.1 cm
-// at worst (a foot down 70 ms early: above the goal), adaptive 0.48 cm and 2.3 cm (3.5 cm with the
-// touchdowns); without the tracking 1.7 / 3.7 cm RMS (RobotScheme). Lockstep runs repeat, so the
+// at worst (a foot down 70 ms early: above the goal), adaptive 0.47 cm and 3.0 cm (3.5 cm with the
+// touchdowns; 2.3 cm before it ran the dynamics filter's feedback); without the tracking 1.7 /
+// 2.5 cm RMS (RobotScheme). Lockstep runs repeat, so the
 // bounds are the measured values with a stated margin.
 class RobotCopTracking : public ::testing::TestWithParam<std::string> {};
 
@@ -152,8 +157,8 @@ TEST_P(RobotCopTracking, TheContactCopFollowsThePlannedCop) {
   EXPECT_EQ(e.steps_done, 6);
   EXPECT_EQ(e.ticks_outside_support, 0u);
   const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0048}};
-  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0226}};
-  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0346}};
+  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0300}};
+  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0353}};
   EXPECT_LE(e.rms_cop_vs_lipm, 0.01);  // the goal
   EXPECT_LT(e.rms_cop_vs_lipm, rms.at(scheme) + 0.002);
   EXPECT_LT(e.max_cop_vs_lipm_between_touchdowns, away.at(scheme) + 0.005)
@@ -609,7 +614,7 @@ TEST(RobotSystem, RealTimeLostCommandsHoldTheLastReferenceAndAreCounted) {
     std::ofstream f(out + "/scenario.yaml");
     f << "name: rt-hold\nduration: 2\nplant: {type: robot}\nmpc: {scheme: tracking}\n";
   }
-  const std::string domain = std::to_string(150 + (getpid() % 50));
+  const std::string domain = std::to_string(walk::testing::uniqueTestDomainId());
   auto rec = walk::testing::start({std::string(WALK_BIN_DIR) + "/walk-recorder", "--domain", domain, "--out",
                                    out + "/run.mcap", "--expect", "plant/state,plant/ground_truth"},
                                   out + "/recorder.txt");
