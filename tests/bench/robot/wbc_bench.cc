@@ -1,6 +1,8 @@
 // The whole-body controller's tick (WholeBodyController::step) along the canonical walk's
-// footsteps, without (arg 0) and with (arg 1) the dynamics filter, whose lookahead is a second
-// whole-body step per tick: what it costs inside walk-wbc's 1 ms period.
+// footsteps, without (arg 0) and with (arg 1, the default: lookahead and feedback) the dynamics
+// filter, whose lookahead is a second whole-body step per tick; arg 2 the lookahead without the
+// feedback, arg 3 the feedback alone (the adaptive scheme's): what each costs inside walk-wbc's
+// 1 ms period.
 //   build/bin/walk_wbc_bench [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
@@ -16,6 +18,8 @@ void WbcStep(benchmark::State& state) {
   const walk::robot::RobotConfig cfg = walk::robot::loadRobotConfig(walk::robot::defaultRobotConfigPath());
   walk::robot::WbcSettings s;
   s.dynamics_filter.enabled = state.range(0) != 0;
+  if (state.range(0) == 2) s.dynamics_filter.residual_gain = 0.0;
+  if (state.range(0) == 3) s.dynamics_filter.lookahead = false;
   walk::robot::WholeBodyController wbc(cfg, s);
   const Eigen::Vector3d l = wbc.target(Side::Left, 0.0).position, r = wbc.target(Side::Right, 0.0).position;
   FootstepPlan plan;
@@ -45,7 +49,7 @@ void WbcStep(benchmark::State& state) {
     ++k;
   }
 }
-BENCHMARK(WbcStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(WbcStep)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
