@@ -12,4 +12,8 @@ target_compile_definitions(lipm_system_test PRIVATE
 set_target_properties(lipm_system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(lipm_system_test walk-launch walk-lipm walk-lipm-plant walk-mpc walk-estimator walk-planner
   walk-injector walk-recorder walkctl)
-gtest_discover_tests(lipm_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)
+# The lockstep walks beside other tests (ctest -j), the rest alone (real time, kills, floods).
+gtest_discover_tests(lipm_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*SchemeWalk*"
+  PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)
+gtest_discover_tests(lipm_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*SchemeWalk*"
+  PROPERTIES LABELS "integration" TIMEOUT 300)

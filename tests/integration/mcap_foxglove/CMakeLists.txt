@@ -9,7 +9,7 @@ set_target_properties(walk-mcap-test-publisher PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_test(NAME mcap_foxglove_decode
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/work
           ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(mcap_foxglove_decode PROPERTIES
+set_tests_properties(mcap_foxglove_decode PROPERTIES RUN_SERIAL TRUE
   TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "integration;mcap"
   ENVIRONMENT "PATH=${CMAKE_BINARY_DIR}/tests:$ENV{PATH}")
 
@@ -18,5 +18,5 @@ set_tests_properties(mcap_foxglove_decode PROPERTIES
 add_test(NAME mcap_foxglove_viz_scene
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viz_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/work-viz
           ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(mcap_foxglove_viz_scene PROPERTIES
+set_tests_properties(mcap_foxglove_viz_scene PROPERTIES RUN_SERIAL TRUE
   TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS "integration;mcap;viz;robot")

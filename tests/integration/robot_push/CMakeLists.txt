@@ -13,4 +13,5 @@ target_compile_definitions(robot_push_test PRIVATE
 set_target_properties(robot_push_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(robot_push_test walk-launch walk-plant walk-wbc walk-mpc walk-estimator walk-planner
   walk-injector walk-recorder walk-lipm)
-gtest_discover_tests(robot_push_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 900)
+# Lockstep runs only: beside other tests under ctest -j (tests/integration/robot_system).
+gtest_discover_tests(robot_push_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" TIMEOUT 900)

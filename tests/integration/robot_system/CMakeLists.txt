@@ -12,8 +12,14 @@ target_compile_definitions(robot_system_test PRIVATE
 set_target_properties(robot_system_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk-estimator walk-planner
   walk-injector walk-recorder walk-robot-eval walk-lipm)
-gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" RUN_SERIAL TRUE
-  TIMEOUT 400)
+# ctest -j (deploy/test.sh): lockstep runs wait for each other's ticks, not for the clock, so two
+# side by side on two cores are as right as one alone and nearly twice the throughput; the tests
+# with a real-time run, a failover or a wall-clock wait run alone (RUN_SERIAL).
+set(_serial "*RealTime*:*HotStandby*:*MpcLoss*:*LockstepWaitsForAStoppedMpc*:*LostCommands*")
+gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "${_serial}"
+  PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 400)
+gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_serial}"
+  PROPERTIES LABELS "integration" TIMEOUT 400)
 # walk-compare-com A.mcap B.mcap: the largest ground-truth CoM difference of two robot runs.
 add_executable(walk-compare-com compare_com_main.cc)
 walk_warnings(walk-compare-com)
