@@ -59,9 +59,13 @@ lipm::LipmRunConfig Scenario::lipmRun() const {
   return c;
 }
 
+// The longest run a scenario may ask for [s]: two hours (deploy/soak.sh runs up to an hour).
+constexpr double kMaxDuration = 7200.0;
+
 void Scenario::validate() const {
-  if (!std::isfinite(duration) || duration <= 0.0 || duration > 600.0)
-    throw std::invalid_argument("duration = " + std::to_string(duration) + " s out of range (0, 600] s");
+  if (!std::isfinite(duration) || duration <= 0.0 || duration > kMaxDuration)
+    throw std::invalid_argument("duration = " + std::to_string(duration) + " s out of range (0, " +
+                                std::to_string(static_cast<int>(kMaxDuration)) + "] s");
   mpc.validate();
   walk.validate();
   push.push.validate();

@@ -168,7 +168,8 @@ LipmPlantReport LipmPlant::run() {
     }
     x_ = lipm::integrate(x_, jerk_x_, kPlantPeriod);
     y_ = lipm::integrate(y_, jerk_y_, kPlantPeriod);
-    if (opt_.realtime) std::this_thread::sleep_until(wall0 + microseconds(static_cast<std::int64_t>((k + 1) * 1000)));
+    if (opt_.realtime || opt_.pace)
+      std::this_thread::sleep_until(wall0 + microseconds(static_cast<std::int64_t>((k + 1) * 1000)));
     if (steady_clock::now() >= next_status) {
       status_.publish(dds::status::kRunning, k, static_cast<double>(k) * kPlantPeriod);
       next_status += milliseconds(200);

@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
   app.add_option("--require", require, "comma-separated services that must be ready before tick 0 ('' for none)");
   app.add_option("--plan-timeout", plan_timeout, "lockstep: seconds to wait for one plan before failing")
       ->check(CLI::Range(0.01, 3600.0));
+  bool pace = false;
+  app.add_flag("--pace", pace,
+               "lockstep: no faster than the wall clock (tick k not before k ms after the start); answers are "
+               "still awaited, so nothing is a missed deadline (deploy/soak.sh)");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-lipm-plant", [&] {
     walk::service::installStopHandlers();
@@ -31,6 +35,7 @@ int main(int argc, char** argv) {
     o.realtime = realtime || o.scenario.plant.mode == "realtime";
     o.startup_timeout = common.startup_timeout;
     o.plan_timeout = plan_timeout;
+    o.pace = pace;
     o.verbose = common.verbose;
     o.require = walk::service::splitList(require);
     walk::dds::Participant participant("walk-lipm-plant", common.domain);

@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
                  "(0: stop at once)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  bool pace = false;
+  app.add_flag("--pace", pace,
+               "lockstep: no faster than the wall clock (tick k not before k ms after the start); answers are "
+               "still awaited, so nothing is a missed deadline (deploy/soak.sh)");
   CLI11_PARSE(app, argc, argv);
   return walk::service::runMain("walk-plant", [&] {
     walk::service::installStopHandlers();
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
     o.realtime = realtime || o.scenario.plant.mode == "realtime";
     o.startup_timeout = common.startup_timeout;
     o.command_timeout = command_timeout;
+    o.pace = pace;
     o.stop_after_fall = stop_after_fall;
     o.imu_noise = imu_noise;
     o.seed = seed;

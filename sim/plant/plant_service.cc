@@ -298,7 +298,7 @@ PlantServiceReport PlantService::run() {
       publishTick();  // the last state, so every tick stepped is published
       break;
     }
-    if (opt_.realtime) std::this_thread::sleep_until(tick_deadline);
+    if (opt_.realtime || opt_.pace) std::this_thread::sleep_until(tick_deadline);
     if (steady_clock::now() >= next_status) {
       status_.publish(dds::status::kRunning, k, plant_.time());
       next_status += milliseconds(200);

@@ -41,6 +41,9 @@ struct PlantServiceOptions {
   scenario::Scenario scenario;
   std::string robot_config;          ///< robot YAML ("" = the default robot)
   bool realtime = false;
+  /// Lockstep: tick k is not published before k ms of wall time after the start, so the run
+  /// goes no faster than the clock (answers are still awaited; none is a missed deadline).
+  bool pace = false;
   std::vector<std::string> require;  ///< services that must report ready before tick 0
   double startup_timeout = 30.0;     ///< [s]
   double command_timeout = 10.0;     ///< [s] lockstep: longest wait for one joint command

@@ -55,6 +55,15 @@ TEST(Scenario, ErrorsNameFieldAndValue) {
   EXPECT_THROW(loadScenarioFile("/nonexistent/x.yaml"), ScenarioError);
 }
 
+TEST(Scenario, DurationUpToTwoHours) {
+  // A soak (deploy/soak.sh) runs for up to an hour of plant time.
+  EXPECT_DOUBLE_EQ(parseScenario("duration: 1800").duration, 1800.0);
+  EXPECT_DOUBLE_EQ(parseScenario("duration: 7200").duration, 7200.0);
+  EXPECT_NE(errorOf("duration: 7200.5").find("duration = 7200.5"), std::string::npos) << errorOf("duration: 7200.5");
+  EXPECT_NE(errorOf("duration: 7200.5").find("(0, 7200] s"), std::string::npos) << errorOf("duration: 7200.5");
+  EXPECT_NE(errorOf("duration: 0").find("duration"), std::string::npos);
+}
+
 TEST(Scenario, ComplexKeysAreAScenarioError) {
   // Found by the scenario fuzz target: a YAML complex key ("? ") made yaml-cpp throw its own
   // conversion error out of the loader.

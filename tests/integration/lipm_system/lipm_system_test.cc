@@ -474,6 +474,28 @@ TEST(LipmSystem, RealTimeModeReportsDeadlineMisses) {
   EXPECT_NE(plant_log.find("real-time factor 1.0"), std::string::npos) << plant_log;
 }
 
+// walk-lipm-plant --pace (what deploy/soak.sh runs): lockstep, but no faster than the clock.
+// Unpaced, the reduced plant's lockstep walk runs about 10x real time (README).
+TEST(LipmSystem, PacedLockstepGoesNoFasterThanTheClock) {
+  const std::string out = outDir("paced");
+  const std::string path = out + "/scenario.yaml";
+  {
+    std::ofstream f(path);
+    f << "name: paced\nduration: 4\nmpc: {scheme: qp}\nwalk: {steps: 1, start_time: 1.5, end_time: 4}\n";
+  }
+  const auto r = run({kSrc + "/deploy/launch.sh", path, "--out", out, "--plant-arg=--pace"}, 120, out + "/launch.txt");
+  ASSERT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string plant_log = walk::testing::readFile(out + "/logs/walk-lipm-plant.log");
+  const auto at = plant_log.find("4000 ticks in ");
+  ASSERT_NE(at, std::string::npos) << plant_log;
+  const double wall = std::stod(plant_log.substr(at + std::string("4000 ticks in ").size()));
+  std::printf("paced lockstep: %s\n", plant_log.substr(at, plant_log.find('\n', at) - at).c_str());
+  EXPECT_GE(wall, 4.0) << plant_log;
+  EXPECT_LT(wall, 8.0) << plant_log;  // and not much slower: the answers take ~0.2 ms of each 1 ms
+  EXPECT_NE(plant_log.find(" 0 missed deadlines"), std::string::npos) << plant_log;
+}
+
 }  // namespace
 
 namespace {
