@@ -11,7 +11,7 @@
 # 0.02, within every scheme's survivable pushes but qp's -y on the LIPM, README) of the mass
 # toward +y, then -y, at most every --push-every plant seconds (default 20). Every --sample-every s (default 10) it reads
 # each process's VmRSS (/proc/PID/status). At the end, to stdout and DIR/soak.json: per process
-# the RSS after the first minute and at the end and the growth, per topic the samples published
+# the RSS after the first minute (of plant time) and at the end and the growth, per topic the samples published
 # (what the writers print at exit, walkctl's own commands) against the samples recorded
 # (summary.json), missed deadlines, fall and verdict. The goal (issue 11): RSS within 5% after
 # the first minute, no sample lost, no missed deadline in lockstep, no fall.
@@ -110,14 +110,16 @@ done
 [ -n "$DOMAIN" ] || { echo "soak.sh: walk-launch did not start the system (see $OUT/launch.log)" >&2; tail -n 20 "$OUT/launch.log" >&2; exit 3; }
 echo "soak.sh: system on domain $DOMAIN, $MINUTES min ($MODE, $PLANT), output $OUT" >&2
 
-# The sampler: every SAMPLE_EVERY s the VmRSS of walk-launch and of every process in pids.txt (the
-# last pid of a name: a restarted recorder), until the plant is gone.
+# The sampler: every SAMPLE_EVERY s (wall) the VmRSS of walk-launch and of every process in
+# pids.txt (the last pid of a name: a restarted recorder), with the wall time and the plant time
+# (walk-launch's progress line, every second of plant time), until the plant is gone.
 sampler() {
-  local t0 now pid name kb plant_pid
+  local t0 now plant_t pid name kb plant_pid
   trap 'kill $! 2>/dev/null; exit 0' TERM
   t0=$(date +%s.%N)
   while :; do
     now=$(awk "BEGIN{printf \"%.1f\", $(date +%s.%N) - $t0}")
+    plant_t=$(sed -n 's/^walk-launch: t = *\([0-9.]*\) \/.*/\1/p' "$OUT/launch.log" | tail -n 1)
     plant_pid=""
     while read -r name pid; do
       [ "$name" = "$PLANT_NAME" ] && plant_pid=$pid
@@ -126,7 +128,7 @@ sampler() {
     { echo "walk-launch $LAUNCH"; awk '{last[$1]=$2} END {for (n in last) print n, last[n]}' "$RUN/pids.txt"; } |
       while read -r name pid; do
         kb=$(awk '/^VmRSS:/ {print $2}' "/proc/$pid/status" 2>/dev/null)
-        [ -n "$kb" ] && printf '%s\t%s\t%s\t%s\n' "$now" "$name" "$pid" "$kb"
+        [ -n "$kb" ] && printf '%s\t%s\t%s\t%s\t%s\n' "$now" "${plant_t:-0}" "$name" "$pid" "$kb"
       done >> "$OUT/samples.tsv"
     sleep "$SAMPLE_EVERY" & wait $!
   done
@@ -217,20 +219,21 @@ def number(pattern, s):
     m = re.findall(pattern, s)
     return int(m[-1]) if m else None
 
-# RSS per process: the first sample after the first minute, the last one, the largest deviation.
+# RSS per process: the first sample after the first minute of plant time, the last one, the
+# largest deviation from the first.
 samples = {}
 for line in text(os.path.join(out, "samples.tsv")).splitlines():
-    t, name, pid, kb = line.split("\t")
+    wall, t, name, pid, kb = line.split("\t")
     samples.setdefault(name, {"pid": int(pid), "samples": []})
     samples[name]["pid"] = int(pid)
-    samples[name]["samples"].append([float(t), int(kb)])
+    samples[name]["samples"].append([float(wall), float(t), int(kb)])
 processes = {}
 for name, s in sorted(samples.items()):
-    after = [x for x in s["samples"] if x[0] >= 60.0]
-    p = {"pid": s["pid"], "samples_s_kb": s["samples"]}
+    after = [(x[1], x[2]) for x in s["samples"] if x[1] >= 60.0]
+    p = {"pid": s["pid"], "samples_wall_s_plant_s_kb": s["samples"]}
     if len(after) >= 2:
         start, end = after[0][1], after[-1][1]
-        p.update(rss_start_kb=start, rss_end_kb=end, start_at_s=after[0][0], end_at_s=after[-1][0],
+        p.update(rss_start_kb=start, rss_end_kb=end, start_at_plant_s=after[0][0], end_at_plant_s=after[-1][0],
                  growth_pct=round(100.0 * (end - start) / start, 2),
                  max_deviation_pct=round(max(abs(100.0 * (x[1] - start) / start) for x in after), 2))
     processes[name] = p
