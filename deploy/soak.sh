@@ -204,9 +204,9 @@ ls /dev/shm > "$OUT/shm-after.txt" 2>/dev/null
 echo "soak.sh: walk-launch exited $RC" >&2
 
 python3 - "$OUT" "$RC" "$MINUTES" "$MODE" "$PLANT" "$WALKS_SENT" "$WALKS_FAILED" "$PUSHES_SENT" "$PUSHES_FAILED" \
-  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" <<'EOF'
+  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" "$DOMAIN" <<'EOF'
 import json, os, re, sys
-out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme = sys.argv[1:]
+out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme, domain = sys.argv[1:]
 rc, minutes = int(rc), float(minutes)
 run = os.path.join(out, "run")
 
@@ -287,7 +287,12 @@ fell = bool(summary.get("fell", False)) or bool(robot.get("fell", False)) or "FA
 mcaps = [f for f in os.listdir(run) if f.endswith(".mcap")] if os.path.isdir(run) else []
 size = sum(os.path.getsize(os.path.join(run, f)) for f in mcaps)
 shm_before = set(text(os.path.join(out, "shm-before.txt")).split())
-# New in /dev/shm: ours if no live process maps or holds it (other runs on the machine make theirs).
+# New in /dev/shm: ours if its port is one of our domain's (7400 + 250 D ... + 249) or, without a
+# port, if no live process maps or holds it (other runs on the machine make theirs meanwhile).
+def ours(name):
+    port = re.search(r"port(\d+)", name)
+    if port: return 0 <= int(port.group(1)) - (7400 + 250 * int(domain)) < 250
+    return name not in held
 held = set()
 for pid in filter(str.isdigit, os.listdir("/proc")):
     held.update(re.findall(r"/dev/shm/(\S+)", text(f"/proc/{pid}/maps")))
@@ -298,7 +303,8 @@ for pid in filter(str.isdigit, os.listdir("/proc")):
     except OSError:
         pass
 new_shm = sorted(set(text(os.path.join(out, "shm-after.txt")).split()) - shm_before)
-shm_left = [n for n in new_shm if n not in held and os.path.exists("/dev/shm/" + n)]
+new_shm = [n for n in new_shm if os.path.exists("/dev/shm/" + n)]
+shm_left = [n for n in new_shm if ours(n)]
 
 services = [p for n, p in processes.items() if n != "walk-launch"]
 rss_ok = bool(services) and all(p.get("max_deviation_pct", 1e9) <= 5.0 for p in services)
@@ -312,7 +318,7 @@ report = {"minutes": minutes, "mode": mode, "plant": plant, "scheme": scheme, "l
           "plant_ticks": ticks, "missed_deadlines": missed, "fell": fell,
           "survived": summary.get("survived"), "reason": summary.get("reason"),
           "recorder_dropped": dropped, "recording_bytes": size, "recordings": sorted(mcaps),
-          "shm_left": shm_left, "shm_new_held_by_other_processes": [n for n in new_shm if n in held], "processes": processes, "topics": topics, "goal": goal,
+          "shm_left": shm_left, "shm_new_of_other_runs": [n for n in new_shm if not ours(n)], "processes": processes, "topics": topics, "goal": goal,
           "goal_met": all(goal.values()) and rc == 0}
 with open(os.path.join(out, "soak.json"), "w") as f:
     json.dump(report, f, indent=1)
