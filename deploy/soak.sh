@@ -183,7 +183,9 @@ while kill -0 "$LAUNCH" 2>/dev/null; do
       continue
     fi
     len=$([ $((LEG % 2)) = 0 ] && echo 0.2 || echo -0.2)
-    start=$(awk "BEGIN{printf \"%.1f\", $t + 2.5}")
+    # 5 s ahead: walkctl takes 2-3 s, and the MPC needs the plan 0.5 s or more before the first
+    # lift-off to move the CoP onto the stance foot (the planner takes a start 0.2 s ahead).
+    start=$(awk "BEGIN{printf \"%.1f\", $t + 5}")
     end=$(awk "BEGIN{e = $start + $STEPS * 0.8 + 1; print (e > $DURATION ? e : $DURATION)}")
     if wctl walk --steps "$STEPS" --step-length "$len" --start-time "$start" --end-time "$end" \
          > /dev/null 2>> "$OUT/commands.log"; then
