@@ -159,7 +159,14 @@ print(p["plan_id"], max(ss) if ss else 0.0)'
 WALKS_SENT=0 WALKS_FAILED=0 PUSHES_SENT=0 PUSHES_FAILED=0 PLAN_ID=0 LEG=1 NEXT_PUSH=$PUSH_EVERY HOLD_UNTIL=0
 STOP_AT=$(awk "BEGIN{print $DURATION - 15}")
 log() { echo "$(date +%H:%M:%S) $*" >> "$OUT/commands.log"; }
-while kill -0 "$LAUNCH" 2>/dev/null; do
+plant_alive() {
+  local pid
+  pid=$(awk -v n="$PLANT_NAME" '$1 == n {p = $2} END {print p}' "$RUN/pids.txt" 2>/dev/null)
+  [ -z "$pid" ] || kill -0 "$pid" 2>/dev/null
+}
+# Until the plant is done: no walkctl after that, whose participants would outlive walk-launch's
+# clean-up of the domain's shared memory.
+while kill -0 "$LAUNCH" 2>/dev/null && plant_alive; do
   t=$(plant_time)
   if [ -z "$t" ]; then sleep 1; continue; fi
   read -r id ss_end < <(plan_summary) || { sleep 1; continue; }
@@ -169,10 +176,10 @@ while kill -0 "$LAUNCH" 2>/dev/null; do
   # standing after the last step of the plan, and 2 s after the last push
   if awk "BEGIN{exit !($t > $ss_end + 0.5 && $t > $HOLD_UNTIL)}"; then
     if awk "BEGIN{exit !($PUSH > 0 && $t >= $NEXT_PUSH)}"; then
-      # At a plant time 4 s ahead (walkctl takes 2-3 s), so that the recorded push says when it
+      # At a plant time 6 s ahead (walkctl takes 2-5 s), so that the recorded push says when it
       # hit and the evaluation leaves the impact out of the CoP check.
       dir=$([ $((PUSHES_SENT % 2)) = 0 ] && echo 1 || echo -1)
-      at=$(awk "BEGIN{printf \"%.3f\", $t + 4}")
+      at=$(awk "BEGIN{printf \"%.3f\", $t + 6}")
       if wctl push --fraction "$PUSH" --dir "$dir" --time "$at" --duration 0.01 > /dev/null 2>> "$OUT/commands.log"; then
         PUSHES_SENT=$((PUSHES_SENT + 1)); log "t=$t push $PUSH dir $dir at $at"
       else
@@ -183,9 +190,10 @@ while kill -0 "$LAUNCH" 2>/dev/null; do
       continue
     fi
     len=$([ $((LEG % 2)) = 0 ] && echo 0.2 || echo -0.2)
-    # 5 s ahead: walkctl takes 2-3 s, and the MPC needs the plan 0.5 s or more before the first
-    # lift-off to move the CoP onto the stance foot (the planner takes a start 0.2 s ahead).
-    start=$(awk "BEGIN{printf \"%.1f\", $t + 5}")
+    # 10 s ahead: walkctl takes 2-5 s on a loaded machine, and the MPC needs the plan 0.5 s or
+    # more before the first lift-off to move the CoP onto the stance foot (the planner takes a
+    # start 0.2 s ahead).
+    start=$(awk "BEGIN{printf \"%.1f\", $t + 10}")
     end=$(awk "BEGIN{e = $start + $STEPS * 0.8 + 1; print (e > $DURATION ? e : $DURATION)}")
     if wctl walk --steps "$STEPS" --step-length "$len" --start-time "$start" --end-time "$end" \
          > /dev/null 2>> "$OUT/commands.log"; then
