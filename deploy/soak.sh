@@ -157,7 +157,7 @@ print(p["plan_id"], max(ss) if ss else 0.0)'
 }
 
 WALKS_SENT=0 WALKS_FAILED=0 PUSHES_SENT=0 PUSHES_FAILED=0 PLAN_ID=0 LEG=1 NEXT_PUSH=$PUSH_EVERY HOLD_UNTIL=0
-STOP_AT=$(awk "BEGIN{print $DURATION - 15}")
+STOP_AT=$(awk "BEGIN{print $DURATION - 25}")
 log() { echo "$(date +%H:%M:%S) $*" >> "$OUT/commands.log"; }
 plant_alive() {
   local pid
@@ -171,7 +171,8 @@ while kill -0 "$LAUNCH" 2>/dev/null && plant_alive; do
   if [ -z "$t" ]; then sleep 1; continue; fi
   read -r id ss_end < <(plan_summary) || { sleep 1; continue; }
   [ "$id" -gt "$PLAN_ID" ] && PLAN_ID=$id
-  # The last 15 s: no new leg, so that the run ends standing.
+  # The last 25 s: no new leg (one starts 10 s after it is sent and lasts 8 s), so that the run
+  # ends standing.
   awk "BEGIN{exit !($t >= $STOP_AT)}" && { sleep 5; continue; }
   # standing after the last step of the plan, and 2 s after the last push
   if awk "BEGIN{exit !($t > $ss_end + 0.5 && $t > $HOLD_UNTIL)}"; then
