@@ -22,7 +22,7 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BIN="${WALK_BUILD_DIR:-$ROOT/build}/bin"
 
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "soak.sh: $*" >&2; exit 2; }
 
 MINUTES="" REALTIME=0 PLANT=lipm OUT="" SCHEME=preview STEPS=10 PUSH=0.02 PUSH_EVERY=20 SAMPLE_EVERY=10
