@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  cmake g++ make pkg-config git
+  cmake g++ make pkg-config git ccache
   libeigen3-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libsimbody-dev liburdfdom-dev
