@@ -30,12 +30,7 @@ Report analyze(const recording::Recording& rec) {
   r.truncation = rec.truncation;
   for (const auto& [topic, info] : rec.topics) {
     TopicStats s;
-    s.topic = topic;
-    s.type_name = info.type;
-    s.count = info.count;
-    s.first_ns = info.first_ns;
-    s.last_ns = info.last_ns;
-    s.undecodable = info.undecodable;
+    static_cast<recording::TopicInfo&>(s) = info;
     s.span_s = static_cast<double>(s.last_ns - s.first_ns) * 1e-9;
     if (s.count >= 2 && s.span_s > 0.0) s.rate_hz = static_cast<double>(s.count - 1) / s.span_s;
     r.topics.push_back(s);
@@ -71,7 +66,7 @@ nlohmann::json toJson(const Report& r) {
   if (r.truncated) j["truncation"] = r.truncation;
   j["topics"] = nlohmann::json::object();
   for (const auto& t : r.topics) {
-    j["topics"][t.topic] = {{"type", t.type_name},         {"count", t.count},   {"rate_hz", t.rate_hz},
+    j["topics"][t.topic] = {{"type", t.type},         {"count", t.count},   {"rate_hz", t.rate_hz},
                             {"first_log_time_ns", t.first_ns}, {"last_log_time_ns", t.last_ns}, {"span_s", t.span_s},
                             {"undecodable", t.undecodable}};
   }
@@ -92,7 +87,7 @@ std::string toText(const Report& r) {
      << std::setw(10) << "COUNT" << std::setw(12) << "RATE_HZ" << std::setw(12) << "SPAN_S" << "\n";
   os << std::fixed;
   for (const auto& t : r.topics) {
-    os << std::left << std::setw(static_cast<int>(w + 2)) << t.topic << std::setw(28) << t.type_name << std::right
+    os << std::left << std::setw(static_cast<int>(w + 2)) << t.topic << std::setw(28) << t.type << std::right
        << std::setw(10) << t.count << std::setw(12) << std::setprecision(1) << t.rate_hz << std::setw(12)
        << std::setprecision(3) << t.span_s;
     if (t.undecodable) os << "  (" << t.undecodable << " undecodable)";

@@ -13,15 +13,11 @@
 
 namespace walk::report {
 
-struct TopicStats {
-  std::string topic;
-  std::string type_name;  ///< from the schema name or the dds.type_name channel metadata
-  std::uint64_t count = 0;
-  std::uint64_t first_ns = 0;  ///< log time of the first message [ns since the epoch]
-  std::uint64_t last_ns = 0;
+/// A topic's counts as the recording reader found them (topic, type, count, first/last log time,
+/// undecodable messages), with its span and rate.
+struct TopicStats : recording::TopicInfo {
   double span_s = 0.0;    ///< last - first log time [s]
   double rate_hz = 0.0;   ///< (count - 1) / (last - first); 0 with fewer than 2 messages
-  std::uint64_t undecodable = 0;  ///< messages of a known type that did not decode
 };
 
 /// Latency from the plant/state of tick k (its log time) to the first message of `topic` that
