@@ -1,6 +1,8 @@
 // walk-planner: footstep plans from walk commands. See planner.hpp.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+
 #include "common/dds/participant.hpp"
 #include "common/service/lifecycle.hpp"
 #include "common/service/process.hpp"
@@ -25,6 +27,11 @@ int main(int argc, char** argv) {
     };
     loop.step = [&] { planner.step(std::chrono::milliseconds(100)); };
     walk::service::runService(planner.status(), loop);
+    const auto c = planner.commandCounts();
+    if (c.arrived > 0 || c.refused > 0)
+      std::printf("walk-planner: %llu walk commands arrived, %llu applied, %llu refused in %llu floods\n",
+                  static_cast<unsigned long long>(c.arrived), static_cast<unsigned long long>(c.applied),
+                  static_cast<unsigned long long>(c.refused), static_cast<unsigned long long>(c.floods));
     return 0;
   });
 }

@@ -1,5 +1,6 @@
 #include "services/footstep_planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -111,8 +112,31 @@ void Planner::step(std::chrono::milliseconds timeout) {
     now_ = c->time();
     tick_ = c->tick();
   }
-  msg::WalkCommand cmd;
-  if (!cmd_reader_.waitForSample(cmd, timeout)) return;
+  auto wait = timeout;
+  if (gate_.holding())
+    wait = std::min(timeout, std::chrono::milliseconds(1 + static_cast<long>(1000 * gate_.untilRelease(service::gateClock()))));
+  dds::Received<msg::WalkCommand> r;
+  if (cmd_reader_.waitForSample(r, wait)) {
+    gate_.offer(std::move(r.data), service::arrivalTime(r.meta.reception_time_ns));
+    while (cmd_reader_.take(r)) gate_.offer(std::move(r.data), service::arrivalTime(r.meta.reception_time_ns));
+  }
+  while (auto c = gate_.release(service::gateClock())) apply(*c);
+  reportFlood();
+}
+
+service::ControlGateCounts Planner::commandCounts() const {
+  auto c = gate_.counts();
+  c.refused += cmd_reader_.dropped();
+  return c;
+}
+
+void Planner::reportFlood() {
+  const auto refused = commandCounts().refused;
+  if (service::floodNews(refused, refused_reported_))
+    status_.publishError(dds::status::kDegraded, service::floodMessage(refused, dds::topics::kWalkCommand));
+}
+
+void Planner::apply(const msg::WalkCommand& cmd) {
   const std::string err = cmd.start() ? service::checkWalkCommand(cmd) : "";
   if (!err.empty()) {
     status_.publishError(dds::status::kRunning, "walk command " + std::to_string(cmd.id()) + " refused: " + err);

@@ -12,7 +12,9 @@
 // from the feet where the current plan leaves them at that time, which must be a double support.
 // A stop command keeps the current plan up to the end of the current step, then stands.
 // Infeasible commands (feet crossing, times going backwards, steps beyond reach) are refused
-// with a reason on system/status; the current plan stays.
+// with a reason on system/status; the current plan stays. walk/command passes a ControlGate
+// (common/service/control_gate.hpp): a command is taken 50 ms after it arrived if none follows,
+// and a flood (more than 10 in a second) is refused and counted, degraded on system/status.
 
 #include <string>
 
@@ -21,6 +23,7 @@
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/writer.hpp"
 #include "common/lipm/support.hpp"
+#include "common/service/control_gate.hpp"
 #include "common/scenario/scenario.hpp"
 
 namespace walk::planner {
@@ -39,14 +42,20 @@ class Planner {
   void step(std::chrono::milliseconds timeout);
   dds::StatusPublisher& status() { return status_; }
   std::uint32_t planId() const { return plan_id_; }
+  /// The walk/command gate's counts; `refused` includes what the reader's queue dropped.
+  service::ControlGateCounts commandCounts() const;
 
  private:
   void publish(const lipm::SupportSchedule& s, const lipm::WalkParams& w);
+  void apply(const msg::WalkCommand& cmd);
+  void reportFlood();
   scenario::Scenario sc_;
   dds::Reader<msg::WalkCommand> cmd_reader_;
   dds::Reader<msg::ComState> com_reader_;
   dds::Writer<msg::FootstepPlan> plan_writer_;
   dds::StatusPublisher status_;
+  service::ControlGate<msg::WalkCommand> gate_;
+  std::uint64_t refused_reported_ = 0;
   lipm::SupportSchedule current_;
   bool have_current_ = false;
   std::uint32_t plan_id_ = 0;

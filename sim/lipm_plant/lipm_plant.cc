@@ -43,8 +43,14 @@ void LipmPlant::waitForPeers() {
 }
 
 void LipmPlant::takePerturbations() {
-  msg::Perturbation p;
-  while (pert_reader_.take(p)) {
+  dds::Received<msg::Perturbation> arrived;
+  while (pert_reader_.take(arrived))
+    pert_gate_.offer(std::move(arrived.data), service::arrivalTime(arrived.meta.reception_time_ns));
+  report_.perturbations_refused = pert_gate_.counts().refused + pert_reader_.dropped();
+  if (service::floodNews(report_.perturbations_refused, pert_refused_reported_))
+    status_.publishError(dds::status::kDegraded, service::floodMessage(pert_refused_reported_, dds::topics::kPerturbation));
+  while (auto g = pert_gate_.release(service::gateClock())) {
+    const msg::Perturbation& p = *g;
     const std::string err = service::checkPerturbation(p);
     if (!err.empty()) {
       status_.publishError(dds::status::kRunning, "perturbation " + std::to_string(p.id()) + " rejected: " + err);

@@ -32,6 +32,7 @@
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/writer.hpp"
+#include "common/service/control_gate.hpp"
 #include "common/lipm/lipm_model.hpp"
 #include "common/scenario/scenario.hpp"
 
@@ -53,6 +54,7 @@ struct LipmPlantReport {
   std::uint64_t ticks = 0;
   std::uint64_t missed_deadlines = 0;
   std::uint64_t perturbations_applied = 0;
+  std::uint64_t perturbations_refused = 0;  ///< by the flood gate (control_gate.hpp)
   double wall_s = 0;
   double real_time_factor = 0;
 };
@@ -82,6 +84,8 @@ class LipmPlant {
   dds::StatusPublisher status_;
   dds::Reader<msg::ComPlan> plan_reader_;
   dds::Reader<msg::Perturbation> pert_reader_;
+  service::ControlGate<msg::Perturbation> pert_gate_;  // a flood is refused (control_gate.hpp)
+  std::uint64_t pert_refused_reported_ = 0;
   dds::Reader<msg::ServiceStatus> status_reader_;
 
   lipm::State x_ = lipm::State::Zero(), y_ = lipm::State::Zero();

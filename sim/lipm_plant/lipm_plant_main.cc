@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(r.ticks), r.wall_s, r.real_time_factor,
               static_cast<unsigned long long>(r.missed_deadlines),
               static_cast<unsigned long long>(r.perturbations_applied), static_cast<unsigned long long>(r.ticks + 1));
+          if (r.perturbations_refused > 0)
+            std::printf("%s: %s\n", "walk-lipm-plant",
+                        walk::service::floodMessage(r.perturbations_refused, walk::dds::topics::kPerturbation).c_str());
           std::fflush(stdout);
           plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::kPlantPeriod);
           walk::service::armExitWatchdog(5.0, 0);

@@ -88,6 +88,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(r.perturbations_applied),
               static_cast<unsigned long long>(r.dropped_commands), r.plant_real_time_factor, r.plant_cpu_per_sim_s,
               r.fell ? "; FALL" : "");
+          if (r.perturbations_refused > 0)
+            std::printf("%s: %s\n", "walk-plant",
+                        walk::service::floodMessage(r.perturbations_refused, walk::dds::topics::kPerturbation).c_str());
           std::fflush(stdout);
           plant.status().publish(walk::dds::status::kDone, r.ticks, static_cast<double>(r.ticks) * walk::kPlantPeriod);
           walk::service::armExitWatchdog(5.0, 0);

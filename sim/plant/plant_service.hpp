@@ -32,6 +32,7 @@
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/writer.hpp"
+#include "common/service/control_gate.hpp"
 #include "sim/plant/plant.hpp"
 #include "common/scenario/scenario.hpp"
 
@@ -67,6 +68,7 @@ struct PlantServiceReport {
   std::uint64_t ticks = 0;
   std::uint64_t missed_deadlines = 0;
   std::uint64_t perturbations_applied = 0;
+  std::uint64_t perturbations_refused = 0;  ///< by the flood gate (control_gate.hpp)
   std::uint64_t rejected_commands = 0;
   std::uint64_t dropped_commands = 0;  ///< lost on purpose (PlantServiceOptions::drop_commands)
   double wall_s = 0;
@@ -115,6 +117,8 @@ class PlantService {
   double held_for_ = 0.0;  ///< [s] the current command has been held (extrapolated) this long
   std::uint64_t drop_state_ = 0;  ///< generator of drop_commands
   std::set<std::uint32_t> seen_perturbations_;
+  service::ControlGate<msg::Perturbation> pert_gate_;  // a flood is refused (control_gate.hpp)
+  std::uint64_t pert_refused_reported_ = 0;
   PlantServiceReport report_;
   msg::PlantState state_msg_;
   msg::GroundTruth truth_msg_;

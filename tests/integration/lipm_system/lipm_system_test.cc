@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -685,76 +687,177 @@ TEST(LipmSystem, FlowControlWaitsHalfASecondForAStalledReaderThenTwentyMilliseco
 
 namespace {
 
-// A foreign participant floods estimator/com_state, under our type name, with samples that do not
-// deserialize (a 3-byte body after the CDR header), every 0.1 ms while a lockstep walk runs:
-// walk-mpc refuses and counts them (its log, and degraded on system/status), the walk is the same
-// as walk-lipm's to 1e-8 m, and every tick is recorded.
-TEST(LipmSystem, MalformedSamplesFromAForeignWriterAreRefusedAndCounted) {
+// A lockstep walk of canonical-qp.yaml by the launcher while a foreign participant writes with
+// the writer `make` gives it (called every 0.1 ms: a 10 kHz flood; it says whether a sample went
+// out; destroyed before the participant) from the walk's start on, or from before the launch when `before_start`, up to
+// the launcher's exit. Returns the samples sent; the run is in `out`/run.
+struct FloodRun {
+  std::uint64_t sent = 0;
+  walk::testing::RunResult launch;
+  std::vector<std::map<std::string, double>> reference;  // walk-lipm's rows
+};
+
+using FloodWriter = std::function<bool(std::uint64_t)>;
+using MakeFlood = std::function<FloodWriter(walk::dds::Participant&)>;
+
+FloodRun walkUnderFlood(const std::string& out, int domain, bool before_start, const MakeFlood& make) {
   const std::string scenario = kSrc + "/deploy/scenarios/canonical-qp.yaml";
-  const std::string out = outDir("foreign-traffic");
+  FloodRun fr;
   const std::string ref_csv = out + "/walk-lipm.csv";
-  ASSERT_EQ(run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", ref_csv}, 60, ref_csv + ".txt").exit_code, 0);
-  const auto rows = readCsv(ref_csv);
-  const int domain = walk::testing::uniqueTestDomainId();
+  EXPECT_EQ(run({kBin + "/walk-lipm", "--scenario", scenario, "--csv", ref_csv}, 60, ref_csv + ".txt").exit_code, 0);
+  fr.reference = readCsv(ref_csv);
   auto launch = start({kSrc + "/deploy/launch.sh", scenario, "--out", out + "/run", "--domain", std::to_string(domain)},
                       out + "/launch.txt");
-  std::uint64_t sent = 0;
   {
     walk::dds::Participant foreign("foreign-writer", domain);
-    walk::dds::RawWriter writer(foreign, walk::dds::topics::kComState, walk::dds::MsgType<walk::msg::ComState>::kName,
-                                walk::dds::TopicKind::kState);
-    const std::vector<std::uint8_t> garbage{0x00, 0x01, 0x00, 0x00, 0xde, 0xad, 0xbe};
+    const FloodWriter write = make(foreign);
     // Up to the end of the run (the launcher exited: a zombie until launch.wait reaps it), at
-    // most 60 s.
+    // most 90 s.
     const auto exited = [&] {
       std::ifstream stat("/proc/" + std::to_string(launch.pid) + "/stat");
       std::string pid, comm, state;
       return !(stat >> pid >> comm >> state) || state == "Z";
     };
-    // From the walk's start on (README, Known problems: a flood during start-up kept walk-mpc from
-    // becoming ready).
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < deadline && !exited() &&
-           walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+    if (!before_start)
+      while (std::chrono::steady_clock::now() < deadline && !exited() &&
+             walk::testing::readFile(out + "/launch.txt").find("t = ") == std::string::npos)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     for (std::uint64_t n = 0; std::chrono::steady_clock::now() < deadline; ++n) {
       if (n % 64 == 0 && exited()) break;
-      if (writer.matched() > 0 && writer.write(garbage)) ++sent;
+      if (write(n)) ++fr.sent;
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
   }
-  const auto r = launch.wait(60);
-  ASSERT_FALSE(r.timed_out) << r.output;
-  const std::string mpc_log = walk::testing::readFile(out + "/run/logs/walk-mpc.log");
-  ASSERT_NE(mpc_log.find(" malformed com_state samples refused"), std::string::npos) << mpc_log;
-  const auto refused = walk::testing::numberAfter(mpc_log, "malformed com_state samples refused");
-  std::printf("foreign writer: %llu malformed samples sent, walk-mpc refused %llu\n",
-              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(refused));
-  EXPECT_GT(sent, 1000u) << "the flood never matched the system's readers";
-  EXPECT_GT(refused, 0u);
-  EXPECT_LE(refused, sent);
-  const auto f = walk::mcap::readMcap(out + "/run/run.mcap");
-  bool said = false;
-  for (const auto& m : f.messages) {
-    const auto* ch = f.channel(m.channel_id);
-    if (!ch || ch->topic != walk::dds::topics::kStatus) continue;
-    walk::msg::ServiceStatus s;
-    if (walk::dds::decodeCdr(m.data, s) && s.who() == "walk-mpc" && s.state() == "degraded" &&
-        s.last_error().find("malformed estimator/com_state samples refused") != std::string::npos)
-      said = true;
-  }
-  EXPECT_TRUE(said) << "walk-mpc did not say degraded with the reason";
-  // The walk did not notice.
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  fr.launch = launch.wait(60);
+  return fr;
+}
+
+// The walk did not notice: it survived, every tick recorded, the same CoM as walk-lipm's to 1e-8 m.
+void expectTheWalkDidNotNotice(const FloodRun& fr, const std::string& out) {
+  EXPECT_FALSE(fr.launch.timed_out) << fr.launch.output;
+  EXPECT_EQ(fr.launch.exit_code, 0) << fr.launch.output;
   const auto ev = walk::launcher::evaluateRecording(out + "/run/run.mcap", 0.04);
   EXPECT_TRUE(ev.survived) << ev.reason;
   ASSERT_EQ(ev.ticks.at("plant/state").count, 10001u);
   EXPECT_EQ(ev.ticks.at("plant/state").missing_ticks, 0u);
   double worst = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    worst = std::max({worst, std::fabs(ev.samples.at(5 * k).y(0) - rows[k].at("com_y")),
-                      std::fabs(ev.samples.at(5 * k).x(0) - rows[k].at("com_x"))});
+  for (std::size_t k = 0; k < fr.reference.size(); ++k)
+    worst = std::max({worst, std::fabs(ev.samples.at(5 * k).y(0) - fr.reference[k].at("com_y")),
+                      std::fabs(ev.samples.at(5 * k).x(0) - fr.reference[k].at("com_x"))});
   EXPECT_LT(worst, 1e-8);
+}
+
+// Whether `who` said degraded on system/status with `reason` in the recording.
+bool saidDegraded(const std::string& mcap, const std::string& who, const std::string& reason) {
+  const auto f = walk::mcap::readMcap(mcap);
+  for (const auto& m : f.messages) {
+    const auto* ch = f.channel(m.channel_id);
+    if (!ch || ch->topic != walk::dds::topics::kStatus) continue;
+    walk::msg::ServiceStatus s;
+    if (walk::dds::decodeCdr(m.data, s) && s.who() == who && s.state() == "degraded" &&
+        s.last_error().find(reason) != std::string::npos)
+      return true;
+  }
+  return false;
+}
+
+// A writer of samples that do not deserialize (a 3-byte body after the CDR header) on
+// estimator/com_state under our type name.
+FloodWriter malformedComStates(walk::dds::Participant& p) {
+  auto writer = std::make_shared<walk::dds::RawWriter>(p, walk::dds::topics::kComState,
+                                                       walk::dds::MsgType<walk::msg::ComState>::kName,
+                                                       walk::dds::TopicKind::kState);
+  return [writer](std::uint64_t) {
+    static const std::vector<std::uint8_t> garbage{0x00, 0x01, 0x00, 0x00, 0xde, 0xad, 0xbe};
+    return writer->matched() > 0 && writer->write(garbage);
+  };
+}
+
+void expectMalformedRefused(const FloodRun& fr, const std::string& out) {
+  const std::string mpc_log = walk::testing::readFile(out + "/run/logs/walk-mpc.log");
+  ASSERT_NE(mpc_log.find(" malformed com_state samples refused"), std::string::npos) << mpc_log;
+  const auto refused = walk::testing::numberAfter(mpc_log, "malformed com_state samples refused");
+  std::printf("foreign writer: %llu malformed samples sent, walk-mpc refused %llu\n",
+              static_cast<unsigned long long>(fr.sent), static_cast<unsigned long long>(refused));
+  EXPECT_GT(fr.sent, 1000u) << "the flood never matched the system's readers";
+  EXPECT_GT(refused, 0u);
+  EXPECT_LE(refused, fr.sent);
+  EXPECT_TRUE(saidDegraded(out + "/run/run.mcap", "walk-mpc", "malformed estimator/com_state samples refused"))
+      << "walk-mpc did not say degraded with the reason";
+}
+
+// A foreign participant floods estimator/com_state, under our type name, with samples that do not
+// deserialize, every 0.1 ms while a lockstep walk runs: walk-mpc refuses and counts them (its log,
+// and degraded on system/status), the walk is the same as walk-lipm's to 1e-8 m, and every tick is
+// recorded.
+TEST(LipmSystem, MalformedSamplesFromAForeignWriterAreRefusedAndCounted) {
+  const std::string out = outDir("foreign-traffic");
+  const auto fr = walkUnderFlood(out, walk::testing::uniqueTestDomainId(), false, malformedComStates);
+  expectMalformedRefused(fr, out);
+  expectTheWalkDidNotNotice(fr, out);
+}
+
+// The same flood from before the launch: it must not keep any service from becoming ready (it
+// kept walk-mpc from it once: README, Known problems).
+TEST(LipmSystem, MalformedFloodFromBeforeTheStartDoesNotKeepTheWalkFromStarting) {
+  const std::string out = outDir("foreign-traffic-early");
+  const auto fr = walkUnderFlood(out, walk::testing::uniqueTestDomainId(), true, malformedComStates);
+  expectMalformedRefused(fr, out);
+  expectTheWalkDidNotNotice(fr, out);
+}
+
+// A foreign participant floods the two control topics at 10 kHz with well-formed samples that
+// would change the walk if taken: stop commands on walk/command and 30% side pushes (each its own
+// id) on injector/perturbation. walk-planner and the plant refuse and count them (their logs,
+// degraded on system/status); the walk is walk-lipm's to 1e-8 m, every tick recorded.
+TEST(LipmSystem, ControlTopicFloodAtTenKilohertzIsRefusedAndCounted) {
+  const std::string out = outDir("control-flood");
+  const auto fr = walkUnderFlood(out, walk::testing::uniqueTestDomainId(), false, [](walk::dds::Participant& p) {
+    auto cmd = std::make_shared<walk::dds::Writer<walk::msg::WalkCommand>>(p, walk::dds::topics::kWalkCommand);
+    auto push = std::make_shared<walk::dds::Writer<walk::msg::Perturbation>>(p, walk::dds::topics::kPerturbation);
+    return FloodWriter([cmd, push](std::uint64_t n) {
+    if (n % 2 == 0) {
+      if (cmd->matched() == 0) return false;
+      walk::msg::WalkCommand c;
+      c.id(static_cast<std::uint32_t>(1000 + n));
+      c.start(false);  // stop
+      cmd->write(c);
+    } else {
+      if (push->matched() == 0) return false;
+      walk::msg::Perturbation q;
+      q.id(static_cast<std::uint32_t>(1000 + n));
+      q.model("impulse");
+      q.time(0.0);
+      q.duration(0.01);
+      q.impulse(0.3 * 30.0 * 3.13);
+      q.mass(30.0);
+      q.direction().y(1.0);
+      push->write(q);
+    }
+    return true;
+    });
+  });
+  const std::string planner_log = walk::testing::readFile(out + "/run/logs/walk-planner.log");
+  const std::string plant_log = walk::testing::readFile(out + "/run/logs/walk-lipm-plant.log");
+  ASSERT_NE(planner_log.find("walk commands arrived"), std::string::npos) << planner_log;
+  const auto arrived = walk::testing::numberAfter(planner_log, "walk commands arrived");
+  const auto applied = walk::testing::numberAfter(planner_log, "applied,");
+  const auto cmd_refused = walk::testing::numberAfter(planner_log, "refused in");
+  const auto push_refused = walk::testing::numberAfter(plant_log, "injector/perturbation samples refused");
+  std::printf("control flood: %llu samples sent; walk-planner: %llu commands arrived, %llu applied, %llu refused; "
+              "plant: %llu pushes refused\n",
+              static_cast<unsigned long long>(fr.sent), static_cast<unsigned long long>(arrived),
+              static_cast<unsigned long long>(applied), static_cast<unsigned long long>(cmd_refused),
+              static_cast<unsigned long long>(push_refused));
+  EXPECT_GT(fr.sent, 2000u) << "the flood never matched the system's readers";
+  EXPECT_EQ(applied, 0u) << planner_log;
+  EXPECT_GT(cmd_refused, 500u) << planner_log;
+  EXPECT_GT(push_refused, 500u) << plant_log;
+  EXPECT_NE(plant_log.find(" 0 perturbations applied"), std::string::npos) << plant_log;  // the scenario has none
+  EXPECT_TRUE(saidDegraded(out + "/run/run.mcap", "walk-planner", "walk/command samples refused"));
+  EXPECT_TRUE(saidDegraded(out + "/run/run.mcap", "walk-lipm-plant", "injector/perturbation samples refused"));
+  expectTheWalkDidNotNotice(fr, out);
 }
 
 }  // namespace
