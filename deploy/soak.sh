@@ -215,9 +215,9 @@ ls /dev/shm > "$OUT/shm-after.txt" 2>/dev/null
 echo "soak.sh: walk-launch exited $RC" >&2
 
 python3 - "$OUT" "$RC" "$MINUTES" "$MODE" "$PLANT" "$WALKS_SENT" "$WALKS_FAILED" "$PUSHES_SENT" "$PUSHES_FAILED" \
-  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" "$DOMAIN" <<'EOF'
+  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" "$DOMAIN" "$BIN" <<'EOF'
 import json, os, re, sys
-out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme, domain = sys.argv[1:]
+out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme, domain, bin_dir = sys.argv[1:]
 rc, minutes = int(rc), float(minutes)
 run = os.path.join(out, "run")
 
@@ -275,7 +275,22 @@ try:
     summary = json.loads(text(os.path.join(run, "summary.json")) or "{}")
 except ValueError:
     pass
-recorded = summary.get("messages", {})
+recorded = dict(summary.get("messages", {}))
+# walkctl writes each command twice (services/walkctl: a reader may lose one copy); a command is
+# recorded if one of its copies is: distinct ids, from walk-report's CSVs of the recording.
+import csv, glob, subprocess, tempfile
+with tempfile.TemporaryDirectory() as d:
+    files = sorted(glob.glob(os.path.join(run, "*.mcap")))
+    if files and subprocess.run([os.path.join(bin_dir, "walk-report"), *files, "--csv", d],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0:
+        for topic, name in (("walk/command", "walk_command.csv"), ("injector/perturbation", "injector_perturbation.csv")):
+            path = os.path.join(d, name)
+            ids = set()
+            if os.path.exists(path):
+                with open(path) as f:
+                    ids = {row["id"] for row in csv.DictReader(f)}
+            recorded[topic] = len(ids)
+applied = number(r"(\d+) perturbations applied", plant_log)
 tick_counts = summary.get("ticks", {})
 topics = {}
 for topic in sorted(set(recorded) | set(published)):
@@ -320,12 +335,14 @@ shm_left = [n for n in new_shm if ours(n)]
 services = [p for n, p in processes.items() if n != "walk-launch"]
 rss_ok = bool(services) and all(p.get("max_deviation_pct", 1e9) <= 5.0 for p in services)
 lost = sum(max(t.get("lost", 0), 0) for t in topics.values()) + dropped
+# A push the plant never applied is lost too (sent before the run's last 25 s, so each is due).
+if applied is not None: lost += max(int(pushes) - applied, 0)
 goal = {"rss_within_5pct": rss_ok, "no_sample_lost": lost == 0 and bool(recorded),
         "no_missed_deadline": mode != "lockstep" or missed == 0, "no_fall": not fell}
 report = {"minutes": minutes, "mode": mode, "plant": plant, "scheme": scheme, "launch_exit": rc, "domain_output": run,
           "steps_per_leg": int(steps), "push_fraction": float(push),
           "walk_commands": {"acknowledged": int(walks), "failed": int(walks_failed)},
-          "pushes": {"acknowledged": int(pushes), "failed": int(pushes_failed)},
+          "pushes": {"acknowledged": int(pushes), "failed": int(pushes_failed), "applied_by_plant": applied},
           "plant_ticks": ticks, "missed_deadlines": missed, "fell": fell,
           "survived": summary.get("survived"), "reason": summary.get("reason"),
           "recorder_dropped": dropped, "recording_bytes": size, "recordings": sorted(mcaps),
@@ -344,7 +361,7 @@ print(f"{'topic':<24}{'published':>11}{'recorded':>11}{'lost':>7}  published fro
 for n, t in topics.items():
     g = lambda k: "-" if t.get(k) is None else t[k]
     print(f"{n:<24}{g('published'):>11}{g('recorded'):>11}{g('lost'):>7}  {t.get('published_from', '')}")
-print(f"plant ticks {ticks}, missed deadlines {missed}, recorder dropped {dropped}, fell {'yes' if fell else 'no'}, "
+print(f"pushes applied by the plant {applied} of {pushes}; plant ticks {ticks}, missed deadlines {missed}, recorder dropped {dropped}, fell {'yes' if fell else 'no'}, "
       f"verdict {'survived' if summary.get('survived') else 'did not survive'}"
       f"{'' if summary.get('survived') else ': ' + str(summary.get('reason'))}")
 print(f"recording {size / 1e6:.1f} MB ({', '.join(sorted(mcaps))}); /dev/shm left behind: {shm_left or 'none'}")

@@ -5,3 +5,7 @@ walk_warnings(walk_planner_service)
 add_executable(walk-planner main.cc)
 target_link_libraries(walk-planner PRIVATE walk_planner_service)
 walk_warnings(walk-planner)
+
+if(WALK_BUILD_TESTS)
+  walk_gtest(planner_test SOURCES test/planner_test.cc LIBS walk_planner_service)
+endif()

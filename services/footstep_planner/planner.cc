@@ -91,6 +91,25 @@ lipm::SupportSchedule planFor(const msg::WalkCommand& cmd, const lipm::WalkParam
   return lipm::SupportSchedule(ph, steps);
 }
 
+lipm::SupportSchedule trimPast(const lipm::SupportSchedule& s, double cut) {
+  const auto& phases = s.phases();
+  std::size_t first = 0;
+  while (first + 1 < phases.size() && phases[first].t_end <= cut) ++first;
+  if (first == 0) return s;
+  std::vector<lipm::SupportPhase> ph(phases.begin() + static_cast<std::ptrdiff_t>(first), phases.end());
+  // The last footstep of each side that landed by the cut stays.
+  int last_landed[2] = {-1, -1};
+  const auto& steps = s.footsteps();
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    if (steps[i].touchdown_time <= cut) last_landed[steps[i].side == lipm::Stance::Left ? 0 : 1] = static_cast<int>(i);
+  std::vector<lipm::Footstep> kept;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const int idx = static_cast<int>(i);
+    if (steps[i].touchdown_time > cut || idx == last_landed[0] || idx == last_landed[1]) kept.push_back(steps[i]);
+  }
+  return lipm::SupportSchedule(std::move(ph), std::move(kept));
+}
+
 Planner::Planner(dds::Participant& participant, const scenario::Scenario& sc)
     : sc_(sc),
       cmd_reader_(participant, dds::topics::kWalkCommand, 16),
@@ -137,13 +156,18 @@ void Planner::reportFlood() {
 }
 
 void Planner::apply(const msg::WalkCommand& cmd) {
+  // A command is acted on once: walkctl writes each twice (a reader may lose one copy).
+  const auto seen_end = applied_ids_.begin() + static_cast<std::ptrdiff_t>(std::min(next_applied_, applied_ids_.size()));
+  if (std::find(applied_ids_.begin(), seen_end, cmd.id()) != seen_end) return;
+  applied_ids_[next_applied_++ % applied_ids_.size()] = cmd.id();
   const std::string err = cmd.start() ? service::checkWalkCommand(cmd) : "";
   if (!err.empty()) {
     status_.publishError(dds::status::kRunning, "walk command " + std::to_string(cmd.id()) + " refused: " + err);
     return;
   }
   try {
-    const auto s = planFor(cmd, sc_.walk, have_current_ ? &current_ : nullptr, now_);
+    // 10 s of the past stay in each plan (what a late reader or a replay looks back on).
+    const auto s = trimPast(planFor(cmd, sc_.walk, have_current_ ? &current_ : nullptr, now_), now_ - 10.0);
     publish(s, service::toWalkParams(cmd, sc_.walk));
     status_.publish(dds::status::kRunning, tick_, now_);
   } catch (const std::invalid_argument& e) {

@@ -16,6 +16,8 @@
 // (common/service/control_gate.hpp): a command is taken 50 ms after it arrived if none follows,
 // and a flood (more than 10 in a second) is refused and counted, degraded on system/status.
 
+#include <array>
+#include <cstddef>
 #include <string>
 
 #include "common/dds/participant.hpp"
@@ -32,6 +34,12 @@ namespace walk::planner {
 /// std::invalid_argument with the reason if the command is infeasible.
 lipm::SupportSchedule planFor(const msg::WalkCommand& cmd, const lipm::WalkParams& base,
                               const lipm::SupportSchedule* current, double now);
+
+/// `s` without what ended before `cut`: the phases that ended by then (the phase in force at `cut`
+/// comes first; before it the schedule's bounds are the first phase's, as phaseAt clamps) and the
+/// footsteps that landed by then, except each foot's last (where that foot stands). Keeps a long
+/// session's plans from growing with every leg (README, "Soak").
+lipm::SupportSchedule trimPast(const lipm::SupportSchedule& s, double cut);
 
 class Planner {
  public:
@@ -56,6 +64,8 @@ class Planner {
   dds::StatusPublisher status_;
   service::ControlGate<msg::WalkCommand> gate_;
   std::uint64_t refused_reported_ = 0;
+  std::array<std::uint32_t, 16> applied_ids_{};  // the ids of the last commands acted on
+  std::size_t next_applied_ = 0;
   lipm::SupportSchedule current_;
   bool have_current_ = false;
   std::uint32_t plan_id_ = 0;
