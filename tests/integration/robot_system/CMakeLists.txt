@@ -15,7 +15,7 @@ add_dependencies(robot_system_test walk-launch walk-plant walk-wbc walk-mpc walk
 # ctest -j (deploy/test.sh): lockstep runs wait for each other's ticks, not for the clock, so two
 # side by side on two cores are as right as one alone and nearly twice the throughput; the tests
 # with a real-time run, a failover or a wall-clock wait run alone (RUN_SERIAL).
-set(_serial "*RealTime*:*HotStandby*:*MpcLoss*:*LockstepWaitsForAStoppedMpc*:*LostCommands*")
+set(_serial "*RealTime*:*HotStandby*:*MpcLoss*:*LockstepWaitsForAStoppedMpc*")
 gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "${_serial}"
   PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 400)
 gtest_discover_tests(robot_system_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_serial}"

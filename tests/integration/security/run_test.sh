@@ -139,9 +139,14 @@ wait "$L"; RC=$?
 # a writer, so a walkctl that leaves quickly may be gone before it is recorded: at most that one.
 grep -qE "(^|[^0-9])1 perturbations applied" "$WORK/walk/logs/walk-lipm-plant.log" \
   || fail "plant: expected exactly 1 perturbation applied: $(tail -n 3 "$WORK/walk/logs/walk-lipm-plant.log")"
-python3 - "$WORK/walk/summary.json" <<'PY' || fail "recording: $(head -c 400 "$WORK/walk/summary.json")"
-import json, sys
-s = json.load(open(sys.argv[1]))
-assert s["messages"].get("injector/perturbation", 0) <= 1, s["messages"]
+# walkctl writes each command twice (a reader may lose one copy): distinct ids count.
+"$BIN/walk-report" "$WORK"/walk/*.mcap --csv "$WORK/walk-csv" > /dev/null 2>&1 || fail "walk-report on the recording"
+python3 - "$WORK/walk-csv/injector_perturbation.csv" <<'PY' || fail "recording: more than the authorized push"
+import csv, os, sys
+ids = set()
+if os.path.exists(sys.argv[1]):
+    with open(sys.argv[1]) as f:
+        ids = {row["id"] for row in csv.DictReader(f)}
+assert len(ids) <= 1, ids
 PY
 echo "OK: no credentials and a foreign CA saw no plant/state and reached no reader; the planner's identity was refused the perturbation writer; walkctl read and pushed ($RETRIES retried after an unmatched secure pair); exactly 1 perturbation applied"
