@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The paper's push figures (Figs. 5, 6, 8, 9) side by side: the LIPM (walk-lipm) next to the
 # whole system on the Simbody robot with both perturbation models (deploy/scenarios/robot-fig*),
-# two runs at a time, then walk-figures draws DIR/figs-5-6-8-9.png.
+# two runs at a time, then walk-figures draws DIR/figs-5-6-8-9.png. Fig. 8 for the fourth scheme
+# (adaptive) at its limit: DIR/fig8-adaptive-lipm.png (18% toward +y) and
+# DIR/fig8-adaptive-robot-{impulse,impactor}.png (5%), with the walk's feet and the adapted ones.
 #   deploy/figures.sh [--out DIR] [--bin BIN]      (builds nothing: run deploy/build.sh first)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,16 +26,20 @@ echo "== LIPM (walk-lipm, fixed footsteps)"
 "$BIN/walk-lipm" --scheme tracking --push-fraction 0.04 --inset 0 --csv "$OUT/fig5-lipm.csv" > /dev/null
 "$BIN/walk-lipm" --scheme preview --push-fraction 0.20 --csv "$OUT/fig6-lipm.csv" > /dev/null
 "$BIN/walk-lipm" --scheme qp --push-fraction 0.33 --csv "$OUT/fig8-lipm.csv" > /dev/null
+# The fourth scheme 1 point below its LIPM limit toward +y (18.9%, README).
+"$BIN/walk-lipm" --scheme adaptive --push-fraction 0.18 --csv "$OUT/fig8-adaptive-lipm.csv" \
+  --plot "$OUT/fig8-adaptive-lipm.png" > /dev/null
 
 echo "== robot (deploy/launch.sh, every service its own process; 2 runs at a time)"
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT INT TERM
-runs=(fig5-tracking fig6-preview fig8-qp)
+runs=(fig5-tracking fig6-preview fig8-qp fig8-adaptive)
 i=0
 for r in "${runs[@]}"; do
   for m in impulse impactor; do
     fig="${r%%-*}"
+    [ "$r" = fig8-adaptive ] && fig=fig8-adaptive
     dir="$OUT/$fig-$m"
     (
       rc=0
@@ -53,4 +59,7 @@ done
 wait "${PIDS[@]}" 2>/dev/null || true
 PIDS=()
 "$BIN/walk-figures" --dir "$OUT"
+for m in impulse impactor; do
+  [ -f "$OUT/fig8-adaptive-$m/run.png" ] && cp "$OUT/fig8-adaptive-$m/run.png" "$OUT/fig8-adaptive-robot-$m.png"
+done
 echo "figures: results in $OUT"

@@ -42,8 +42,9 @@ namespace {
 
 using namespace walk;
 
+// `walk`: the footstep plan before adaptation, drawn (its feet) when the run adapted its footsteps.
 void plotRun(const std::string& path, const std::string& title, const std::vector<lipm::TickRecord>& ticks,
-             double inset) {
+             double inset, const lipm::SupportSchedule& walk) {
   plot::Figure fig(1400, 900, 2, 1);
   const plot::Color com_c{0.05, 0.2, 0.7}, cop_c{0.8, 0.1, 0.1}, lim_c{0.1, 0.1, 0.1}, true_c{0.55, 0.55, 0.55};
   for (int axis = 0; axis < 2; ++axis) {
@@ -89,8 +90,24 @@ void plotRun(const std::string& path, const std::string& title, const std::vecto
     }
     ax.series.push_back(lo);
     ax.series.push_back(hi);
-    // Adaptive: the feet on the ground and the next foothold the plan chose.
+    // Adaptive: the feet of the walk as planned, the feet on the ground and the next foothold the
+    // plan chose.
     if (!ticks.empty() && std::isfinite(ticks.front().left_x)) {
+      plot::Series wlo, whi;
+      for (const auto& r : ticks) {
+        const auto& b = walk.boundsAt(r.t);
+        wlo.x.push_back(r.t);
+        whi.x.push_back(r.t);
+        wlo.y.push_back(lateral ? b.y_min : b.x_min);
+        whi.y.push_back(lateral ? b.y_max : b.x_max);
+      }
+      wlo.label = "feet of the walk (before adaptation)";
+      whi.label = "";
+      wlo.color = whi.color = plot::Color{0.2, 0.65, 0.3};
+      wlo.dashed = whi.dashed = true;
+      wlo.width_px = whi.width_px = 0.8;
+      ax.series.push_back(wlo);
+      ax.series.push_back(whi);
       plot::Series lf, rf, nf;
       for (const auto& r : ticks) {
         lf.x.push_back(r.t);
@@ -610,7 +627,7 @@ int main(int argc, char** argv) {
       char title[200];
       std::snprintf(title, sizeof title, "%s, T=%g s, N=%d, push %.0f%%", walk::lipm::to_string(sc.mpc.scheme),
                     sc.mpc.T, sc.mpc.N, 100.0 * sc.push.push.fraction);
-      plotRun(png, title, res.ticks, sc.mpc.inset);
+      plotRun(png, title, res.ticks, sc.mpc.inset, walk::lipm::makeWalk(sc.walk));
     }
     std::cout << res.summary.toJson() << std::endl;
     return 0;
