@@ -2,6 +2,9 @@
 
 #include "common/dds/naming.hpp"
 
+#include <chrono>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -91,8 +94,30 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
   }
 }
 
+namespace {
+// How long the writers of one process may wait, in all, at their deletion for their readers'
+// acknowledgments: from the first deletion that waits on.
+constexpr std::chrono::milliseconds kExitAckBudget{3000};
+std::mutex g_exit_mutex;
+std::optional<std::chrono::steady_clock::time_point> g_exit_deadline;
+}  // namespace
+
 WriterBase::~WriterBase() {
-  if (impl_->writer != nullptr) impl_->participant->publisher()->delete_datawriter(impl_->writer);
+  if (impl_->writer == nullptr) return;
+  // What a reliable writer wrote last may still be on its way to a slow reader (a recorder behind
+  // on a loaded machine): deleting the writer would drop it. Wait for the acknowledgments first,
+  // within the process's budget, so that a dead reader costs at most that once.
+  if (impl_->writer->get_qos().reliability().kind == fdds::RELIABLE_RELIABILITY_QOS && matched() > 0) {
+    std::chrono::milliseconds left{0};
+    {
+      std::lock_guard<std::mutex> lock(g_exit_mutex);
+      const auto now = std::chrono::steady_clock::now();
+      if (!g_exit_deadline) g_exit_deadline = now + kExitAckBudget;
+      left = std::chrono::duration_cast<std::chrono::milliseconds>(*g_exit_deadline - now);
+    }
+    if (left.count() > 0) impl_->writer->wait_for_acknowledgments(toDuration(left));
+  }
+  impl_->participant->publisher()->delete_datawriter(impl_->writer);
 }
 
 bool WriterBase::write(const void* sample) {
