@@ -215,9 +215,9 @@ ls /dev/shm > "$OUT/shm-after.txt" 2>/dev/null
 echo "soak.sh: walk-launch exited $RC" >&2
 
 python3 - "$OUT" "$RC" "$MINUTES" "$MODE" "$PLANT" "$WALKS_SENT" "$WALKS_FAILED" "$PUSHES_SENT" "$PUSHES_FAILED" \
-  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" "$DOMAIN" "$BIN" <<'EOF'
+  "$PLAN_ID" "$PUSH" "$STEPS" "$SCHEME" "$DOMAIN" <<'EOF'
 import json, os, re, sys
-out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme, domain, bin_dir = sys.argv[1:]
+out, rc, minutes, mode, plant, walks, walks_failed, pushes, pushes_failed, plan_id, push, steps, scheme, domain = sys.argv[1:]
 rc, minutes = int(rc), float(minutes)
 run = os.path.join(out, "run")
 
@@ -277,19 +277,41 @@ except ValueError:
     pass
 recorded = dict(summary.get("messages", {}))
 # walkctl writes each command twice (services/walkctl: a reader may lose one copy); a command is
-# recorded if one of its copies is: distinct ids, from walk-report's CSVs of the recording.
-import csv, glob, subprocess, tempfile
-with tempfile.TemporaryDirectory() as d:
-    files = sorted(glob.glob(os.path.join(run, "*.mcap")))
-    if files and subprocess.run([os.path.join(bin_dir, "walk-report"), *files, "--csv", d],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0:
-        for topic, name in (("walk/command", "walk_command.csv"), ("injector/perturbation", "injector_perturbation.csv")):
-            path = os.path.join(d, name)
-            ids = set()
-            if os.path.exists(path):
-                with open(path) as f:
-                    ids = {row["id"] for row in csv.DictReader(f)}
-            recorded[topic] = len(ids)
+# recorded if one of its copies is: distinct ids (each type's first CDR field) read straight from
+# the recording's records (walk-report would decode every stream of a 2.5 GB recording).
+import mmap, struct
+def recorded_ids(path, topics):
+    out = {t: set() for t in topics}
+    chans = {}
+    def scan(buf, pos, end):
+        while pos + 9 <= end:
+            op = buf[pos]
+            (n,) = struct.unpack_from("<Q", buf, pos + 1)
+            body = pos + 9
+            if body + n > end: return  # a truncated tail
+            if op == 0x04:  # Channel: id, schema id, topic
+                (cid,) = struct.unpack_from("<H", buf, body)
+                (tl,) = struct.unpack_from("<I", buf, body + 4)
+                chans[cid] = bytes(buf[body + 8:body + 8 + tl]).decode()
+            elif op == 0x05:  # Message: channel, sequence, log and publish time, then CDR
+                (cid,) = struct.unpack_from("<H", buf, body)
+                if chans.get(cid) in out and n >= 30:
+                    out[chans[cid]].add(struct.unpack_from("<I", buf, body + 26)[0])
+            elif op == 0x06:  # Chunk, uncompressed
+                (cl,) = struct.unpack_from("<I", buf, body + 28)
+                inner = body + 32 + cl
+                (rl,) = struct.unpack_from("<Q", buf, inner)
+                if cl == 0: scan(buf, inner + 8, inner + 8 + rl)
+            pos = body + n
+    with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as m:
+        scan(m, 8, len(m))
+    return out
+ids = {"walk/command": set(), "injector/perturbation": set()}
+for name in sorted(os.listdir(run)) if os.path.isdir(run) else []:
+    if name.endswith(".mcap"):
+        for t, s in recorded_ids(os.path.join(run, name), list(ids)).items(): ids[t] |= s
+for t, s in ids.items():
+    if t in recorded or s: recorded[t] = len(s)
 applied = number(r"(\d+) perturbations applied", plant_log)
 tick_counts = summary.get("ticks", {})
 topics = {}

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -158,6 +159,20 @@ int cmdStatus(int domain, double wait) {
   return 0;
 }
 
+// How many readers of `topic` the services discovery has seen have: one per participant of a
+// service that reads it (walk-planner and walk-recorder read walk/command; the plants, walk-viz and
+// walk-recorder read injector/perturbation).
+int expectedReaders(const dds::Participant& p, const std::string& topic) {
+  static const std::map<std::string, std::set<std::string>> kReaders = {
+      {dds::topics::kWalkCommand, {"walk-planner", "walk-recorder"}},
+      {dds::topics::kPerturbation, {"walk-plant", "walk-lipm-plant", "walk-viz", "walk-recorder"}}};
+  const auto it = kReaders.find(topic);
+  if (it == kReaders.end()) return 0;
+  int n = 0;
+  for (const auto& d : p.participants()) n += it->second.count(d.name) ? 1 : 0;
+  return n;
+}
+
 template <class T>
 int publishAndWait(int domain, const char* topic, const T& sample, double wait, const char* what) {
   checkSeconds("--wait", wait);
@@ -186,10 +201,17 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
         stable_since = std::chrono::steady_clock::now();
       }
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
-    if (!writer.waitForDiscoveredReaders(std::max(left, std::chrono::milliseconds(100))))
+    // Also every participant seen whose service reads the topic: its reader may be announced only
+    // once that participant has seen this one (discovery is not symmetric in time), and a command
+    // written before it matched went missing in long soaks (README, "Soak").
+    const auto expected = [&] { return std::max(writer.discoveredRemoteReaders(), expectedReaders(p, topic)); };
+    const auto deadline = std::max(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+    while (writer.matched() < expected() && std::chrono::steady_clock::now() < deadline && !g_stop)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (writer.matched() < expected())
       std::cerr << "walkctl " << what << ": warning: '" << topic << "' matched " << writer.matched() << " of "
-                << writer.discoveredRemoteReaders() << " discovered readers within " << wait << " s; writing anyway\n";
+                << expected() << " readers expected (discovered readers, services seen that read it) within " << wait
+                << " s; writing anyway\n";
   }
   if (!writer.write(sample)) {
     std::cerr << "walkctl " << what << ": write on '" << topic << "' failed\n";
