@@ -26,7 +26,7 @@ LipmPlant::LipmPlant(dds::Participant& participant, LipmPlantOptions options)
       truth_writer_(participant, dds::topics::kGroundTruth),
       status_(participant, "walk-lipm-plant"),
       plan_reader_(participant, dds::topics::kComPlan, 4096),
-      pert_reader_(participant, dds::topics::kPerturbation, 64),
+      perturbations_(participant, dds::topics::kPerturbation, 64, status_),
       status_reader_(participant, dds::topics::kStatus, 256) {
   state_msg_.joint_names({"cart_x", "cart_y"});
   state_msg_.q({0.0, 0.0});
@@ -43,13 +43,9 @@ void LipmPlant::waitForPeers() {
 }
 
 void LipmPlant::takePerturbations() {
-  dds::Received<msg::Perturbation> arrived;
-  while (pert_reader_.take(arrived))
-    pert_gate_.offer(std::move(arrived.data), service::arrivalTime(arrived.meta.reception_time_ns));
-  report_.perturbations_refused = pert_gate_.counts().refused + pert_reader_.dropped();
-  if (service::floodNews(report_.perturbations_refused, pert_refused_reported_))
-    status_.publishError(dds::status::kDegraded, service::floodMessage(pert_refused_reported_, dds::topics::kPerturbation));
-  while (auto g = pert_gate_.release(service::gateClock())) {
+  perturbations_.poll();
+  report_.perturbations_refused = perturbations_.refused();
+  while (auto g = perturbations_.release()) {
     const msg::Perturbation& p = *g;
     const std::string err = service::checkPerturbation(p);
     if (!err.empty()) {

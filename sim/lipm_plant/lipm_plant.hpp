@@ -32,7 +32,7 @@
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/writer.hpp"
-#include "common/service/control_gate.hpp"
+#include "common/service/gated_reader.hpp"
 #include "common/lipm/lipm_model.hpp"
 #include "common/scenario/scenario.hpp"
 
@@ -83,9 +83,7 @@ class LipmPlant {
   dds::Writer<msg::GroundTruth> truth_writer_;
   dds::StatusPublisher status_;
   dds::Reader<msg::ComPlan> plan_reader_;
-  dds::Reader<msg::Perturbation> pert_reader_;
-  service::ControlGate<msg::Perturbation> pert_gate_;  // a flood is refused (control_gate.hpp)
-  std::uint64_t pert_refused_reported_ = 0;
+  service::GatedReader<msg::Perturbation> perturbations_;  // a flood is refused (control_gate.hpp)
   dds::Reader<msg::ServiceStatus> status_reader_;
 
   lipm::State x_ = lipm::State::Zero(), y_ = lipm::State::Zero();

@@ -54,7 +54,7 @@ PlantService::PlantService(dds::Participant& participant, PlantServiceOptions op
       truth_writer_(participant, dds::topics::kGroundTruth),
       status_(participant, "walk-plant"),
       command_reader_(participant, dds::topics::kJointCommand, 4096),
-      pert_reader_(participant, dds::topics::kPerturbation, 64),
+      perturbations_(participant, dds::topics::kPerturbation, 64, status_),
       status_reader_(participant, dds::topics::kStatus, 256) {
   plant_.resetToStart();
   const robot::RobotConfig& rc = kin_.config();
@@ -85,13 +85,9 @@ void PlantService::waitForPeers() {
 }
 
 void PlantService::takePerturbations() {
-  dds::Received<msg::Perturbation> arrived;
-  while (pert_reader_.take(arrived))
-    pert_gate_.offer(std::move(arrived.data), service::arrivalTime(arrived.meta.reception_time_ns));
-  report_.perturbations_refused = pert_gate_.counts().refused + pert_reader_.dropped();
-  if (service::floodNews(report_.perturbations_refused, pert_refused_reported_))
-    status_.publishError(dds::status::kDegraded, service::floodMessage(pert_refused_reported_, dds::topics::kPerturbation));
-  while (auto g = pert_gate_.release(service::gateClock())) {
+  perturbations_.poll();
+  report_.perturbations_refused = perturbations_.refused();
+  while (auto g = perturbations_.release()) {
     const msg::Perturbation& p = *g;
     if (seen_perturbations_.count(p.id())) continue;
     std::string err = service::checkPerturbation(p);

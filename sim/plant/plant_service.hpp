@@ -32,7 +32,7 @@
 #include "common/dds/reader.hpp"
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/writer.hpp"
-#include "common/service/control_gate.hpp"
+#include "common/service/gated_reader.hpp"
 #include "sim/plant/plant.hpp"
 #include "common/scenario/scenario.hpp"
 
@@ -109,7 +109,7 @@ class PlantService {
   dds::Writer<msg::GroundTruth> truth_writer_;
   dds::StatusPublisher status_;
   dds::Reader<msg::JointCommand> command_reader_;
-  dds::Reader<msg::Perturbation> pert_reader_;
+  service::GatedReader<msg::Perturbation> perturbations_;  // a flood is refused (control_gate.hpp)
   dds::Reader<msg::ServiceStatus> status_reader_;
 
   JointCommand cmd_;
@@ -117,8 +117,6 @@ class PlantService {
   double held_for_ = 0.0;  ///< [s] the current command has been held (extrapolated) this long
   std::uint64_t drop_state_ = 0;  ///< generator of drop_commands
   std::set<std::uint32_t> seen_perturbations_;
-  service::ControlGate<msg::Perturbation> pert_gate_;  // a flood is refused (control_gate.hpp)
-  std::uint64_t pert_refused_reported_ = 0;
   PlantServiceReport report_;
   msg::PlantState state_msg_;
   msg::GroundTruth truth_msg_;
