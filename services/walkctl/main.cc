@@ -234,11 +234,11 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
       std::cerr << "walkctl " << what << ": a reader of '" << topic << "' matched late and did not acknowledge within "
                 << wait << " s\n";
   }
-  // Then the same sample once more, live, to every reader matched by now. Commands written once
-  // went missing in long soaks (4 of 87 walk commands, 9 of 71 pushes in 30 minutes; a push
-  // missing from the plant and the recording alike although both had acknowledged): a reader
-  // that lost the first copy takes the second. The readers act on a command's id once (walk-planner,
-  // both plants), and the analysers count distinct ids.
+  // Then the same sample once more, live, to every reader matched by now: a reader matched only
+  // during the linger takes it live rather than from the history. The readers act on a command's
+  // id once (walk-planner, both plants), and the analysers count distinct ids. Alone it did not
+  // stop the losses of long soaks (a command was lost whole: README, "Soak"); the wait for every
+  // reading service above did.
   if (!g_stop && writer.write(sample) && !writer.waitForAcknowledgments(ms(wait)))
     std::cerr << "walkctl " << what << ": the readers of '" << topic << "' did not acknowledge the repeat within "
               << wait << " s\n";
