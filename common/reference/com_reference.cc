@@ -70,6 +70,8 @@ void ReferenceParams::validate() const {
   if (!(dt > 0.0 && dt <= 1.0)) throw std::invalid_argument("reference.dt must be in (0, 1] s, got " + std::to_string(dt));
   if (!(blend >= 0.0 && blend <= 1.0))
     throw std::invalid_argument("reference.blend must be in [0, 1], got " + std::to_string(blend));
+  if (!(velocity_blend >= 0.0 && velocity_blend <= 1.0))
+    throw std::invalid_argument("reference.velocity_blend must be in [0, 1], got " + std::to_string(velocity_blend));
   if (!(rest_omega > 0.0 && std::isfinite(rest_omega)))
     throw std::invalid_argument("reference.rest_omega must be finite and > 0 rad/s, got " + std::to_string(rest_omega));
   if (!(offset_time > 0.0 && std::isfinite(offset_time)))
@@ -127,6 +129,10 @@ void ComReferenceGenerator::takePlan(ReferenceState& s, const ComPlan& p, double
   const HorizonSample& h = p.horizon[0];
   s.x += blend * (axisState(h, 0) - s.x);
   s.y += blend * (axisState(h, 1) - s.y);
+  if (blend < 1.0 && params_.velocity_blend > 0.0) {
+    s.x(1) += params_.velocity_blend * (axisState(h, 0)(1) - s.x(1));
+    s.y(1) += params_.velocity_blend * (axisState(h, 1)(1) - s.y(1));
+  }
   s.z = h.position.z();
   s.plan = p;
 }

@@ -75,6 +75,9 @@ void horizonStateAt(const std::vector<HorizonSample>& h, double t, lipm::State& 
 struct ReferenceParams {
   double dt = kPlantPeriod;   ///< [s] one plant tick, the reference's integration step
   double blend = 0.0;         ///< in [0, 1]: on a plan r <- r + blend (horizon[0] - r)
+  /// in [0, 1]: on a plan, the velocity of r (x, y) also moves by velocity_blend times its
+  /// difference from horizon[0]'s (after `blend`); position and acceleration stay r's.
+  double velocity_blend = 0.0;
   double rest_omega = 2.0;    ///< [rad/s] natural frequency of the motion to rest (kResting)
   double offset_time = 0.3;   ///< [s] time constant of the fallback offset's critically damped decay
   /// Throws std::invalid_argument naming the field if a value is out of range.

@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
                  "on each plan the CoM reference restarts from (1 - b) x its own state + b x the plan's horizon[0] "
                  "(default 0: the plans' jerks drive the controller's own cart-table state)")
       ->check(CLI::Range(0.0, 1.0));
+  double velocity_blend = -1.0;
+  app.add_option("--reference-velocity-blend", velocity_blend,
+                 "on each plan the CoM reference's velocity moves by b x its difference from the plan's horizon[0] "
+                 "(the measured velocity), so that the reference takes a push's velocity instead of the servos "
+                 "fighting it (default -1, auto: 0.05 for the adaptive scheme untracked, 0 otherwise)")
+      ->check(CLI::Range(-1.0, 1.0));
   app.add_option("--plan-timeout", o.plan_timeout,
                  "seconds to wait for the first MPC plan (and, with the stabilizer, for a CoM state) before failing")
       ->check(CLI::Range(0.01, 3600.0))
@@ -116,9 +122,14 @@ int main(int argc, char** argv) {
     o.scenario = walk::service::loadScenario(common);
     o.cop_tracking = cop_tracking == "scenario" ? walk::scenario::copTracking(o.scenario.plant)
                                                 : cop_tracking == "on";
-    std::fprintf(stderr, "walk-wbc: CoP tracking %s (--cop-tracking %s, plant.cop_tracking %s, scheme %s)\n",
+    o.reference_velocity_blend =
+        velocity_blend >= 0.0 ? velocity_blend
+                              : walk::wbc::autoVelocityBlend(o.scenario.mpc.scheme, o.cop_tracking);
+    std::fprintf(stderr,
+                 "walk-wbc: CoP tracking %s (--cop-tracking %s, plant.cop_tracking %s, scheme %s), reference "
+                 "velocity blend %g\n",
                  o.cop_tracking ? "on" : "off", cop_tracking.c_str(), o.scenario.plant.cop_tracking.c_str(),
-                 walk::lipm::to_string(o.scenario.mpc.scheme));
+                 walk::lipm::to_string(o.scenario.mpc.scheme), o.reference_velocity_blend);
     walk::dds::Participant participant("walk-wbc", common.domain);
     walk::wbc::WbcService wbc(participant, o);
     walk::service::ServiceLoop loop;

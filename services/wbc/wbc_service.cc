@@ -110,12 +110,17 @@ reference::FallbackSupport cutFootstepPlan(const robot::FootstepPlan& plan, doub
   return s;
 }
 
+double autoVelocityBlend(lipm::Scheme scheme, bool cop_tracking) {
+  return scheme == lipm::Scheme::Adaptive && !cop_tracking ? 0.05 : 0.0;
+}
+
 namespace {
 
 reference::ReferenceParams referenceParams(const WbcServiceOptions& o) {
   reference::ReferenceParams p;
   p.dt = kPlantPeriod;
   p.blend = o.reference_blend;
+  p.velocity_blend = o.reference_velocity_blend;
   p.rest_omega = o.rest_omega;
   return p;
 }
@@ -404,7 +409,8 @@ bool WbcService::step(milliseconds timeout) {
     // With reference_blend 0 the command of an MPC tick does not depend on its plan (the plan's
     // jerk acts from this tick on): the one computed ahead stands once the plan has come, valid,
     // with the same CoM height.
-    if (outcome == reference::Outcome::kPlanTaken && ref_.z == z_before && opt_.reference_blend == 0.0) {
+    if (outcome == reference::Outcome::kPlanTaken && ref_.z == z_before && opt_.reference_blend == 0.0 &&
+        opt_.reference_velocity_blend == 0.0) {
       sendAhead(s, t0);
       return true;
     }
@@ -525,7 +531,8 @@ void WbcService::computeAhead(std::uint64_t k, double t) {
   using M = reference::ReferenceMode;
   const std::uint64_t n = k + 1;
   if (!opt_.pipeline || opt_.settings.stabilizer || (ref_.mode != M::kTracking && ref_.mode != M::kPlanLate) ||
-      (n % static_cast<std::uint64_t>(period_ticks_) == 0 && opt_.reference_blend != 0.0) ||
+      (n % static_cast<std::uint64_t>(period_ticks_) == 0 &&
+       (opt_.reference_blend != 0.0 || opt_.reference_velocity_blend != 0.0)) ||
       steps_reader_.pending() > 0)
     return;
   wbc_.save(ahead_wbc_);

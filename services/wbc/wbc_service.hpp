@@ -62,6 +62,13 @@ struct WbcServiceOptions {
   /// (for the online schemes, the measured state); 0: the controller's own cart-table state
   /// driven by the plans' jerks (the reduced plant's view, which the robot then tracks).
   double reference_blend = 0.0;
+  /// The same for the reference's velocity alone (reference::ReferenceParams::velocity_blend):
+  /// v_r <- v_r + b (v_horizon[0] - v_r) on each plan, position and acceleration kept. With 0 a
+  /// push's velocity never enters the reference: the stiff servos pull the robot back onto the
+  /// pre-push motion, the contact CoP saturates at a sole's edge and the robot rolls over it
+  /// (README, "The fourth scheme on the robot"); the adaptive scheme, which answers the push by
+  /// stepping, wants the reference to take it (autoVelocityBlend).
+  double reference_velocity_blend = 0.0;
   /// Compute the command of tick k+1 right after answering tick k, while the plant steps: it
   /// does not depend on the measured state (the reference is the controller's own) and, with
   /// reference_blend 0, not on tick k+1's plan either (the plan's jerk acts from k+1 on). It is
@@ -104,6 +111,10 @@ std::string toRobotSteps(const std::vector<msg::Footstep>& steps, const char* wh
 /// kept step has landed.
 reference::FallbackSupport cutFootstepPlan(const robot::FootstepPlan& plan, double t,
                                            const Eigen::Vector2d feet_now[2], robot::FootstepPlan& kept);
+
+/// walk-wbc's default reference_velocity_blend: 0.05 for the adaptive scheme without CoP
+/// tracking, 0 otherwise (the paper's schemes unchanged).
+double autoVelocityBlend(lipm::Scheme scheme, bool cop_tracking);
 
 class WbcService {
  public:
