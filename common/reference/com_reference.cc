@@ -72,6 +72,8 @@ void ReferenceParams::validate() const {
     throw std::invalid_argument("reference.blend must be in [0, 1], got " + std::to_string(blend));
   if (!(velocity_blend >= 0.0 && velocity_blend <= 1.0))
     throw std::invalid_argument("reference.velocity_blend must be in [0, 1], got " + std::to_string(velocity_blend));
+  if (velocity_blend_ticks < 1)
+    throw std::invalid_argument("reference.velocity_blend_ticks must be >= 1, got " + std::to_string(velocity_blend_ticks));
   if (!(rest_omega > 0.0 && std::isfinite(rest_omega)))
     throw std::invalid_argument("reference.rest_omega must be finite and > 0 rad/s, got " + std::to_string(rest_omega));
   if (!(offset_time > 0.0 && std::isfinite(offset_time)))
@@ -129,9 +131,12 @@ void ComReferenceGenerator::takePlan(ReferenceState& s, const ComPlan& p, double
   const HorizonSample& h = p.horizon[0];
   s.x += blend * (axisState(h, 0) - s.x);
   s.y += blend * (axisState(h, 1) - s.y);
+  s.velocity_ticks = 0;
   if (blend < 1.0 && params_.velocity_blend > 0.0) {
-    s.x(1) += params_.velocity_blend * (axisState(h, 0)(1) - s.x(1));
-    s.y(1) += params_.velocity_blend * (axisState(h, 1)(1) - s.y(1));
+    const double n = params_.velocity_blend_ticks;
+    s.velocity_step = params_.velocity_blend / n *
+                      Eigen::Vector2d(axisState(h, 0)(1) - s.x(1), axisState(h, 1)(1) - s.y(1));
+    s.velocity_ticks = params_.velocity_blend_ticks;
   }
   s.z = h.position.z();
   s.plan = p;
@@ -161,6 +166,14 @@ void ComReferenceGenerator::advanceOneTick(ReferenceState& s) const {
     const Eigen::Vector2d j = planJerkAt(s.plan, t);
     s.x = lipm::integrate(s.x, j.x(), dt);
     s.y = lipm::integrate(s.y, j.y(), dt);
+    if (s.velocity_ticks > 0) {
+      // velocity_blend's part of this tick, as a constant acceleration over it.
+      s.x(0) += 0.5 * dt * s.velocity_step.x();
+      s.y(0) += 0.5 * dt * s.velocity_step.y();
+      s.x(1) += s.velocity_step.x();
+      s.y(1) += s.velocity_step.y();
+      --s.velocity_ticks;
+    }
     return;
   }
   const auto& h = s.plan.horizon;

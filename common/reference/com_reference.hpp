@@ -76,8 +76,11 @@ struct ReferenceParams {
   double dt = kPlantPeriod;   ///< [s] one plant tick, the reference's integration step
   double blend = 0.0;         ///< in [0, 1]: on a plan r <- r + blend (horizon[0] - r)
   /// in [0, 1]: on a plan, the velocity of r (x, y) also moves by velocity_blend times its
-  /// difference from horizon[0]'s (after `blend`); position and acceleration stay r's.
+  /// difference from horizon[0]'s (after `blend`), in equal parts over the next
+  /// velocity_blend_ticks ticks (a step at once is an acceleration impulse the whole-body
+  /// controller would turn into a CoP spike); the acceleration stays r's.
   double velocity_blend = 0.0;
+  int velocity_blend_ticks = 5;
   double rest_omega = 2.0;    ///< [rad/s] natural frequency of the motion to rest (kResting)
   double offset_time = 0.3;   ///< [s] time constant of the fallback offset's critically damped decay
   /// Throws std::invalid_argument naming the field if a value is out of range.
@@ -110,6 +113,8 @@ struct ReferenceState {
   bool steps_cancelled = false;                  ///< the fallback cancelled steps: plans are ignored
   std::uint64_t fallbacks = 0;                   ///< fallbacks entered
   std::uint64_t late_plans = 0;                  ///< MPC ticks whose plan was late (kPlanLate entered)
+  Eigen::Vector2d velocity_step = Eigen::Vector2d::Zero();  ///< velocity_blend: added per tick (x, y) [m/s]
+  int velocity_ticks = 0;                        ///< velocity_blend: ticks still to add it
 };
 
 /// What drives the reference.

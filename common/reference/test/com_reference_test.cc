@@ -81,6 +81,12 @@ TEST(WbcReferenceGenerator, RejectsBadParameters) {
   p = ReferenceParams();
   p.dt = -1e-3;
   EXPECT_THROW(ComReferenceGenerator{p}, std::invalid_argument);
+  p = ReferenceParams();
+  p.velocity_blend = -0.1;
+  EXPECT_THROW(ComReferenceGenerator{p}, std::invalid_argument);
+  p = ReferenceParams();
+  p.velocity_blend_ticks = 0;
+  EXPECT_THROW(ComReferenceGenerator{p}, std::invalid_argument);
 }
 
 // The first plan starts the reference at its horizon[0]; between plans the reference is the
@@ -123,6 +129,37 @@ TEST(WbcReferenceGenerator, LaterPlansBlendIntoTheReference) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.x(i), (1 - b) * before(i) + b * h0(i), 1e-15) << b;
     EXPECT_DOUBLE_EQ(s.z, 0.75);
     EXPECT_EQ(s.plan.jerk.x(), -4.0);
+  }
+}
+
+// velocity_blend adds that fraction of the velocity's difference from horizon[0]'s (after blend),
+// in equal parts over velocity_blend_ticks ticks: nothing at the plan, all of it 5 ticks later, the
+// acceleration untouched (walk-wbc's adaptive default).
+TEST(WbcReferenceGenerator, VelocityBlendAddsTheVelocityOverTheNextTicks) {
+  for (const double b : {0.0, 0.25}) {
+    ReferenceState s[2];
+    lipm::State at_plan[2][2];
+    for (int k = 0; k < 2; ++k) {
+      ReferenceParams p;
+      p.dt = kDt;
+      p.blend = b;
+      p.velocity_blend = k == 0 ? 0.0 : 0.05;
+      const ComReferenceGenerator g(p);
+      g.update(s[k], Event::planAt(0, planFromJerks(0.0, {{1.0, 2.0}}, {0.005})));
+      g.update(s[k], Event::advanceTo(5));
+      const ComPlan q = planFromJerks(0.005, {{-4.0, 0.5}}, {0.005}, 0.2, 0.1, 0.75);
+      EXPECT_EQ(g.update(s[k], Event::planAt(5, q)), Outcome::kPlanTaken);
+      at_plan[k][0] = s[k].x;
+      at_plan[k][1] = s[k].y;
+      g.update(s[k], Event::advanceTo(12));
+    }
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(at_plan[1][0](i), at_plan[0][0](i)) << b;
+    const double dvx = 0.05 * (0.3 - at_plan[0][0](1)), dvy = 0.05 * (s[0].plan.horizon[0].velocity.y() - at_plan[0][1](1));
+    EXPECT_NEAR(s[1].x(1) - s[0].x(1), dvx, 1e-15) << b;
+    EXPECT_NEAR(s[1].y(1) - s[0].y(1), dvy, 1e-15) << b;
+    EXPECT_EQ(s[1].x(2), s[0].x(2)) << b;
+    // Position: dv/5 per tick as a constant acceleration: dv (7 - 2.5) ms after 5 ticks of 7.
+    EXPECT_NEAR(s[1].x(0) - s[0].x(0), dvx * 0.0045, 1e-15) << b;
   }
 }
 
