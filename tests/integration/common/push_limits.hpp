@@ -22,9 +22,12 @@ namespace walk::testing {
 // and, for adaptive, --base deploy/scenarios/robot-canonical-adaptive.yaml --schemes adaptive
 // (README, "Pushes on the robot" and "The fourth scheme on the robot"): bisection, then every 1%
 // below it survived. Tracking toward +y is not monotonic above its limit (7.0% falls, 7.5%
-// survives), which the 3-point margin above steps over.
+// survives), which the 3-point margin above steps over. Adaptive since walk-wbc's reference takes
+// the measured velocity (README, "The fourth scheme on the robot"): +y 9.0% verified; -y falls at
+// 3.0% and survives 3.5-6.0% (bisection 6.0%, first fall above 6.5%): not monotonic, so -y keeps
+// the 4.0% locked before (2.0% survives, 7.0% falls).
 inline const std::map<std::string, double> kLimitPlusY = {
-    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.050}};
+    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.090}};
 inline const std::map<std::string, double> kLimitMinusY = {
     {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.040}};
 
@@ -34,7 +37,7 @@ inline const std::map<std::string, double> kLimitMinusY = {
 // From the scheme's own capture point at the push time, on ground truth of its unpushed walk `e`
 // (of `scenario`), the limit is omega (xi_max - xi) toward +y and omega (xi - xi_min) toward -y,
 // as a fraction of sqrt(2 g h) (walk-sweep --physical-limits). README: 7.2 / 9.1% (tracking),
-// 7.8 / 8.4% (preview), 9.2 / 7.0% (qp), 21.5 / 10.2% (adaptive). The locked limits must lie
+// 7.8 / 8.4% (preview), 9.2 / 7.0% (qp), 21.9 / 9.9% (adaptive). The locked limits must lie
 // below (the robot's angular momentum can add a little: tracking survived 7.5% toward +y once,
 // above the grid's limit).
 inline void expectLockedLimitsBelowThePhysicalLimit(const std::string& scheme, const std::string& scenario,

@@ -78,16 +78,16 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
   // the whole model's CoP of the motion followed against (1) of the plan. Without it (the
   // uncorrected motion to first order, same run) the swing leg gives 3.0-4.3 cm sagittally; with
-  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.15 cm, y 0.50 / 1.31 / 0.45 / 1.19 cm (tracking /
+  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.05 cm, y 0.50 / 1.31 / 0.45 / 0.96 cm (tracking /
   // preview / qp / adaptive: its lookahead and the feedback on what the lookahead missed;
   // adaptive, whose footsteps move, the feedback alone). Issue 12's goal, 1.5 cm on both axes,
   // for the paper's three schemes; lockstep runs are repeatable (LockstepRunsAreRepeatable), so
   // the others are the README's numbers with 3 mm of margin, not a statistical bound.
   EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.025);
   const std::map<std::string, double> sagittal_max = {
-      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0215}};
+      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0205}};
   const std::map<std::string, double> lateral_max = {
-      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0119}};
+      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0096}};
   EXPECT_LT(e.max_model_cop_vs_lipm_x, sagittal_max.at(scheme) + 0.003);
   EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.003);
   if (scheme != "adaptive") {
@@ -96,12 +96,12 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   }
   EXPECT_LT(e.max_model_cop_vs_lipm, scheme == "adaptive" ? 0.03 : 0.015);
   // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 18.3 /
-  // 8.9 / 23.2 / 9.0 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 2.5 cm). What the CoP inset has
+  // 8.9 / 23.2 / 7.2 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 1.6 cm). What the CoP inset has
   // to absorb; 1 cm and 5 mm of margin.
   const std::map<std::string, double> contact_max = {
-      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.090}};
+      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.072}};
   const std::map<std::string, double> contact_rms = {
-      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.025}};
+      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.016}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // Touchdowns: the estimator's stance (ankle sensors, 10 N) against the ground truth's (10 N on
@@ -691,14 +691,15 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
   std::printf("adaptive: the largest change of a touchdown time %.3f s\n", moved);
   EXPECT_GE(moved, 0.05 - 1e-9) << "the push changed no step time";
   // Every ground-truth touchdown is one of the adapted ones, to the landing's usual earliness
-  // (the stance leg gives under load: 20-55 ms early) or lateness.
+  // (the stance leg gives under load: 20-55 ms early before walk-wbc's reference took the measured
+  // velocity, 47-108 ms early since: README, "The fourth scheme on the robot") or lateness.
   ASSERT_EQ(e.touchdowns.size(), 6u);
   for (const auto& td : e.touchdowns) {
     double best = 1e9;
     for (const auto& s : last.footsteps())
       if (s.side() == (td.foot == 0 ? walk::msg::SIDE_LEFT : walk::msg::SIDE_RIGHT))
         best = std::min(best, std::fabs(s.touchdown_time() - td.truth));
-    EXPECT_LT(best, 0.06) << "touchdown of foot " << td.foot << " at " << td.truth << " s";
+    EXPECT_LT(best, 0.12) << "touchdown of foot " << td.foot << " at " << td.truth << " s";
   }
   EXPECT_EQ(e.touchdowns_missed, 0);
   EXPECT_LE(e.max_touchdown_delay, 0.005);
