@@ -23,13 +23,13 @@ namespace walk::testing {
 // (README, "Pushes on the robot" and "The fourth scheme on the robot"): bisection, then every 1%
 // below it survived. Tracking toward +y is not monotonic above its limit (7.0% falls, 7.5%
 // survives), which the 3-point margin above steps over. Adaptive since walk-wbc's reference takes
-// the measured velocity (README, "The fourth scheme on the robot"): +y 9.0% verified; -y falls at
-// 3.0% and survives 3.5-6.0% (bisection 6.0%, first fall above 6.5%): not monotonic, so -y keeps
-// the 4.0% locked before (2.0% survives, 7.0% falls).
+// the measured velocity (README, "The fourth scheme on the robot"): +y 9.0% verified; -y 6.0% by
+// bisection, not monotonic below it (3.0% falls; 1, 2, 3.5, 4, 5, 6% survive) nor above (6.5%
+// falls, 7.0% survives, 8 and 9% fall), so the locked 6.0% is the bisection's.
 inline const std::map<std::string, double> kLimitPlusY = {
     {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.090}};
 inline const std::map<std::string, double> kLimitMinusY = {
-    {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.040}};
+    {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.060}};
 
 // Physics is the referee of the locked limits (README, "Pushes on the robot"): with its footsteps
 // fixed (and for adaptive with footsteps and timing adapted) no controller brings back a LIPM whose
