@@ -202,8 +202,7 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
       }
     }
     // Also every participant seen whose service reads the topic: its reader may be announced only
-    // once that participant has seen this one (discovery is not symmetric in time), and a command
-    // written before it matched went missing in long soaks (README, "Soak").
+    // once that participant has seen this one (discovery is not symmetric in time).
     const auto expected = [&] { return std::max(writer.discoveredRemoteReaders(), expectedReaders(p, topic)); };
     const auto deadline = std::max(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
     while (writer.matched() < expected() && std::chrono::steady_clock::now() < deadline && !g_stop)
@@ -236,9 +235,9 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
   }
   // Then the same sample once more, live, to every reader matched by now: a reader matched only
   // during the linger takes it live rather than from the history. The readers act on a command's
-  // id once (walk-planner, both plants), and the analysers count distinct ids. Alone it did not
-  // stop the losses of long soaks (a command was lost whole: README, "Soak"); the wait for every
-  // reading service above did.
+  // id once (walk-planner, both plants), and the analysers count distinct ids. Neither this nor
+  // the wait for every reading service above stopped the losses of long soaks: a command can be
+  // lost whole after its readers acknowledged it (README, "Soak").
   if (!g_stop && writer.write(sample) && !writer.waitForAcknowledgments(ms(wait)))
     std::cerr << "walkctl " << what << ": the readers of '" << topic << "' did not acknowledge the repeat within "
               << wait << " s\n";
