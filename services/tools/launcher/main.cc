@@ -268,8 +268,13 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
         // would have to resend while they publish at 1 kHz (README, "Known problems").
         const std::string next = run.path("run-" + std::to_string(++recorder_restarts) + ".mcap");
         launcher::ProcessSpec spec = c.spec;
+        // Over UDP alone: the dead recorder's shared-memory port is still held when the new one
+        // takes the same participant id, and a restart over it discovered nothing at all now and
+        // then (2 of 8 runs of LipmSystem.RecorderKilledMidRun...; over UDP none).
         spec.argv = {spec.argv.front(), "--domain", std::to_string(run.opt.domain), "--out", next, "--live", "--verbose"};
-        spec.argv.insert(spec.argv.end(), run.opt.recorder_args.begin(), run.opt.recorder_args.end());
+        const auto& extra = run.opt.recorder_args;
+        if (std::find(extra.begin(), extra.end(), "--udp-only") == extra.end()) spec.argv.push_back("--udp-only");
+        spec.argv.insert(spec.argv.end(), extra.begin(), extra.end());
         if (run.opt.realtime && topo.rt_priority > 0)
           spec.argv.insert(spec.argv.end(), {"--rt-priority", std::to_string(topo.rt_priority - 10)});
         std::fprintf(stderr, "walk-launch: RECORDER RESTART: %s (pid %d) died (%s); recording to %s\n",
