@@ -5,7 +5,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(walk_dds
-  options.cc participant.cc endpoint.cc types.cc raw.cc discovery_monitor.cc status_publisher.cc naming.cc
+  options.cc participant.cc endpoint.cc trace.cc types.cc raw.cc discovery_monitor.cc status_publisher.cc naming.cc
   domain_lock.cc)
 walk_warnings(walk_dds)
 target_include_directories(walk_dds PUBLIC ${PROJECT_SOURCE_DIR})

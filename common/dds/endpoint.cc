@@ -1,6 +1,7 @@
 #include "common/dds/endpoint.hpp"
 
 #include "common/dds/naming.hpp"
+#include "common/dds/trace.hpp"
 
 #include <chrono>
 #include <mutex>
@@ -11,6 +12,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -54,7 +56,12 @@ double ownedDeadlineOverride(const Participant& participant) {
 
 // ---------------------------------------------------------------------------------------------
 
-struct WriterBase::Impl {
+struct WriterBase::Impl : public fdds::DataWriterListener {
+  std::string topic;
+  void on_publication_matched(fdds::DataWriter* w, const fdds::PublicationMatchedStatus& st) override {
+    trace(topic, "writer " + text(w->guid()) + (st.current_count_change > 0 ? " matched reader " : " unmatched reader ") +
+                     text(st.last_subscription_handle) + ", now " + std::to_string(st.current_count));
+  }
   Participant* participant = nullptr;
   fdds::DataWriter* writer = nullptr;
 };
@@ -88,7 +95,10 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
     if (const double d = ownedDeadlineOverride(participant); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   // ROS 2 readers are SHARED: a writer they must match cannot be EXCLUSIVE (no hot standby then).
   if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
-  impl_->writer = pub->create_datawriter(t, qos, nullptr, fdds::StatusMask::none());
+  impl_->topic = topic;
+  const bool tr = traced(topic);
+  impl_->writer = pub->create_datawriter(t, qos, tr ? impl_.get() : nullptr,
+                                         tr ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");
   }
@@ -121,7 +131,9 @@ WriterBase::~WriterBase() {
 }
 
 bool WriterBase::write(const void* sample) {
-  return impl_->writer->write(const_cast<void*>(sample));
+  const bool ok = impl_->writer->write(const_cast<void*>(sample));
+  if (traced(topic_)) trace(topic_, "writer " + text(impl_->writer->guid()) + " wrote, " + (ok ? "ok" : "FAILED"));
+  return ok;
 }
 
 int WriterBase::matched() const {
@@ -160,9 +172,27 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   fdds::DataReader* reader = nullptr;
   SampleSink* sink = nullptr;
 
+  std::string topic;
+  bool traced = false;
+
+  void on_subscription_matched(fdds::DataReader* r, const fdds::SubscriptionMatchedStatus& st) override {
+    trace(topic, "reader " + text(r->guid()) + (st.current_count_change > 0 ? " matched writer " : " unmatched writer ") +
+                     text(st.last_publication_handle) + ", now " + std::to_string(st.current_count));
+  }
+  void on_sample_lost(fdds::DataReader* r, const fdds::SampleLostStatus& st) override {
+    trace(topic, "reader " + text(r->guid()) + " SAMPLE LOST, total " + std::to_string(st.total_count));
+  }
+  void on_sample_rejected(fdds::DataReader* r, const fdds::SampleRejectedStatus& st) override {
+    trace(topic, "reader " + text(r->guid()) + " SAMPLE REJECTED, total " + std::to_string(st.total_count));
+  }
+
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(sink->scratch(), &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (traced)
+        trace(topic, "reader " + text(r->guid()) + " took " + text(info.sample_identity.writer_guid()) + " #" +
+                         std::to_string(info.sample_identity.sequence_number().to64long()) +
+                         (info.valid_data ? "" : " (no data)"));
       if (!info.valid_data) continue;
       SampleMeta meta;
       meta.source_time_ns = info.source_timestamp.to_ns();
@@ -205,7 +235,11 @@ ReaderBase::ReaderBase(Participant& participant, const std::string& topic, const
   if (kind == TopicKind::kOwnedState && !ov.set)
     if (const double d = ownedDeadlineOverride(participant); d > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(d);
   if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
-  impl_->reader = sub->create_datareader(t, qos, impl_.get(), fdds::StatusMask::data_available());
+  impl_->topic = topic;
+  impl_->traced = traced(topic);
+  auto mask = fdds::StatusMask::data_available();
+  if (impl_->traced) mask << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost() << fdds::StatusMask::sample_rejected();
+  impl_->reader = sub->create_datareader(t, qos, impl_.get(), mask);
   if (impl_->reader == nullptr) {
     throw std::runtime_error("walk_dds: cannot create reader on '" + topic + "' (type '" + type_name + "')");
   }

@@ -1,6 +1,7 @@
 #include "common/dds/participant.hpp"
 
 #include "common/dds/naming.hpp"
+#include "common/dds/trace.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -152,6 +153,12 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
   void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
     std::lock_guard<std::mutex> lock(mutex);
     const std::string guid = toString(info.info.m_guid);
+    if (detail::traced("participants"))
+      detail::trace("participants", name + " " + toString(participant->guid()) + ": " +
+                                        (info.status == frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ? "discovered "
+                                         : info.status == frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT ? "changed "
+                                                                                                                   : "gone ") +
+                                        info.info.m_participantName.to_string() + " " + guid);
     switch (info.status) {
       case frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
       case frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT: {

@@ -32,6 +32,19 @@
           <transport_id>walk_shm</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- Every participant announces itself every 0.25 s (Fast DDS: 3 s). On loopback without
+             multicast a participant that joins a running system may hear of the others only
+             from their periodic announcements: walkctl saw the last of 7 services 0.07-2.6 s
+             after its start (15 tries beside a soak), and a walkctl that lived 2-3 s came and
+             went without the recorder matching its writer (3 of 17 pushes missing from a
+             10-minute soak's recording). The lease (how long a silent participant stays known)
+             is Fast DDS's default. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>20</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

@@ -156,7 +156,8 @@ void Planner::reportFlood() {
 }
 
 void Planner::apply(const msg::WalkCommand& cmd) {
-  // A command is acted on once: walkctl writes each twice (a reader may lose one copy).
+  // A command is acted on once, however often it arrives (a tool that repeats it, a writer's kept
+  // history delivered again after a re-match).
   const auto seen_end = applied_ids_.begin() + static_cast<std::ptrdiff_t>(std::min(next_applied_, applied_ids_.size()));
   if (std::find(applied_ids_.begin(), seen_end, cmd.id()) != seen_end) return;
   applied_ids_[next_applied_++ % applied_ids_.size()] = cmd.id();

@@ -19,6 +19,7 @@
 #include "common/dds/raw.hpp"
 #include "common/dds/reader.hpp"
 #include "common/dds/topics.hpp"
+#include "common/dds/trace.hpp"
 #include "common/dds/writer.hpp"
 #include "services/walkctl/walkctl.hpp"
 
@@ -39,6 +40,17 @@ std::uint32_t freshId() {
       0x7FFFFFFF);
 }
 
+/// walkctl's participant: UDP on loopback, no shared memory. A new participant takes the lowest
+/// free participant id, so every walkctl of a running system takes the same one and opens the
+/// same shared-memory port as the walkctl before it. Fast DDS 2.9.1 (Debian 12) then may drop and
+/// recreate that port's segment while the running services still write to the one they mapped
+/// (eProsima/Fast-DDS#4728, fixed after 2.9): they discover walkctl through the multicast
+/// announcements but nothing they send it arrives, so it matches none of their endpoints, or only
+/// some. Seen in a soak: after a while every `walkctl status` saw no service, and a walk command
+/// reached the planner but not the recorder, whose writer side never matched it. UDP ports are
+/// the kernel's and are not left behind.
+dds::ParticipantOptions ctlOptions(int domain) { return dds::optionsFromEnvironment(domain, true); }
+
 void checkSeconds(const char* name, double v) {
   if (!std::isfinite(v) || v < 0.0 || v > 3600.0) {
     throw std::invalid_argument(std::string(name) + ": expected seconds in [0, 3600], got " + std::to_string(v));
@@ -47,7 +59,7 @@ void checkSeconds(const char* name, double v) {
 
 int cmdTopics(int domain, double wait) {
   checkSeconds("--wait", wait);
-  dds::Participant p("walkctl", domain);
+  dds::Participant p("walkctl", ctlOptions(domain));
   dds::DiscoveryMonitor monitor(p);
   std::this_thread::sleep_for(ms(wait));
   const auto topics = monitor.topics();
@@ -80,7 +92,7 @@ bool echoReadsHistory(const std::string& topic, bool history) {
 int cmdEcho(int domain, const std::string& topic, int count, double timeout, bool history) {
   if (count < 0) throw std::invalid_argument("--count: expected an integer >= 0 (0: no limit), got " + std::to_string(count));
   checkSeconds("--timeout", timeout);
-  dds::Participant p("walkctl", domain);
+  dds::Participant p("walkctl", ctlOptions(domain));
   dds::DiscoveryMonitor monitor(p);
   const auto deadline = std::chrono::steady_clock::now() + (timeout > 0 ? ms(timeout) : std::chrono::hours(24 * 365));
   auto remaining = [&] {
@@ -140,7 +152,7 @@ int cmdEcho(int domain, const std::string& topic, int count, double timeout, boo
 
 int cmdStatus(int domain, double wait) {
   checkSeconds("--wait", wait);
-  dds::Participant p("walkctl", domain);
+  dds::Participant p("walkctl", ctlOptions(domain));
   dds::Reader<walk::msg::ServiceStatus> reader(p, dds::topics::kStatus);
   std::map<std::string, walk::msg::ServiceStatus> latest;
   const auto deadline = std::chrono::steady_clock::now() + ms(wait);
@@ -176,7 +188,7 @@ int expectedReaders(const dds::Participant& p, const std::string& topic) {
 template <class T>
 int publishAndWait(int domain, const char* topic, const T& sample, double wait, const char* what) {
   checkSeconds("--wait", wait);
-  dds::Participant p("walkctl", domain);
+  dds::Participant p("walkctl", ctlOptions(domain));
   dds::Writer<T> writer(p, topic);
   if (!writer.waitForMatched(1, ms(wait))) {
     std::cerr << "walkctl " << what << ": no reader of '" << topic << "' matched within " << wait
@@ -184,13 +196,14 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
     return 2;
   }
   // The first reader to match may be a recorder. Wait until discovery has settled (the set of
-  // participants seen has not changed for 0.5 s, 2 s with DDS Security, where each participant is
+  // participants seen has not changed for 0.75 s, three of every participant's announcement
+  // periods (deploy/qos/walk_qos.xml), 2 s with DDS Security, where each participant is
   // seen only once authenticated, one after the other), then until the writer has matched every
   // reader discovery announced (with security each side finishes its own token exchange, so a
   // reader can be known well before it is matched). At most --wait seconds in all.
   {
     const auto until = std::chrono::steady_clock::now() + ms(wait);
-    const auto settle = std::chrono::milliseconds(p.securityIdentity().empty() ? 500 : 2000);
+    const auto settle = std::chrono::milliseconds(p.securityIdentity().empty() ? 750 : 2000);
     std::size_t n = p.participants().size();
     auto stable_since = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() < until && std::chrono::steady_clock::now() - stable_since < settle) {
@@ -211,6 +224,11 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
       std::cerr << "walkctl " << what << ": warning: '" << topic << "' matched " << writer.matched() << " of "
                 << expected() << " readers expected (discovered readers, services seen that read it) within " << wait
                 << " s; writing anyway\n";
+  }
+  if (dds::detail::traced("participants")) {
+    std::string seen;
+    for (const auto& d : p.participants()) seen += " " + d.name;
+    dds::detail::trace("participants", std::string("walkctl ") + what + " writes, having seen" + seen);
   }
   if (!writer.write(sample)) {
     std::cerr << "walkctl " << what << ": write on '" << topic << "' failed\n";
@@ -233,14 +251,6 @@ int publishAndWait(int domain, const char* topic, const T& sample, double wait, 
       std::cerr << "walkctl " << what << ": a reader of '" << topic << "' matched late and did not acknowledge within "
                 << wait << " s\n";
   }
-  // Then the same sample once more, live, to every reader matched by now: a reader matched only
-  // during the linger takes it live rather than from the history. The readers act on a command's
-  // id once (walk-planner, both plants), and the analysers count distinct ids. Neither this nor
-  // the wait for every reading service above stopped the losses of long soaks: a command can be
-  // lost whole after its readers acknowledged it (README, "Soak").
-  if (!g_stop && writer.write(sample) && !writer.waitForAcknowledgments(ms(wait)))
-    std::cerr << "walkctl " << what << ": the readers of '" << topic << "' did not acknowledge the repeat within "
-              << wait << " s\n";
   std::cout << nlohmann::json(sample).dump() << std::endl;
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <netinet/in.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -90,15 +91,24 @@ Child startChild(const ProcessSpec& spec, const std::string& log_path) {
   return c;
 }
 
+namespace {
+double cpuSeconds(const rusage& ru) {
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+}  // namespace
+
 int reapOne(std::vector<Child>& children) {
   for (std::size_t i = 0; i < children.size(); ++i) {
     auto& c = children[i];
     if (c.exited || c.pid <= 0) continue;
     int st = 0;
-    const pid_t r = waitpid(c.pid, &st, WNOHANG);
+    rusage ru{};
+    const pid_t r = wait4(c.pid, &st, WNOHANG, &ru);
     if (r == c.pid) {
       c.exited = true;
       c.status = st;
+      c.cpu_s = cpuSeconds(ru);
       return static_cast<int>(i);
     }
   }
@@ -123,9 +133,11 @@ void stopChildren(std::vector<Child>& children, double grace_s) {
   for (auto& c : children) {
     if (c.exited || c.pid <= 0) continue;
     int st = 0;
-    if (waitpid(c.pid, &st, 0) == c.pid) {
+    rusage ru{};
+    if (wait4(c.pid, &st, 0, &ru) == c.pid) {
       c.exited = true;
       c.status = st;
+      c.cpu_s = cpuSeconds(ru);
     }
   }
 }

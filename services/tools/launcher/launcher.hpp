@@ -28,6 +28,7 @@ struct Child {
   pid_t pid = -1;
   bool exited = false;
   int status = 0;                 ///< waitpid status
+  double cpu_s = -1.0;            ///< user + system CPU time of the process once reaped [s], else -1
   std::string describe() const;   ///< "exit code 0", "killed by signal 9 (Killed)"
   bool clean() const;             ///< exited with code 0
 };

@@ -337,7 +337,9 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
       const bool was_tolerated = std::find(tolerated.begin(), tolerated.end(), c.spec.name) != tolerated.end();
       const bool ok = c.clean() || was_tolerated ||
                       (rc != 0 && c.exited && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGTERM);
-      std::fprintf(stderr, "walk-launch: %-16s pid %-7d %s\n", c.spec.name.c_str(), c.pid, c.describe().c_str());
+      std::fprintf(stderr, "walk-launch: %-16s pid %-7d %s", c.spec.name.c_str(), c.pid, c.describe().c_str());
+      if (c.cpu_s >= 0) std::fprintf(stderr, ", %.2f CPU s", c.cpu_s);
+      std::fprintf(stderr, "\n");
       if (!ok && rc == 0) {
         rc = 3;
         failure = c.spec.name + " (pid " + std::to_string(c.pid) + ") ended badly: " + c.describe();

@@ -139,7 +139,7 @@ wait "$L"; RC=$?
 # a writer, so a walkctl that leaves quickly may be gone before it is recorded: at most that one.
 grep -qE "(^|[^0-9])1 perturbations applied" "$WORK/walk/logs/walk-lipm-plant.log" \
   || fail "plant: expected exactly 1 perturbation applied: $(tail -n 3 "$WORK/walk/logs/walk-lipm-plant.log")"
-# walkctl writes each command twice (a reader may lose one copy): distinct ids count.
+# Distinct ids count (a writer's kept history can deliver a sample again).
 "$BIN/walk-report" "$WORK"/walk/*.mcap --csv "$WORK/walk-csv" > /dev/null 2>&1 || fail "walk-report on the recording"
 python3 - "$WORK/walk-csv/injector_perturbation.csv" <<'PY' || fail "recording: more than the authorized push"
 import csv, os, sys
