@@ -154,7 +154,8 @@ struct Participant::Impl : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> lock(mutex);
     const std::string guid = toString(info.info.m_guid);
     if (detail::traced("participants"))
-      detail::trace("participants", name + " " + toString(participant->guid()) + ": " +
+      // Not this participant's GUID: the first callbacks come before create_participant returns.
+      detail::trace("participants", name + ": " +
                                         (info.status == frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ? "discovered "
                                          : info.status == frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT ? "changed "
                                                                                                                    : "gone ") +

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # DDS Security end to end (deploy/security/make-security.sh, walk-launch --secure).
 #   run_test.sh walk     SOURCE_DIR BIN_DIR WORK_DIR   the secure canonical walk survives, complete
-#   run_test.sh intruder SOURCE_DIR BIN_DIR WORK_DIR   during a secure real-time walk: no
+#   run_test.sh intruder SOURCE_DIR BIN_DIR WORK_DIR   during a secure walk (lockstep paced by the
+#       clock, so that it lasts and a loaded machine cannot make it miss a tick): no
 #       credentials, credentials from another CA, and a valid identity without the permission
 #       all fail to read plant/state or to push; an authorized walkctl can (the control)
 set -u
@@ -60,10 +61,13 @@ walk_reserve_domain || fail "no free DDS domain"
 # The canonical walk, then standing until 30 s: a secure discovery on a loaded machine can take
 # longer than the walk's 10 s before the authorized push is written (it was then acknowledged by a
 # plant already past its last tick, and never applied).
-sed 's/^duration: .*/duration: 30.0/; s/^name: .*/name: canonical-qp-long/' "$SCEN" > "$WORK/long.yaml"
+# The preview scheme: qp's cost is the jerk alone, and standing for 20 s its CoM drifts off the
+# feet (README, "Soak"; in real time this walk used to be let off as a missed-deadline fall).
+sed 's/^duration: .*/duration: 30.0/; s/^name: .*/name: canonical-preview-long/' \
+  "$SRC/deploy/scenarios/canonical-preview.yaml" > "$WORK/long.yaml"
 grep -q '^duration: 30.0' "$WORK/long.yaml" || fail "could not lengthen $SCEN"
 SCEN="$WORK/long.yaml"
-"$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --realtime \
+"$BIN/walk-launch" "$SCEN" --bin "$BIN" --out "$WORK/walk" --secure --security-dir "$WORK/sec" --plant-arg=--pace \
   --domain "$DOMAIN" --timeout 90 > "$WORK/walk.txt" 2>&1 &
 L=$!; PIDS+=("$L")
 # Up to 150 s: walk-launch starts a secure run again when Fast DDS 2.9.1 left a pair unmatched
@@ -118,9 +122,8 @@ if kill -0 "$PLANT" 2>/dev/null && command -v gdb >/dev/null; then
   gdb -p "$PLANT" -batch -ex "thread apply all bt 15" > "$WORK/plant-stuck-threads.txt" 2>&1
 fi
 wait "$L"; RC=$?
-# Real time under DDS Security on a loaded machine may miss deadlines and lose the walk (exit 4,
-# covered by security_walk in lockstep); every process must still end cleanly (not 3).
-[ $RC = 0 ] || [ $RC = 4 ] || fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
+# The paced lockstep walk survives whatever the load, intruders or not.
+[ $RC = 0 ] || fail "secure walk exit $RC: $(grep -v '^{' "$WORK/walk.txt" | tail -n 20)"
 
 [ $R1 = 3 ] && grep -q "no writer on 'plant/state'" "$WORK/anon-echo.txt" \
   || fail "no credentials: echo plant/state exit $R1 (expected 3, no writer): $(head -c 600 "$WORK/anon-echo.txt")"

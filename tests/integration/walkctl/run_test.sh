@@ -55,7 +55,8 @@ timeout 20 "$BIN/walkctl" topics --domain "$DOMAIN" --wait 3 > "$WORK/topics.txt
 grep -qE "^system/status +walk::msg::ServiceStatus +1 " "$WORK/topics.txt" || fail "topics: $(cat "$WORK/topics.txt")"
 kill -INT "$REC"; wait "$REC" || fail "recorder exit $?"
 
-# 5. echo on a running walk (the reduced plant in real time, 1 tick per ms) starts from the newest
+# 5. echo on a running walk (the reduced plant in lockstep paced by the clock, at most 1 tick per
+#    ms, so a loaded machine slows it but cannot make it miss a tick) starts from the newest
 #    sample; --history replays the writer's 5000-sample history first. The live tick is bracketed
 #    by the plant's own status (published every 200 ms) read before and after each echo.
 ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
@@ -67,7 +68,7 @@ duration: 30.0
 mpc: {scheme: qp}
 walk: {steps: 6, start_time: 2.5, end_time: 30.0}
 YAML
-"$BIN/walk-launch" "$WORK/long-walk.yaml" --domain "$DOMAIN" --realtime --no-record \
+"$BIN/walk-launch" "$WORK/long-walk.yaml" --domain "$DOMAIN" --plant-arg=--pace --no-record \
   --out "$WORK/rt" > "$WORK/rt.log" 2>&1 &
 LAUNCH=$!; PIDS+=("$LAUNCH")
 plant_tick() {
