@@ -148,10 +148,12 @@ wctl() {
 plant_time() {  # the plant's time [s] from its latest status
   wctl status --wait 0.6 2>/dev/null | awk -v n="$PLANT_NAME" '$1 == n && $2 == "running" {print $4}'
 }
-plan_summary() {  # plan_id and end of the last single support of the plan in force
+plan_summary() {  # plan_id and end of the last single support of the plan in force (nothing once the run is over)
   wctl echo planner/footstep_plan --count 1 --timeout 10 2>/dev/null | python3 -c '
 import json, sys
-p = json.loads(sys.stdin.readline())
+line = sys.stdin.readline()
+if not line.strip(): sys.exit(1)
+p = json.loads(line)
 ss = [ph["t_end"] for ph in p["phases"] if ph["stance"] != 2]
 print(p["plan_id"], max(ss) if ss else 0.0)'
 }
@@ -276,9 +278,9 @@ try:
 except ValueError:
     pass
 recorded = dict(summary.get("messages", {}))
-# walkctl writes each command twice (services/walkctl: a reader may lose one copy); a command is
-# recorded if one of its copies is: distinct ids (each type's first CDR field) read straight from
-# the recording's records (walk-report would decode every stream of a 2.5 GB recording).
+# A command is recorded if one copy of it is (a writer's kept history can deliver it again):
+# distinct ids (each type's first CDR field) read straight from the recording's records
+# (walk-report would decode every stream of a 2.5 GB recording).
 import mmap, struct
 def recorded_ids(path, topics):
     out = {t: set() for t in topics}
