@@ -58,6 +58,7 @@ double ownedDeadlineOverride(const Participant& participant) {
 
 struct WriterBase::Impl : public fdds::DataWriterListener {
   std::string topic;
+  bool traced = false;  // WALK_DDS_TRACE names the topic: read once, write() is in the 1 kHz loops
   void on_publication_matched(fdds::DataWriter* w, const fdds::PublicationMatchedStatus& st) override {
     trace(topic, "writer " + text(w->guid()) + (st.current_count_change > 0 ? " matched reader " : " unmatched reader ") +
                      text(st.last_subscription_handle) + ", now " + std::to_string(st.current_count));
@@ -96,9 +97,9 @@ WriterBase::WriterBase(Participant& participant, const std::string& topic, const
   // ROS 2 readers are SHARED: a writer they must match cannot be EXCLUSIVE (no hot standby then).
   if (naming() == Naming::kRos2) qos.ownership().kind = fdds::SHARED_OWNERSHIP_QOS;
   impl_->topic = topic;
-  const bool tr = traced(topic);
-  impl_->writer = pub->create_datawriter(t, qos, tr ? impl_.get() : nullptr,
-                                         tr ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none());
+  impl_->traced = traced(topic);
+  impl_->writer = pub->create_datawriter(t, qos, impl_->traced ? impl_.get() : nullptr,
+                                         impl_->traced ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("walk_dds: cannot create writer on '" + topic + "'");
   }
@@ -132,7 +133,7 @@ WriterBase::~WriterBase() {
 
 bool WriterBase::write(const void* sample) {
   const bool ok = impl_->writer->write(const_cast<void*>(sample));
-  if (traced(topic_)) trace(topic_, "writer " + text(impl_->writer->guid()) + " wrote, " + (ok ? "ok" : "FAILED"));
+  if (impl_->traced) trace(topic_, "writer " + text(impl_->writer->guid()) + " wrote, " + (ok ? "ok" : "FAILED"));
   return ok;
 }
 
