@@ -12,7 +12,8 @@ StatusPublisher::StatusPublisher(Participant& participant, std::string who)
 bool StatusPublisher::publish(const std::string& state, std::uint64_t tick, double time, double latency_us) {
   walk::msg::ServiceStatus s;
   s.who(who_);
-  s.state(state);
+  if (state == status::kReady || state == status::kRunning) served_ = true;
+  s.state(state == status::kDegraded && !served_ ? std::string(status::kStarting) : state);
   s.last_error(last_error_);
   s.tick(tick);
   s.time(time);

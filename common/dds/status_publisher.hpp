@@ -21,6 +21,13 @@ inline constexpr const char* kFailed = "failed";
 
 /// One service's status writer (TRANSIENT_LOCAL, KEEP_LAST 1: late joiners see the latest).
 /// Fills who and pid; keeps the last error until a new one is given.
+///
+/// The states go starting -> ready -> running | degraded -> done | failed: "degraded" is never
+/// published before "ready" (a degraded before it goes out as "starting", with its last_error),
+/// so a reader that sees only the latest sample (KEEP_LAST 1, a late match) may take
+/// "degraded" for "ready and serving": a service that said ready and, a moment later, degraded
+/// (walk-mpc counting a flood of malformed samples from before its start) otherwise replaced
+/// its "ready" before its peers had it, and they waited for it until their startup timeout.
 class StatusPublisher {
  public:
   /// Setup-only.
@@ -38,6 +45,7 @@ class StatusPublisher {
   Writer<walk::msg::ServiceStatus> writer_;
   std::string who_;
   std::string last_error_;
+  bool served_ = false;  ///< ready or running published
 };
 
 }  // namespace walk::dds

@@ -32,7 +32,10 @@ void waitForPeers(const std::string& who, dds::Reader<msg::ServiceStatus>& statu
   while (!missing.empty()) {
     msg::ServiceStatus s;
     while (status.take(s)) {
-      if (s.state() == dds::status::kReady || s.state() == dds::status::kRunning) missing.erase(s.who());
+      // Degraded is published only after ready (StatusPublisher), and may have replaced it.
+      if (s.state() == dds::status::kReady || s.state() == dds::status::kRunning ||
+          s.state() == dds::status::kDegraded)
+        missing.erase(s.who());
       if (s.state() == dds::status::kFailed)
         throw std::runtime_error("peer " + s.who() + " failed before the start: " + s.last_error());
     }

@@ -46,7 +46,8 @@ class FlowControl {
   int timeouts_ = 0;        ///< 0.5 s waits that timed out
 };
 
-/// Before tick 0 of a plant: waits until every service of `require` said ready (or running) on
+/// Before tick 0 of a plant: waits until every service of `require` said ready (or running, or
+/// degraded, which StatusPublisher publishes only after ready) on
 /// `status`, then requireMatchedReaders(5 s) for each writer of `writers`. Throws
 /// std::runtime_error if a peer reports failed, a stop is requested, or `require` is not ready
 /// within `timeout_s`, naming the missing services.

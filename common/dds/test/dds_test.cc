@@ -430,6 +430,7 @@ TEST(WriterReader, LateJoinerGetsLatestStatusOfEachService) {
   StatusPublisher sb(b, "svc_b");
   sa.publish(status::kStarting);
   sa.publish(status::kReady, 5, 0.005);
+  sb.publish(status::kRunning, 6, 0.006);
   sb.publishError(status::kDegraded, "late input", 7, 0.007);
   Participant c("late", domain);
   Reader<walk::msg::ServiceStatus> reader(c, topics::kStatus);

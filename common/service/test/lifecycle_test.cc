@@ -14,6 +14,7 @@
 #include "common/dds/status_publisher.hpp"
 #include "common/dds/topics.hpp"
 #include "common/service/lifecycle.hpp"
+#include "common/service/matching.hpp"
 #include "common/service/process.hpp"
 #include "tests/support/test_domain.hpp"
 
@@ -117,6 +118,40 @@ TEST_F(Lifecycle, PublishFailureLeavesACleanBodyAlone) {
   status_->publish(dds::status::kDone);
   const Seen seen = statesOf(*reader_, "walk-test", dds::status::kDone);
   EXPECT_EQ(std::count(seen.states.begin(), seen.states.end(), std::string(dds::status::kFailed)), 0);
+}
+
+// A service is degraded only once it has been ready: a degraded before "ready" goes out as
+// "starting" with its error, after it as "degraded".
+TEST_F(Lifecycle, DegradedBeforeReadyGoesOutAsStartingWithItsError) {
+  status_->publishError(dds::status::kDegraded, "footstep plan 3 rejected");
+  Seen seen = statesOf(*reader_, "walk-test", dds::status::kStarting);
+  ASSERT_EQ(seen.states, std::vector<std::string>{dds::status::kStarting});
+  EXPECT_EQ(seen.last_error, "footstep plan 3 rejected");
+  status_->publish(dds::status::kReady);
+  status_->publishError(dds::status::kDegraded, "12 malformed samples refused");
+  seen = statesOf(*reader_, "walk-test", dds::status::kDegraded);
+  EXPECT_EQ(seen.states, (std::vector<std::string>{dds::status::kReady, dds::status::kDegraded}));
+  EXPECT_EQ(seen.last_error, "12 malformed samples refused");
+}
+
+// A plant that joins late sees only a service's latest status (KEEP_LAST 1). A service that said
+// ready and then degraded (walk-mpc under a flood of malformed samples from before its start) is
+// ready for it; one that only said degraded before its ready (published as starting) is not.
+TEST_F(Lifecycle, APeerSeenLateAsDegradedIsReadyOnlyIfItWasReady) {
+  dds::StatusPublisher early(*pub_, "walk-early");
+  early.publishError(dds::status::kDegraded, "not ready yet");
+  status_->publish(dds::status::kReady);
+  status_->publishError(dds::status::kDegraded, "1 malformed estimator/com_state samples refused");
+  ASSERT_EQ(statesOf(*reader_, "walk-test", dds::status::kDegraded).states.back(), dds::status::kDegraded);
+  dds::Participant late("late-plant", domain_);
+  dds::Reader<msg::ServiceStatus> status(late, dds::topics::kStatus, 64);
+  EXPECT_NO_THROW(waitForPeers("late-plant", status, {"walk-test"}, 5.0, {}));
+  try {
+    waitForPeers("late-plant", status, {"walk-early"}, 1.0, {});
+    ADD_FAILURE() << "a peer that never said ready was taken as ready";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("peers not ready after 1 s: walk-early"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
