@@ -126,7 +126,8 @@ int runProcess(const std::vector<std::string>& argv, const std::string& log, con
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-// One run through walk-launch; returns its exit code (0 survived, 4 did not survive).
+// One run through walk-launch, without walk-viz (no one watches a sweep's runs; it cost a robot
+// run 9% of its CPU time); returns its exit code (0 survived, 4 did not survive).
 int runOnce(const std::string& bin, const scenario::Scenario& sc, const std::string& dir, double timeout) {
   fs::create_directories(dir);
   const std::string path = dir + "/scenario.yaml";
@@ -134,7 +135,8 @@ int runOnce(const std::string& bin, const scenario::Scenario& sc, const std::str
     std::ofstream f(path);
     f << scenario::toYaml(sc);
   }
-  return runProcess({bin + "/walk-launch", path, "--out", dir, "--bin", bin, "--timeout", std::to_string(timeout)},
+  return runProcess({bin + "/walk-launch", path, "--out", dir, "--bin", bin, "--timeout", std::to_string(timeout),
+                     "--viz", "off"},
                     dir + "/launch.txt");
 }
 

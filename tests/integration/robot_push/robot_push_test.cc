@@ -43,7 +43,8 @@ int launch(const std::string& scheme, double fraction, int direction, const std:
     std::ofstream f(path);
     f << walk::scenario::toYaml(sc);
   }
-  const auto r = walk::testing::run({kSrc + "/deploy/launch.sh", path, "--out", dir.string()}, 300,
+  // Without walk-viz, which only draws (robot_system_test's launch()).
+  const auto r = walk::testing::run({kSrc + "/deploy/launch.sh", path, "--out", dir.string(), "--viz", "off"}, 300,
                                     (dir / "launch.txt").string());
   EXPECT_FALSE(r.timed_out) << r.output;
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;

@@ -39,10 +39,13 @@ std::string outDir(const std::string& name) {
 }
 
 // Runs deploy/scenarios/`scenario` through deploy/launch.sh into `out`, `args` after (hard timeout;
-// launch.sh stops what it started).
+// launch.sh stops what it started). Without walk-viz (--viz off): it only draws the walk, and its
+// reader of every state stream cost a lockstep walk 9% of its CPU time (README, "Speed"); the
+// Foxglove and viz tests run it.
 walk::testing::RunResult launch(const std::string& scenario, const std::string& out,
                                 const std::vector<std::string>& args = {}) {
-  std::vector<std::string> argv{kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/" + scenario, "--out", out};
+  std::vector<std::string> argv{kSrc + "/deploy/launch.sh", kSrc + "/deploy/scenarios/" + scenario, "--out", out,
+                                "--viz", "off"};
   argv.insert(argv.end(), args.begin(), args.end());
   return run(argv, 240, out + "/launch.txt");
 }
@@ -338,7 +341,8 @@ TEST(RobotSystem, LockstepWaitsForAStoppedMpc) {
   ASSERT_FALSE(r0.timed_out) << r0.output;
   ASSERT_EQ(r0.exit_code, 0) << r0.output;
   const std::string out = outDir("robot-mpc-stopped-1");
-  auto proc = walk::testing::start({kSrc + "/deploy/launch.sh", scenario, "--out", out}, out + "/launch.txt");
+  auto proc = walk::testing::start({kSrc + "/deploy/launch.sh", scenario, "--out", out, "--viz", "off"},
+                                   out + "/launch.txt");
   const int mpc = walk::testing::waitForPid(out + "/pids.txt", "walk-mpc", 60);
   ASSERT_GT(mpc, 0) << walk::testing::readFile(out + "/launch.txt");
   // Once the walk is under way (the launcher's progress line for 2 s of plant time).
@@ -526,25 +530,13 @@ TEST(RobotSystem, PushLimitsAgreeWithThePhysicalLimit) {
   ASSERT_TRUE(std::isfinite(xi_max)) << js.dump().substr(0, 400);
   const double omega = js.at("omega").get<double>();
   const double unit = js.at("unit_speed").get<double>();
-  // The robot's capture point at 2.5 s, unpushed.
-  const auto base = launch("robot-canonical-tracking.yaml", out + "/base");
-  ASSERT_EQ(base.exit_code, 0) << base.output;
-  const auto b = walk::sim::evaluateRobotRecording(out + "/base/run.mcap");
-  ASSERT_GT(b.ticks.size(), 2500u);
-  const auto& t = b.ticks[2500];
-  ASSERT_NEAR(t.t, 2.5, 1e-9);
-  const double xi = t.com.y() + t.com_vel.y() / omega;
-  const double limit = omega * (xi_max - xi) / unit;
-  std::printf("robot (tracking) capture point at 2.5 s %.4f m, xi_max %.4f m: physical limit toward +y %.2f%% of its "
-              "mass (walk-sweep: 6.5%%)\n", xi, xi_max, 100 * limit);
-  EXPECT_GT(limit, 0.065) << "the sweep's limit beats physics";
   const auto pushed = [&](double fraction, const std::string& name) {
     std::ofstream f(out + "/" + name + ".yaml");
     f << walk::testing::readFile(kSrc + "/deploy/scenarios/robot-canonical-tracking.yaml")
       << "push: {fraction: " << fraction << ", time: 2.5, direction: 1, model: impulse, drop_height: 0.5, "
       << "duration: 0.01}\n";
     f.close();
-    const auto r = run({kSrc + "/deploy/launch.sh", out + "/" + name + ".yaml", "--out", out + "/" + name}, 240,
+    const auto r = run({kSrc + "/deploy/launch.sh", out + "/" + name + ".yaml", "--out", out + "/" + name, "--viz", "off"}, 240,
                        out + "/" + name + ".txt");
     // A fall is a verdict (exit 4), a failed run is not: a run that did not complete cannot stand
     // for a fall.
@@ -556,6 +548,17 @@ TEST(RobotSystem, PushLimitsAgreeWithThePhysicalLimit) {
   };
   const auto at_sweep = pushed(0.065, "sweep-limit");
   EXPECT_TRUE(at_sweep.survived) << at_sweep.reason;
+  // The robot's capture point at 2.5 s, unpushed: the state of tick 2500, which the plant publishes
+  // before the step that applies the push (a lockstep run is repeatable to the bit:
+  // LockstepRunsAreRepeatable; the walk before the push does not know of it).
+  ASSERT_GT(at_sweep.ticks.size(), 2500u);
+  const auto& t = at_sweep.ticks[2500];
+  ASSERT_NEAR(t.t, 2.5, 1e-9);
+  const double xi = t.com.y() + t.com_vel.y() / omega;
+  const double limit = omega * (xi_max - xi) / unit;
+  std::printf("robot (tracking) capture point at 2.5 s %.4f m, xi_max %.4f m: physical limit toward +y %.2f%% of its "
+              "mass (walk-sweep: 6.5%%)\n", xi, xi_max, 100 * limit);
+  EXPECT_GT(limit, 0.065) << "the sweep's limit beats physics";
   const auto beyond = pushed(1.3 * limit, "beyond");
   EXPECT_FALSE(beyond.survived) << "survived " << 130 * limit << "% toward +y, 1.3 times the physical limit";
 }
