@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
                  "SCHED_FIFO priority 1..99 with locked memory, so that a loaded machine cannot starve the recording "
                  "(default 0: normal scheduling; walk-launch --realtime sets it below the 1 kHz chain's)")
       ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", rt.cpu, "pin the process to this CPU (default -1: no pinning)")->check(CLI::Range(-1, 1023));
   CLI11_PARSE(app, argc, argv);
   cfg.no_shm = udp_only;
   cfg.profile = walk::recorder::parseProfile(profile);
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (rt.priority > 0) {
+  if (rt.priority > 0 || rt.cpu >= 0) {
     const auto got = walk::service::applyRealtime(rt);
     std::istringstream lines(got.warnings);
     for (std::string line; std::getline(lines, line);) std::cerr << "walk-recorder: warning: " << line << std::endl;

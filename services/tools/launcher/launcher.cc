@@ -22,6 +22,10 @@
 
 namespace walk::launcher {
 
+double Child::livedSeconds() const {
+  return std::chrono::duration<double>((exited ? died : std::chrono::steady_clock::now()) - started).count();
+}
+
 std::string Child::describe() const {
   if (!exited) return "running";
   if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
@@ -88,6 +92,7 @@ Child startChild(const ProcessSpec& spec, const std::string& log_path) {
   }
   ::close(fd);
   c.pid = pid;
+  c.started = std::chrono::steady_clock::now();
   return c;
 }
 
@@ -109,6 +114,7 @@ int reapOne(std::vector<Child>& children) {
       c.exited = true;
       c.status = st;
       c.cpu_s = cpuSeconds(ru);
+      c.died = std::chrono::steady_clock::now();
       return static_cast<int>(i);
     }
   }
@@ -138,6 +144,7 @@ void stopChildren(std::vector<Child>& children, double grace_s) {
       c.exited = true;
       c.status = st;
       c.cpu_s = cpuSeconds(ru);
+      c.died = std::chrono::steady_clock::now();
     }
   }
 }

@@ -5,6 +5,7 @@
 // SIGKILL after a grace period) and removes stale Fast DDS shared-memory segments.
 
 #include <map>
+#include <chrono>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -29,6 +30,9 @@ struct Child {
   bool exited = false;
   int status = 0;                 ///< waitpid status
   double cpu_s = -1.0;            ///< user + system CPU time of the process once reaped [s], else -1
+  std::chrono::steady_clock::time_point started{};  ///< when startChild forked it
+  std::chrono::steady_clock::time_point died{};     ///< when it was reaped
+  double livedSeconds() const;    ///< from its start to now (to its death once reaped) [s]
   std::string describe() const;   ///< "exit code 0", "killed by signal 9 (Killed)"
   bool clean() const;             ///< exited with code 0
 };

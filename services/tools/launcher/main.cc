@@ -260,7 +260,9 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
     const int i = launcher::reapOne(children);
     if (i >= 0) {
       auto& c = children[static_cast<std::size_t>(i)];
-      const auto action = launcher::onDeath(c.spec.role, c.clean(), otherMpcAlive(children, c), topo.robot, rc != 0);
+      const double lived = c.livedSeconds();
+      const auto action =
+          launcher::onDeath(c.spec.role, c.clean(), otherMpcAlive(children, c), topo.robot, rc != 0, lived);
       if (action == launcher::OnDeath::Finish) break;
       if (action == launcher::OnDeath::Restart) {
         // What the dead recorder wrote reads back up to its last flush; the new one records from
@@ -309,6 +311,8 @@ int runOnce(RunContext& run, dds::Participant& participant, dds::Reader<msg::Ser
         continue;
       }
       failure = c.spec.name + " (pid " + std::to_string(c.pid) + ") died: " + c.describe();
+      if (c.spec.role == launcher::Role::Recorder)
+        failure += ", " + std::to_string(lived).substr(0, 4) + " s after its start: not restarted";
       rc = 3;
       break;
     }

@@ -152,12 +152,12 @@ const char* toString(OnDeath d) {
   return "?";
 }
 
-OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool run_failing) {
+OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool run_failing, double lived_s) {
   if (role == Role::Plant) return clean_exit ? OnDeath::Finish : OnDeath::FailRun;
   if (role == Role::Mpc && partner_alive) return OnDeath::FailOver;
   if (run_failing) return OnDeath::FailRun;
   switch (role) {
-    case Role::Recorder: return OnDeath::Restart;
+    case Role::Recorder: return lived_s < kRestartMinLife ? OnDeath::FailRun : OnDeath::Restart;
     case Role::Planner:
     case Role::Injector:
     case Role::Bridge: return OnDeath::Degrade;

@@ -69,7 +69,9 @@ const char* toString(OnDeath d);
 ///
 ///   role        clean exit     any other death
 ///   plant       Finish         FailRun
-///   recorder    Restart        Restart
+///   recorder    Restart        Restart        FailRun if it lived less than kRestartMinLife:
+///                                             a recorder that cannot start (a bad argument, a
+///                                             folder it cannot write) fails the same way again
 ///   planner     Degrade        Degrade        its footstep plan is TRANSIENT_LOCAL, in force
 ///   injector    Degrade        Degrade        its push request likewise
 ///   mpc         FailOver if the other MPC lives, else Degrade on the robot (the controller
@@ -77,7 +79,11 @@ const char* toString(OnDeath d);
 ///   bridge      Degrade        Degrade        walk-foxglove-bridge only reads: the walk goes on
 ///   others      FailRun        FailRun
 ///
-/// `run_failing`: the run is already failing (then nothing is restarted or degraded).
-OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool run_failing);
+/// `run_failing`: the run is already failing (then nothing is restarted or degraded). `lived_s`:
+/// how long the process ran [s].
+OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool run_failing, double lived_s);
+
+/// A recorder that dies sooner after its start is not restarted [s].
+inline constexpr double kRestartMinLife = 1.0;
 
 }  // namespace walk::launcher

@@ -15,6 +15,7 @@ namespace {
 using walk::launcher::LaunchOptions;
 using walk::launcher::makeTopology;
 using walk::launcher::OnDeath;
+using walk::launcher::kRestartMinLife;
 using walk::launcher::onDeath;
 using walk::launcher::ProcessSpec;
 using walk::launcher::Role;
@@ -201,25 +202,28 @@ TEST(Topology, FoxgloveBridgeIsStartedOnlyWhenAskedListensOnLoopbackAndIsNotWait
 
 TEST(Supervision, TheTableOfDeaths) {
   const bool clean = true, dirty = false, partner = true, alone = false, robot = true, lipm = false;
-  EXPECT_EQ(onDeath(Role::Plant, clean, alone, robot, false), OnDeath::Finish);
-  EXPECT_EQ(onDeath(Role::Plant, dirty, alone, robot, false), OnDeath::FailRun);
-  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, lipm, false), OnDeath::Restart);
-  EXPECT_EQ(onDeath(Role::Recorder, clean, alone, robot, false), OnDeath::Restart);
+  EXPECT_EQ(onDeath(Role::Plant, clean, alone, robot, false, 10.0), OnDeath::Finish);
+  EXPECT_EQ(onDeath(Role::Plant, dirty, alone, robot, false, 10.0), OnDeath::FailRun);
+  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, lipm, false, 10.0), OnDeath::Restart);
+  EXPECT_EQ(onDeath(Role::Recorder, clean, alone, robot, false, 10.0), OnDeath::Restart);
+  // A recorder that dies right after its start (a bad argument) would die again: the run fails.
+  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, robot, false, 0.5 * kRestartMinLife), OnDeath::FailRun);
+  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, robot, false, kRestartMinLife), OnDeath::Restart);
   for (const Role r : {Role::Planner, Role::Injector})
-    EXPECT_EQ(onDeath(r, dirty, alone, lipm, false), OnDeath::Degrade) << toString(r);
-  EXPECT_EQ(onDeath(Role::Mpc, dirty, partner, lipm, false), OnDeath::FailOver);
-  EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, robot, false), OnDeath::Degrade);  // the controller rests
-  EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, lipm, false), OnDeath::FailRun);   // nothing holds the LIPM
+    EXPECT_EQ(onDeath(r, dirty, alone, lipm, false, 10.0), OnDeath::Degrade) << toString(r);
+  EXPECT_EQ(onDeath(Role::Mpc, dirty, partner, lipm, false, 10.0), OnDeath::FailOver);
+  EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, robot, false, 10.0), OnDeath::Degrade);  // the controller rests
+  EXPECT_EQ(onDeath(Role::Mpc, dirty, alone, lipm, false, 10.0), OnDeath::FailRun);   // nothing holds the LIPM
   // The Foxglove bridge only reads: the walk goes on without it, on either plant.
-  EXPECT_EQ(onDeath(Role::Bridge, dirty, alone, robot, false), OnDeath::Degrade);
-  EXPECT_EQ(onDeath(Role::Bridge, clean, alone, lipm, false), OnDeath::Degrade);
+  EXPECT_EQ(onDeath(Role::Bridge, dirty, alone, robot, false, 10.0), OnDeath::Degrade);
+  EXPECT_EQ(onDeath(Role::Bridge, clean, alone, lipm, false, 10.0), OnDeath::Degrade);
   for (const Role r : {Role::Estimator, Role::Controller, Role::Viz, Role::Tool}) {
-    EXPECT_EQ(onDeath(r, dirty, alone, robot, false), OnDeath::FailRun) << toString(r);
-    EXPECT_EQ(onDeath(r, clean, alone, robot, false), OnDeath::FailRun) << toString(r);  // early exit
+    EXPECT_EQ(onDeath(r, dirty, alone, robot, false, 10.0), OnDeath::FailRun) << toString(r);
+    EXPECT_EQ(onDeath(r, clean, alone, robot, false, 10.0), OnDeath::FailRun) << toString(r);  // early exit
   }
   // A run that is already failing restarts and degrades nothing.
-  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, robot, true), OnDeath::FailRun);
-  EXPECT_EQ(onDeath(Role::Planner, dirty, alone, robot, true), OnDeath::FailRun);
+  EXPECT_EQ(onDeath(Role::Recorder, dirty, alone, robot, true, 10.0), OnDeath::FailRun);
+  EXPECT_EQ(onDeath(Role::Planner, dirty, alone, robot, true, 10.0), OnDeath::FailRun);
 }
 
 // --secure's folder reaches every child through its environment (the launcher sets no variable
