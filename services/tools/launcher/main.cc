@@ -19,6 +19,8 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
+#include <string>
 #include <thread>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +33,7 @@
 #include "common/dds/topics.hpp"
 #include "common/scenario/scenario.hpp"
 #include "common/service/process.hpp"
+#include "common/service/realtime.hpp"
 #include "services/tools/launcher/evaluate.hpp"
 #include "services/tools/launcher/launcher.hpp"
 #include "services/tools/launcher/topology.hpp"
@@ -532,6 +535,26 @@ int main(int argc, char** argv) {
     if (describe) {
       std::printf("%s", launcher::describe(sc, topo).c_str());
       return 0;
+    }
+    if (realtime && topo.rt_priority > 0 && evaluate_only.empty()) {
+      // walk-launch reads every service's status: starved beside CPU hogs, it held the chain up
+      // too (topology.cc). Its children inherit this until they set their own priority.
+      service::RealtimeOptions self;
+      self.priority = std::max(1, topo.rt_priority - launcher::kBelowChain);
+      self.lock_memory = false;
+      const service::RealtimeResult got = service::applyRealtime(self);
+      std::istringstream lines(got.warnings);
+      for (std::string line; std::getline(lines, line);) std::fprintf(stderr, "walk-launch: warning: %s\n", line.c_str());
+      std::fprintf(stderr, "walk-launch: %s\n", service::describe(self, got).c_str());
+      std::ifstream throttle("/proc/sys/kernel/sched_rt_runtime_us");
+      long runtime_us = -1;
+      if (throttle >> runtime_us && runtime_us >= 0)
+        std::fprintf(stderr,
+                     "walk-launch: warning: Linux's real-time throttling is on (kernel.sched_rt_runtime_us = %ld): "
+                     "when the SCHED_FIFO processes of a core use that much of a second, all of them stop for the "
+                     "rest of it (50 ms stalls, late commands); real-time deployments switch it off (sysctl "
+                     "kernel.sched_rt_runtime_us=-1)\n",
+                     runtime_us);
     }
     if (evaluate_only.empty()) requireFoxglovePortFree(lo);
     fs::create_directories(fs::path(out) / "logs");

@@ -29,9 +29,13 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   const std::string dom = std::to_string(o.domain);
   const std::string& scen = o.scenario_path;
   // Real time: the chain that answers each tick under SCHED_FIFO, the processes a tick waits on
-  // later at lower priorities (plant P, controller P-1, estimator P-2, MPC P-3, recorder P-10).
+  // later at lower priorities (plant P, controller P-1, estimator P-2, MPC P-3, recorder P-10),
+  // and every other process below them (planner, injector, walk-viz: P-20, at least 1). Left at
+  // normal scheduling beside CPU hogs, those starved, and the chain stalled on them: walk-estimator
+  // 335 ms after tick 0 and 40-80 ms at random moments, with nice-19 hogs never (README, "Real
+  // time on a loaded machine").
   const auto priority = [&](ProcessSpec& sp, int below) {
-    if (fifo) sp.argv.insert(sp.argv.end(), {"--rt-priority", std::to_string(t.rt_priority - below)});
+    if (fifo) sp.argv.insert(sp.argv.end(), {"--rt-priority", std::to_string(std::max(1, t.rt_priority - below))});
   };
   const auto add = [&](std::vector<std::string>& argv, const std::vector<std::string>& extra) {
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -52,6 +56,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
     t.require += ",walk-recorder";
   }
   P.push_back({"walk-planner", {exe("walk-planner"), "--domain", dom, "--scenario", scen}, Role::Planner, {}});
+  priority(P.back(), kBelowChain);
   P.push_back({"walk-estimator", {exe("walk-estimator"), "--domain", dom, "--scenario", scen}, Role::Estimator, {}});
   if (o.realtime) P.back().argv.push_back("--realtime");
   priority(P.back(), 2);
@@ -72,6 +77,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   }
   if (sc.push.push.fraction > 0) {
     P.push_back({"walk-injector", {exe("walk-injector"), "--domain", dom, "--scenario", scen}, Role::Injector, {}});
+    priority(P.back(), kBelowChain);
     t.require += ",walk-injector";
   }
   if (t.robot) {
@@ -91,6 +97,7 @@ Topology makeTopology(const scenario::Scenario& sc, const LaunchOptions& o) {
   // the run from tick 0.
   if (o.viz == "on" || (o.viz == "auto" && t.robot)) {
     P.push_back({"walk-viz", {exe("walk-viz"), "--domain", dom, "--scenario", scen}, Role::Viz, {}});
+    priority(P.back(), kBelowChain);
     t.require += ",walk-viz";
   }
   // The Foxglove bridge only reads (state streams BEST_EFFORT) and joins a running system: not

@@ -83,6 +83,11 @@ const char* toString(OnDeath d);
 /// how long the process ran [s].
 OnDeath onDeath(Role role, bool clean_exit, bool partner_alive, bool robot, bool run_failing, double lived_s);
 
+/// Under SCHED_FIFO, how far below the plant's priority the processes outside the 1 kHz chain run
+/// (walk-planner, walk-injector, walk-viz, and walk-launch itself with what it starts that takes
+/// no priority of its own, the Foxglove bridge).
+inline constexpr int kBelowChain = 20;
+
 /// A recorder that dies sooner after its start is not restarted [s].
 inline constexpr double kRestartMinLife = 1.0;
 

@@ -15,6 +15,7 @@ namespace {
 using walk::launcher::LaunchOptions;
 using walk::launcher::makeTopology;
 using walk::launcher::OnDeath;
+using walk::launcher::kBelowChain;
 using walk::launcher::kRestartMinLife;
 using walk::launcher::onDeath;
 using walk::launcher::ProcessSpec;
@@ -125,7 +126,12 @@ TEST(Topology, ReducedPlantRealTimeRunsTheChainUnderFifoByRank) {
   EXPECT_EQ(arg(find(t, "walk-estimator"), "--rt-priority"), "78");
   EXPECT_EQ(arg(find(t, "walk-mpc"), "--rt-priority"), "77");
   EXPECT_EQ(arg(find(t, "walk-recorder"), "--rt-priority"), "70");
-  EXPECT_FALSE(has(find(t, "walk-planner"), "--rt-priority"));
+  // Outside the chain, below it: starved at normal scheduling beside CPU hogs, the planner held the
+  // chain up (README, "Real time on a loaded machine").
+  EXPECT_EQ(arg(find(t, "walk-planner"), "--rt-priority"), std::to_string(80 - kBelowChain));
+  o.rt_priority = 15;
+  EXPECT_EQ(arg(find(makeTopology(sc, o), "walk-planner"), "--rt-priority"), "1");  // at least 1
+  o.rt_priority = -1;
   EXPECT_EQ(t.env.at("WALK_DDS_SPIN_US"), "0");
   EXPECT_EQ(t.expect.find("wbc/joint_command"), std::string::npos);
   EXPECT_EQ(t.expect.find("wbc/diagnostics"), std::string::npos);
