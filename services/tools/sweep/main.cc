@@ -127,7 +127,7 @@ int runProcess(const std::vector<std::string>& argv, const std::string& log, con
 }
 
 // One run through walk-launch, without walk-viz (no one watches a sweep's runs; it cost a robot
-// run 9% of its CPU time); returns its exit code (0 survived, 4 did not survive).
+// run 12% of its CPU time); returns its exit code (0 survived, 4 did not survive).
 int runOnce(const std::string& bin, const scenario::Scenario& sc, const std::string& dir, double timeout) {
   fs::create_directories(dir);
   const std::string path = dir + "/scenario.yaml";

@@ -40,7 +40,7 @@ std::string outDir(const std::string& name) {
 
 // Runs deploy/scenarios/`scenario` through deploy/launch.sh into `out`, `args` after (hard timeout;
 // launch.sh stops what it started). Without walk-viz (--viz off): it only draws the walk, and its
-// reader of every state stream cost a lockstep walk 9% of its CPU time (README, "Speed"); the
+// reader of every state stream cost a lockstep walk 12% of its CPU time (README, "Speed"); the
 // Foxglove and viz tests run it.
 walk::testing::RunResult launch(const std::string& scenario, const std::string& out,
                                 const std::vector<std::string>& args = {}) {
