@@ -30,7 +30,7 @@ RULES=(
   "walk-plant|$S $GT $ST|$JC $PT $CP $ST"
   "walk-lipm-plant|$S $GT $ST|$JC $PT $CP $ST"
   "walk-estimator|$CS $ST|$S $FP $ST"
-  "walk-planner|$FP $ST|$WC $CP $ST"
+  "walk-planner|$FP $ST|$WC $CS $ST"
   "walk-mpc|$CP $ST|$CS $FP $ST"
   "walk-mpc-standby|$CP $ST|$CS $FP $ST"
   "walk-wbc|$JC $WD $ST|$CP $CS $S $FP $ST"

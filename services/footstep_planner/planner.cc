@@ -113,7 +113,7 @@ lipm::SupportSchedule trimPast(const lipm::SupportSchedule& s, double cut) {
 Planner::Planner(dds::Participant& participant, const scenario::Scenario& sc)
     : sc_(sc),
       cmd_reader_(participant, dds::topics::kWalkCommand, 16),
-      time_reader_(participant, dds::topics::kComPlan, 8),
+      com_reader_(participant, dds::topics::kComState, 8),
       plan_writer_(participant, dds::topics::kFootstepPlan),
       status_(participant, "walk-planner") {}
 
@@ -127,7 +127,7 @@ void Planner::publish(const lipm::SupportSchedule& s, const lipm::WalkParams& w)
 void Planner::publishInitial() { publish(lipm::makeWalk(sc_.walk), sc_.walk); }
 
 void Planner::step(std::chrono::milliseconds timeout) {
-  if (auto c = time_reader_.latest()) {
+  if (auto c = com_reader_.latest()) {
     now_ = c->time();
     tick_ = c->tick();
   }

@@ -3,9 +3,7 @@
 //
 // Topics
 //   reads   walk/command           WalkCommand   on change
-//           mpc/com_plan           ComPlan       for the current time (its tick and time: 200 Hz,
-//                                                 where estimator/com_state's 1 kHz cost a robot
-//                                                 walk 5% of its CPU time for nothing more)
+//           estimator/com_state    ComState      for the current time
 //   writes  planner/footstep_plan  FootstepPlan  TRANSIENT_LOCAL: late joiners get the latest
 //           system/status          ServiceStatus
 //
@@ -61,7 +59,7 @@ class Planner {
   void reportFlood();
   scenario::Scenario sc_;
   dds::Reader<msg::WalkCommand> cmd_reader_;
-  dds::Reader<msg::ComPlan> time_reader_;
+  dds::Reader<msg::ComState> com_reader_;
   dds::Writer<msg::FootstepPlan> plan_writer_;
   dds::StatusPublisher status_;
   service::ControlGate<msg::WalkCommand> gate_;
