@@ -65,11 +65,9 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
 
 void applyRealtimeOptions(const std::string& who, const CommonOptions& o) {
   if (o.realtime.priority == 0 && o.realtime.cpu < 0) return;
-  const RealtimeResult r = applyRealtime(o.realtime);
-  std::istringstream lines(r.warnings);
-  for (std::string line; std::getline(lines, line);) std::cerr << who << ": warning: " << line << std::endl;
-  std::cerr << who << ": " << describe(o.realtime, r) << std::endl;
+  applyAndReportRealtime(who, o.realtime);
 }
+
 
 scenario::Scenario loadScenario(const CommonOptions& o) {
   if (o.scenario.empty()) return scenario::Scenario{};

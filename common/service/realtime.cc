@@ -1,5 +1,8 @@
 #include "common/service/realtime.hpp"
 
+#include <iostream>
+#include <sstream>
+
 #include <sched.h>
 #include <sys/mman.h>
 
@@ -51,6 +54,13 @@ std::string describe(const RealtimeOptions& o, const RealtimeResult& r) {
   if (r.locked) s += ", memory locked";
   if (r.pinned) s += ", CPU " + std::to_string(o.cpu);
   return s;
+}
+
+void applyAndReportRealtime(const std::string& who, const RealtimeOptions& o) {
+  const RealtimeResult r = applyRealtime(o);
+  std::istringstream lines(r.warnings);
+  for (std::string line; std::getline(lines, line);) std::cerr << who << ": warning: " << line << std::endl;
+  std::cerr << who << ": " << describe(o, r) << std::endl;
 }
 
 }  // namespace walk::service

@@ -32,4 +32,7 @@ RealtimeResult applyRealtime(const RealtimeOptions& o);
 /// "SCHED_FIFO 80, memory locked, CPU 1" or "normal scheduling": for logs.
 std::string describe(const RealtimeOptions& o, const RealtimeResult& r);
 
+/// applyRealtime(o), then its warnings and what it obtained on stderr, each line "who: ...".
+void applyAndReportRealtime(const std::string& who, const RealtimeOptions& o);
+
 }  // namespace walk::service

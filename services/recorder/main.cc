@@ -55,10 +55,7 @@ int main(int argc, char** argv) {
   }
 
   if (rt.priority > 0 || rt.cpu >= 0) {
-    const auto got = walk::service::applyRealtime(rt);
-    std::istringstream lines(got.warnings);
-    for (std::string line; std::getline(lines, line);) std::cerr << "walk-recorder: warning: " << line << std::endl;
-    std::cerr << "walk-recorder: " << walk::service::describe(rt, got) << std::endl;
+    walk::service::applyAndReportRealtime("walk-recorder", rt);
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

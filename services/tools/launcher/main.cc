@@ -542,10 +542,7 @@ int main(int argc, char** argv) {
       service::RealtimeOptions self;
       self.priority = std::max(1, topo.rt_priority - launcher::kBelowChain);
       self.lock_memory = false;
-      const service::RealtimeResult got = service::applyRealtime(self);
-      std::istringstream lines(got.warnings);
-      for (std::string line; std::getline(lines, line);) std::fprintf(stderr, "walk-launch: warning: %s\n", line.c_str());
-      std::fprintf(stderr, "walk-launch: %s\n", service::describe(self, got).c_str());
+      service::applyAndReportRealtime("walk-launch", self);
       std::ifstream throttle("/proc/sys/kernel/sched_rt_runtime_us");
       long runtime_us = -1;
       if (throttle >> runtime_us && runtime_us >= 0)
