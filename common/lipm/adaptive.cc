@@ -391,6 +391,12 @@ void AdaptiveMpc::step(std::int64_t tick, const State& xs, const State& ys, Outp
   if (!have_ || tick < 0) return;
   const double t = static_cast<double>(tick) * p_.control_period;
   const int S = plan_.steps;
+  // A touchdown the sensors saw before its time (senseContact): the single support ends now.
+  if (sensing_ && both_down_ && plan_.current_step < S && t > plan_.liftoff + 0.5 * plan_.single_support &&
+      t < plan_.touchdown() - 1e-9) {
+    plan_.single_support = t - plan_.liftoff;
+    ++early_touchdowns_;
+  }
   // Touchdowns that are due: the foot lands where the plan put it.
   while (plan_.current_step < S && t >= plan_.touchdown() - 1e-9) {
     const auto c = static_cast<std::size_t>(plan_.current_step);

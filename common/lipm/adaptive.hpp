@@ -100,6 +100,19 @@ class AdaptiveMpc {
   /// footholds and the jerks for the next control period.
   void step(std::int64_t tick, const State& xs, const State& ys, Output& out);
 
+  /// Real-time safe. What the sensors say before the next step(): both feet on the ground
+  /// (ComState.stance == 2, the ankle forces on the robot). When the walk is in single support
+  /// and at least half of it has passed, the next step() lands the swing foot then, at its chosen
+  /// foothold, instead of at the planned touchdown (an early touchdown: the double support starts
+  /// when the foot carries load, not when the plan said). Off until called: the LIPM and the
+  /// reduced plant's estimator report the nominal schedule, which the adapted timing leaves.
+  void senseContact(bool both_feet_down) {
+    sensing_ = true;
+    both_down_ = both_feet_down;
+  }
+  /// How many touchdowns came before their planned time (senseContact).
+  int earlyTouchdowns() const { return early_touchdowns_; }
+
   /// Real-time safe. The true support (the feet themselves) in force at time t >= the last
   /// step()'s time, on the current plan.
   Box supportAt(double t) const;
@@ -147,6 +160,8 @@ class AdaptiveMpc {
   std::vector<std::array<double, 2>> landed_;   ///< per step taken: its lift-off and touchdown times
   double T0_ = 0;
   double last_jx_ = 0, last_jy_ = 0;
+  bool sensing_ = false, both_down_ = false;
+  int early_touchdowns_ = 0;
 };
 
 }  // namespace walk::lipm

@@ -134,6 +134,11 @@ class Mpc {
   const Eigen::VectorXd& lastUb(Axis a) const;
   /// Adaptive only (else nullptr): the adapted plan, its support and footholds.
   const AdaptiveMpc* adaptive() const { return adaptive_.get(); }
+  /// Adaptive only (no effect otherwise), real-time safe: the sensed contacts before the next
+  /// step() (AdaptiveMpc::senseContact: an early touchdown ends the single support).
+  void senseContact(bool both_feet_down) {
+    if (adaptive_) adaptive_->senseContact(both_feet_down);
+  }
 
  private:
   struct QpAxis;

@@ -1,3 +1,4 @@
+#include <cstdio>
 #include "common/robot/wbc.hpp"
 
 #include <algorithm>
@@ -102,14 +103,22 @@ FootTarget SwingReplan::at(double t) const {
   x.at(t, f.position.x(), f.velocity.x(), f.acceleration.x());
   y.at(t, f.position.y(), f.velocity.y(), f.acceleration.y());
   yaw.at(t, f.yaw, f.yaw_rate, f.yaw_acceleration);
+  if (settle) {
+    z.at(t, f.position.z(), f.velocity.z(), f.acceleration.z());
+    f.in_contact = true;
+    return f;
+  }
   double s = 0, ds = 0, dds = 0;
   phase.at(t, s, ds, dds);
   s = std::clamp(s, 0.0, 1.0);
   const double w = s * (1 - s), dw = 1 - 2 * s;
   const double b = 64 * w * w * w, db = 192 * w * w * dw, ddb = 384 * w * dw * dw - 384 * w * w;
-  f.position.z() = height * b;
-  f.velocity.z() = height * db * ds;
-  f.acceleration.z() = height * (ddb * ds * ds + db * dds);
+  const double sig = s * s * s * (10 - 15 * s + 6 * s * s), dsig = 30 * w * w, ddsig = 60 * w * dw;
+  const double dz = z1 - z0;
+  const double zs = dsig * dz + height * db, zss = ddsig * dz + height * ddb;  // d/ds, d2/ds2
+  f.position.z() = z0 + sig * dz + height * b;
+  f.velocity.z() = zs * ds;
+  f.acceleration.z() = zss * ds * ds + zs * dds;
   f.in_contact = t >= t1;
   return f;
 }
@@ -211,6 +220,8 @@ void WholeBodyController::reset(const Eigen::VectorXd& q) {
   swing_turn_[0].setZero();
   swing_turn_[1].setZero();
   replan_[0].active = replan_[1].active = false;
+  ground_z_ = 0.0;
+  ground_found_ = false;
 }
 
 bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cutoff) {
@@ -231,6 +242,12 @@ bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cuto
   FootstepPlan& old = replan_old_;
   old.steps = plan_.steps;   // same sizes once sized: no allocation
   plan_.steps = plan.steps;
+  // What has happened stays: a step that has landed keeps where and when (landOnContact may
+  // have landed it before the time the new plan still has).
+  for (std::size_t i = 0; i < plan_.steps.size(); ++i) {
+    if (old.steps[i].touchdown_time <= t) plan_.steps[i] = old.steps[i];
+    else if (ground_found_) plan_.steps[i].position.z() = ground_z_;
+  }
   for (int s = 0; s < 2; ++s) {
     if (swing[s] < 0) continue;
     const auto i = static_cast<std::size_t>(swing[s]);
@@ -259,13 +276,74 @@ bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cuto
     r.t0 = t;
     r.t1 = f.touchdown_time;
     r.height = settings_.swing_height;
+    // The lift-off's height: the foot's last landing before this step (or where it started).
+    r.z0 = initial_[s].z();
+    for (std::size_t j = 0; j < i; ++j)
+      if (static_cast<int>(old.steps[j].side) == s) r.z0 = old.steps[j].position.z();
+    r.z1 = f.position.z();
     r.x = Quintic::between(t, r.t1, c.position.x(), c.velocity.x(), c.acceleration.x(), f.position.x(), 0, 0);
     r.y = Quintic::between(t, r.t1, c.position.y(), c.velocity.y(), c.acceleration.y(), f.position.y(), 0, 0);
     r.yaw = Quintic::between(t, r.t1, c.yaw, c.yaw_rate, c.yaw_acceleration, f.yaw, 0, 0);
     r.phase = Quintic::between(t, r.t1, s0, ds0, dds0, 1.0, (1.0 - s0) / (r.t1 - t), 0.0);
+    r.settle = false;
     r.active = true;
   }
   return true;
+}
+
+bool WholeBodyController::landOnContact(const double ankle_fz[2], double t, double threshold, double settle,
+                                        double settle_z) {
+  if (lookahead_) return false;
+  bool landed = false;
+  for (int s = 0; s < 2; ++s) {
+    if (!(ankle_fz[s] + foot_mass_[s] * settings_.gravity > threshold)) continue;
+    for (Footstep& f : plan_.steps) {
+      if (static_cast<int>(f.side) != s || !(t > f.liftoff_time && t < f.touchdown_time)) continue;
+      if (t < f.liftoff_time + 0.5 * (f.touchdown_time - f.liftoff_time)) break;  // a lift-off's last load
+      const FootTarget c = target(static_cast<Side>(s), t);
+      SwingReplan& r = replan_[s];
+      f.touchdown_time = t;
+      ground_found_ = true;
+      landed = true;
+      if (!(settle > 0.0) && !(settle_z > 0.0)) {
+        // At once: where it is, at rest (the ground stopped the foot).
+        f.position = c.position;
+        f.yaw = c.yaw;
+        r.active = false;
+        ground_z_ = f.position.z();
+        break;
+      }
+      // Each coordinate at rest after its time T (0: at once): a quintic from (p, v, a) to
+      // (p + (v + a T / 6) T / 2, 0, 0), the end the symmetric one lands on (any end would do;
+      // this one keeps the peak deceleration low).
+      const auto toRest = [t](double p, double v, double a, double T, double& end) {
+        if (!(T > 0.0)) {
+          end = p;
+          return Quintic::between(t, t + 1e-6, p, 0, 0, p, 0, 0);
+        }
+        end = p + 0.5 * T * (v + a * T / 6.0);
+        return Quintic::between(t, t + T, p, v, a, end, 0, 0);
+      };
+      const double Txy = std::max(settle, 0.0), Tz = std::max(settle_z, 0.0);
+      r.x = toRest(c.position.x(), c.velocity.x(), c.acceleration.x(), Txy, f.position.x());
+      r.y = toRest(c.position.y(), c.velocity.y(), c.acceleration.y(), Txy, f.position.y());
+      r.z = toRest(c.position.z(), c.velocity.z(), c.acceleration.z(), Tz, f.position.z());
+      r.yaw = toRest(c.yaw, c.yaw_rate, c.yaw_acceleration, Txy, f.yaw);
+      r.t0 = t;
+      r.t1 = t + std::max({Txy, Tz, settings_.dt});
+      r.settle = true;
+      r.active = true;
+      ground_z_ = f.position.z();
+      break;
+    }
+  }
+  if (landed) {
+    // The footholds not yet reached are on that ground too. A swing in flight (the other foot's,
+    // if both touched at once: never in single support) keeps its own.
+    for (Footstep& f : plan_.steps)
+      if (f.liftoff_time > t) f.position.z() = ground_z_;
+  }
+  return landed;
 }
 
 void WholeBodyController::setPlan(const FootstepPlan& plan) {

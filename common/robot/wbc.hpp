@@ -131,15 +131,21 @@ struct Quintic {
 
 /// A swing re-planned in flight (WholeBodyController::replan): x, y and yaw by quintics from the
 /// reference's position, velocity and acceleration at the re-plan to the new foothold at rest at
-/// the new touchdown; the height by the plan's bump h b(s) on a re-timed phase s(t), a quintic
-/// from the phase's value, rate and acceleration at the re-plan to s = 1 at the new touchdown
-/// (b' and b'' vanish at s = 1, so the foot lands at rest). Continuous in position, velocity and
-/// acceleration at the re-plan.
+/// the new touchdown; the height as on the plan's swing, z0 + sigma(s) (z1 - z0) + h b(s) (the
+/// lift-off's and the foothold's heights, sigma the swing's smoothstep, h b the bump), on a
+/// re-timed phase s(t), a quintic from the phase's value, rate and acceleration at the re-plan to
+/// s = 1 at the new touchdown (sigma', sigma'', b' and b'' vanish at s = 1, so the foot lands at
+/// rest). Continuous in position, velocity and acceleration at the re-plan.
 struct SwingReplan {
   bool active = false;
   double t0 = 0.0, t1 = 0.0;    ///< [s] re-plan and new touchdown
   Quintic x, y, yaw, phase;
   double height = 0.0;
+  double z0 = 0.0, z1 = 0.0;    ///< [m] the sole's height at lift-off and at the foothold
+  /// A landing's settle (WholeBodyController::landOnContact): the foot is on the ground from t0;
+  /// x, y, yaw and the height `z` come to rest by quintics from their state at t0 by t1.
+  bool settle = false;
+  Quintic z;
   FootTarget at(double t) const;
 };
 
@@ -164,6 +170,21 @@ class WholeBodyController {
   /// the one in force (count or sides) or the dynamics filter's lookahead is on (it follows a
   /// fixed plan).
   bool replan(const FootstepPlan& plan, double t, double cutoff = 0.03);
+  /// Loop-safe. A sensed touchdown: a foot the plan has in the air at t, past half of its swing,
+  /// whose vertical load [N] (its ankle sensor's `ankle_fz[side]`, world z as in plant/state,
+  /// plus the foot's weight) exceeds `threshold`, lands now where its target is (its step's touchdown time becomes t, its
+  /// foothold the target's position, height included, and yaw): the swing ends on the ground
+  /// that stopped it, instead of pressing on towards the planned foothold until the planned
+  /// time (which lifts the robot off its stance foot: the hops of an early touchdown). With
+  /// `settle` and `settle_z` 0 the target stops there at once, as the ground stopped the foot (a
+  /// step in the reference's velocity: the whole model's CoP of the reference spikes at that
+  /// tick). Otherwise it comes to rest from its position, velocity and acceleration at t by
+  /// quintics, x, y and yaw within `settle` seconds (some v settle / 2 further), the height within
+  /// `settle_z`, where the step lands (README, "The fourth scheme on the robot": what each does to
+  /// survival and the CoP). Returns whether a foot landed. Not with the dynamics filter's
+  /// lookahead (a fixed plan).
+  bool landOnContact(const double ankle_fz[2], double t, double threshold, double settle = 0.0,
+                     double settle_z = 0.0);
   const FootstepPlan& plan() const { return plan_; }
   const SwingReplan& swingReplan(Side side) const { return replan_[static_cast<int>(side)]; }
   /// One control tick. Throws std::invalid_argument on wrong input sizes (setup mistake).
@@ -254,6 +275,10 @@ class WholeBodyController {
   NominalCom nominal_;                           // dynamics filter: the footstep plan's nominal CoM
   SwingReplan replan_[2];                        // a swing re-targeted in flight, per foot
   FootstepPlan replan_old_;                      // replan's copy of the plan it replaces
+  // landOnContact: the height of the ground as the last early landing found it (the reference
+  // frame's, which the stance leg's compliance moves); the footholds not yet reached take it.
+  double ground_z_ = 0.0;
+  bool ground_found_ = false;
   void computeNominal();
 };
 

@@ -31,6 +31,12 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "service name on system/status");
   app.add_option("--strength", strength, "ownership strength of mpc/com_plan (a hot standby runs lower)")
       ->check(CLI::Range(0, 1000000));
+  std::string sensed = "auto";
+  app.add_option("--sensed-touchdown", sensed,
+                 "adaptive scheme: land the swing foot when the estimator sees both feet down (after half the "
+                 "single support), not only at the planned time; auto: on when the scenario's plant is the robot")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   bool realtime = false;
   app.add_flag("--realtime", realtime,
                "the plant runs by the wall clock: no flow-control waits for slow readers (in lockstep, every 200 "
@@ -49,6 +55,7 @@ int main(int argc, char** argv) {
     svc.setDieAt(die_at);
     svc.setCorruptAt(corrupt_at);
     svc.setFlowControl(!realtime);
+    svc.setSensedTouchdown(sensed == "on" || (sensed == "auto" && sc.plant.type == "robot"));
     walk::service::ServiceLoop loop;
     loop.wait_for_peers = [&] {
       return svc.waitForPeers(std::chrono::milliseconds(static_cast<long>(common.startup_timeout * 1000)));
@@ -56,10 +63,12 @@ int main(int argc, char** argv) {
     loop.missing_peers = "no estimator/com_state writer, mpc/com_plan reader or footstep plan within the startup timeout";
     loop.step = [&] { svc.step(std::chrono::milliseconds(20)); };
     loop.on_done = [&] {
-      std::fprintf(stderr, "%s: published %llu plans and %llu repeats; %llu malformed com_state samples refused\n",
+      std::fprintf(stderr,
+                   "%s: published %llu plans and %llu repeats; %llu malformed com_state samples refused; %d early "
+                   "touchdowns sensed\n",
                    name.c_str(), static_cast<unsigned long long>(svc.plansPublished()),
                    static_cast<unsigned long long>(svc.plansRepeated()),
-                   static_cast<unsigned long long>(svc.malformedStates()));
+                   static_cast<unsigned long long>(svc.malformedStates()), svc.earlyTouchdowns());
     };
     walk::service::runService(svc.status(), loop);
     return 0;

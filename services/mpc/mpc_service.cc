@@ -127,6 +127,7 @@ bool MpcService::step(std::chrono::milliseconds timeout) {
       xs(2) = result_.next_x(2);
       ys(2) = result_.next_y(2);
     }
+    if (sensed_touchdown_) mpc_.senseContact(s.stance() == 2);
     st = mpc_.step(static_cast<std::int64_t>(s.tick()) / period_ticks_, xs, ys, result_);
     toComPlanMsg(mpc_, result_, sc_.mpc.lipm.com_height, plan_id_, adapted_, out_);
   }

@@ -51,6 +51,8 @@ class MpcService {
   std::uint64_t plansRepeated() const { return repeated_; }
   /// estimator/com_state samples that did not deserialize (a foreign or broken writer), refused.
   std::uint64_t malformedStates() const;
+  /// Adaptive scheme with sensed touchdowns: the feet that landed before their planned time.
+  int earlyTouchdowns() const { return mpc_.adaptive() ? mpc_.adaptive()->earlyTouchdowns() : 0; }
 
  private:
   void takePlans();
@@ -74,10 +76,16 @@ class MpcService {
   std::uint64_t rejected_ = 0;
   std::uint64_t malformed_reported_ = 0;
   bool have_out_ = false;
+  bool sensed_touchdown_ = false;
  public:
   /// Fault injection for tests: the process kills itself (SIGKILL) on the first CoM state of an
   /// MPC tick at or after plant time `t` [s]; < 0 never.
   void setDieAt(double t) { die_at_ = t; }
+  /// Adaptive scheme: the swing foot lands when the estimator sees both feet down
+  /// (ComState.stance == 2 after half the single support), not only at the planned touchdown
+  /// (lipm::AdaptiveMpc::senseContact). Meant for the robot, whose estimator reports the ankle
+  /// sensors' contacts; the reduced plant's reports the nominal schedule.
+  void setSensedTouchdown(bool on) { sensed_touchdown_ = on; }
   /// Fault injection (tests): the plan of the MPC tick at this plant time [s] goes out with a NaN
   /// jerk and first horizon state, as a broken writer would send it.
   void setCorruptAt(double t) { corrupt_at_ = t; }

@@ -26,6 +26,25 @@ int main(int argc, char** argv) {
                  "(the measured velocity), so that the reference takes a push's velocity instead of the servos "
                  "fighting it (default -1, auto: 0.05 for the adaptive scheme untracked, 0 otherwise)")
       ->check(CLI::Range(-1.0, 1.0));
+  std::string land = "auto";
+  app.add_option("--land-on-contact", land,
+                 "a swing foot past half its swing that carries more than --touchdown-force lands where it is, then, "
+                 "instead of pressing on to the planned foothold and time (auto: on for the adaptive scheme, whose MPC "
+                 "takes the touchdown the estimator senses; off for the paper's fixed-timing schemes)")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  app.add_option("--touchdown-force", o.touchdown_force,
+                 "[N] vertical load (ankle sensor plus the foot's weight) of a sensed touchdown (the estimator's)")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--touchdown-settle", o.touchdown_settle,
+                 "[s] a foot landed on contact: 0, its target stops where it is; > 0, it comes to rest within that "
+                 "time in x, y and yaw (some v t / 2 further)")
+      ->check(CLI::Range(0.0, 0.2))
+      ->capture_default_str();
+  app.add_option("--touchdown-settle-z", o.touchdown_settle_z, "[s] the same for its height")
+      ->check(CLI::Range(0.0, 0.2))
+      ->capture_default_str();
   app.add_option("--plan-timeout", o.plan_timeout,
                  "seconds to wait for the first MPC plan (and, with the stabilizer, for a CoM state) before failing")
       ->check(CLI::Range(0.01, 3600.0))
@@ -122,14 +141,16 @@ int main(int argc, char** argv) {
     o.scenario = walk::service::loadScenario(common);
     o.cop_tracking = cop_tracking == "scenario" ? walk::scenario::copTracking(o.scenario.plant)
                                                 : cop_tracking == "on";
+    o.land_on_contact = land == "on" || (land == "auto" && o.scenario.mpc.scheme == walk::lipm::Scheme::Adaptive);
     o.reference_velocity_blend =
         velocity_blend >= 0.0 ? velocity_blend
                               : walk::wbc::autoVelocityBlend(o.scenario.mpc.scheme, o.cop_tracking);
     std::fprintf(stderr,
                  "walk-wbc: CoP tracking %s (--cop-tracking %s, plant.cop_tracking %s, scheme %s), reference "
-                 "velocity blend %g\n",
+                 "velocity blend %g, land on contact %s\n",
                  o.cop_tracking ? "on" : "off", cop_tracking.c_str(), o.scenario.plant.cop_tracking.c_str(),
-                 walk::lipm::to_string(o.scenario.mpc.scheme), o.reference_velocity_blend);
+                 walk::lipm::to_string(o.scenario.mpc.scheme), o.reference_velocity_blend,
+                 o.land_on_contact ? "on" : "off");
     walk::dds::Participant participant("walk-wbc", common.domain);
     walk::wbc::WbcService wbc(participant, o);
     walk::service::ServiceLoop loop;
@@ -141,10 +162,12 @@ int main(int argc, char** argv) {
     loop.on_done = [&] {
       std::fprintf(stderr,
                    "walk-wbc: published %llu commands (%llu computed ahead, %llu of those undone; %llu late plans; "
-                   "%llu plans moved the footsteps); whole-body step median %.1f us\n",
+                   "%llu plans moved the footsteps, %llu feet landed on contact before their time); whole-body step "
+                   "median %.1f us\n",
                    static_cast<unsigned long long>(wbc.published()), static_cast<unsigned long long>(wbc.aheadUsed()),
                    static_cast<unsigned long long>(wbc.aheadUndone()), static_cast<unsigned long long>(wbc.latePlans()),
-                   static_cast<unsigned long long>(wbc.adaptedPlans()), wbc.medianComputeUs());
+                   static_cast<unsigned long long>(wbc.adaptedPlans()),
+                   static_cast<unsigned long long>(wbc.earlyLandings()), wbc.medianComputeUs());
     };
     walk::service::runService(wbc.status(), loop);
     return 0;

@@ -392,7 +392,8 @@ bool WbcService::step(milliseconds timeout) {
   const std::uint64_t k = s.tick();
   const bool mpc_tick = k % static_cast<std::uint64_t>(period_ticks_) == 0;
   const LateNews late = takeLatePlan();
-  const bool ahead = keepAhead(k, late);  // on an MPC tick, its plan decides below
+  const bool landed = landOnContact(s);
+  const bool ahead = keepAhead(k, late, landed);  // on an MPC tick, its plan decides below
   if (ahead && !mpc_tick) {
     sendAhead(s, t0);
     return true;
@@ -543,10 +544,21 @@ void WbcService::computeAhead(std::uint64_t k, double t) {
   ahead_tick_ = n;
 }
 
-bool WbcService::keepAhead(std::uint64_t k, LateNews late) {
+bool WbcService::landOnContact(const msg::PlantState& s) {
+  using M = reference::ReferenceMode;
+  if (!opt_.land_on_contact || !started_ || (ref_.mode != M::kTracking && ref_.mode != M::kPlanLate)) return false;
+  const double fz[2] = {s.ankle_left().force().z(), s.ankle_right().force().z()};
+  if (!wbc_.landOnContact(fz, s.time(), opt_.touchdown_force, opt_.touchdown_settle,
+                           opt_.touchdown_settle_z)) return false;
+  pending_steps_.steps = wbc_.plan().steps;  // same size: no allocation
+  ++early_landings_;
+  return true;
+}
+
+bool WbcService::keepAhead(std::uint64_t k, LateNews late, bool landed) {
   if (!ahead_) return false;
   ahead_ = false;
-  if (late != LateNews::kNone || k != ahead_tick_ || steps_reader_.pending() > 0) {
+  if (late != LateNews::kNone || k != ahead_tick_ || steps_reader_.pending() > 0 || landed) {
     dropAhead();
     return false;
   }

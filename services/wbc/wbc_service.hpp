@@ -86,6 +86,14 @@ struct WbcServiceOptions {
   /// the contact CoP, measured by the ankle sensors of the state answered, follow the CoP the MPC
   /// planned for this tick (in the fallback, the reference's ZMP).
   bool cop_tracking = false;
+  /// Sensed touchdowns (robot::WholeBodyController::landOnContact): a swing foot past half its
+  /// swing whose vertical load exceeds touchdown_force lands where it is, then. walk-wbc's
+  /// default: on for the adaptive scheme (whose MPC ends the single support at the touchdown the
+  /// estimator reports, with the same 10 N), off for the paper's fixed-timing schemes.
+  bool land_on_contact = false;
+  double touchdown_force = 10.0;  ///< [N] the estimator's ComState.stance threshold (touch_on)
+  double touchdown_settle = 0.0;    ///< [s] the landed foot's target at rest in x, y, yaw (landOnContact)
+  double touchdown_settle_z = 0.0;  ///< [s] and in height
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite
@@ -180,7 +188,10 @@ class WbcService {
   /// The command computed ahead stands for tick k if nothing it depends on changed (a late plan
   /// taken or missing, a new footstep plan): the reference stepped ahead becomes this tick's.
   /// Otherwise the copy is dropped (dropAhead). Returns whether it stands.
-  bool keepAhead(std::uint64_t k, LateNews late);
+  bool keepAhead(std::uint64_t k, LateNews late, bool landed);
+  /// Sensed touchdowns of the state `s` (options.land_on_contact) while a plan is followed:
+  /// whether a foot landed (the plan in force changed).
+  bool landOnContact(const msg::PlantState& s);
   /// Drops the command computed ahead: the whole-body controller goes back to its state before.
   void dropAhead();
   /// Sends cmd_, computed ahead for the state `s`, and computes the next one ahead.
@@ -228,7 +239,10 @@ class WbcService {
   robot::FootstepPlan adapted_;
   bool adapted_pending_ = false;
   std::uint64_t adapted_applied_ = 0;
+  std::uint64_t early_landings_ = 0;
  public:
+  /// Swing feet landed on their sensed touchdown before the planned time (land_on_contact).
+  std::uint64_t earlyLandings() const { return early_landings_; }
   /// Plans whose adapted footsteps changed the footstep plan in force (adaptive scheme).
   std::uint64_t adaptedPlans() const { return adapted_applied_; }
 };

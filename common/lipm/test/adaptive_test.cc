@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "common/lipm/simulate.hpp"
 
@@ -95,6 +96,54 @@ TEST(Adaptive, WalkEndsWhereTheFixedPlanEnds) {
   EXPECT_NEAR(a.right_x, (w.steps - 1) * w.step_length, 0.02);
   EXPECT_NEAR(a.left_y, 0.5 * w.step_width, 0.02);
   EXPECT_NEAR(a.right_y, -0.5 * w.step_width, 0.02);
+}
+
+TEST(Adaptive, ASensedTouchdownEndsTheSingleSupportThen) {
+  // The first single support is 2.5-3.2 s. Both feet sensed down in its first half (a lift-off's
+  // last load) change nothing; at 3.1 s, 100 ms early, they end it: the foot lands at its chosen
+  // foothold then, and the double support and the next lift-off follow from there.
+  MpcParams p = MpcParams::defaults(Scheme::Adaptive);
+  p.predict_horizon = false;
+  Mpc mpc(p);
+  mpc.setSchedule(makeWalk(WalkParams{}));
+  State x = State::Zero(), y = State::Zero();
+  MpcResult r;
+  std::vector<Footstep> steps;
+  const auto dt = p.control_period;
+  for (std::int64_t k = 0; static_cast<double>(k) * dt < 3.3; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    mpc.senseContact(t < 2.8 || (t > 3.1 - 1e-9 && t < 3.15));
+    ASSERT_NE(mpc.step(k, x, y, r), MpcStatus::Failed) << t;
+    x = r.next_x;
+    y = r.next_y;
+    const AdaptivePlan& plan = mpc.adaptive()->plan();
+    if (t < 3.1 - 1e-9) {
+      EXPECT_EQ(plan.current_step, 0) << t;
+      EXPECT_EQ(mpc.adaptive()->earlyTouchdowns(), 0) << t;
+    }
+    if (std::fabs(t - 3.1) < 1e-9) {
+      EXPECT_EQ(plan.current_step, 1);
+      mpc.adaptive()->adaptedFootsteps(steps);
+      ASSERT_EQ(steps.size(), 6u);
+      EXPECT_NEAR(steps[0].liftoff_time, 2.5, 1e-9);
+      EXPECT_NEAR(steps[0].touchdown_time, 3.1, 1e-9);
+      EXPECT_NEAR(steps[1].liftoff_time, 3.2, 1e-9);
+      EXPECT_NEAR(plan.liftoff, 3.2, 1e-9);
+    }
+  }
+  EXPECT_EQ(mpc.adaptive()->earlyTouchdowns(), 1);
+  // Without senseContact the same walk lands at 3.2 s (the planned time, unpushed).
+  Mpc plain(p);
+  plain.setSchedule(makeWalk(WalkParams{}));
+  x = y = State::Zero();
+  for (std::int64_t k = 0; static_cast<double>(k) * dt < 3.3; ++k) {
+    plain.step(k, x, y, r);
+    x = r.next_x;
+    y = r.next_y;
+  }
+  plain.adaptive()->adaptedFootsteps(steps);
+  EXPECT_NEAR(steps[0].touchdown_time, 3.2, 1e-9);
+  EXPECT_EQ(plain.adaptive()->earlyTouchdowns(), 0);
 }
 
 TEST(Adaptive, SchemeNameParses) {

@@ -55,8 +55,8 @@ void toReferencePlan(const lipm::Mpc& mpc, const lipm::MpcResult& r, double z, r
 }
 
 struct Counts {
-  AllocationCount mpc, reference, wbc_step, measured_wrenches, cop_tracking, save_restore, replan;
-  int plans = 0, replans = 0, relaxed = 0, liftoffs = 0, touchdowns = 0;
+  AllocationCount mpc, reference, wbc_step, measured_wrenches, cop_tracking, save_restore, replan, landing;
+  int plans = 0, replans = 0, relaxed = 0, liftoffs = 0, touchdowns = 0, landings = 0;
 };
 
 // The walk with `scheme`'s plans; the dynamics filter on for qp, off for adaptive (as walk-wbc).
@@ -101,8 +101,23 @@ Counts runWalk(lipm::Scheme scheme) {
       f();
     }
   };
+  double sensed_until = -1.0;
   for (std::int64_t k = 0; k < kWarmup + kCounted; ++k) {
     const double t = static_cast<double>(k) * kPlantPeriod;
+    if (scheme == lipm::Scheme::Adaptive) {
+      // Every swing foot touches down 40 ms early: walk-wbc lands it (landOnContact, with a
+      // settle) and the MPC takes the touchdown from the estimator (senseContact).
+      double fz[2] = {-50.0, -50.0};
+      for (const Footstep& s : wbc.plan().steps)
+        if (t > s.touchdown_time - 0.04 && t < s.touchdown_time) fz[static_cast<int>(s.side)] = 100.0;
+      bool landed = false;
+      counted(k, c.landing, [&] { landed = wbc.landOnContact(fz, t, 10.0, 0.02, 0.01); });
+      if (landed) {
+        sensed_until = t + 0.01;
+        if (k >= kWarmup) ++c.landings;
+      }
+      mpc.senseContact(t <= sensed_until);
+    }
     if (k % kPeriod == 0) {
       // The MPC on its own cart-table state (the robot's estimated one in the system), pushed once.
       if (k == kPushTick) y(1) += 0.3;
@@ -205,6 +220,8 @@ TEST(NoAlloc, WholeBodyControllerTickWithSwingsReplannedInFlight) {
   expectNone("trackCop", c.cop_tracking);
   expectNone("save, step, restore", c.save_restore);
   expectNone("the adapted footsteps and WholeBodyController::replan", c.replan);
+  EXPECT_GT(c.landings, 0) << "the counted ticks must hold a sensed landing";
+  expectNone("WholeBodyController::landOnContact", c.landing);
 }
 
 TEST(NoAlloc, RobotModelCallsAllocateOnlyInsideSimbody) {

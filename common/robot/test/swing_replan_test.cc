@@ -136,5 +136,74 @@ TEST_F(SwingReplan, KeepsTheStepWithinTheCutoffOfTouchdownAndIgnoresAnUnchangedP
   EXPECT_FALSE(wbc.replan(other, 2.8));  // not the plan in force
 }
 
+// A sensed touchdown (landOnContact): a loaded swing foot past half its swing lands where it is
+// and comes to rest, continuous in position and velocity; a load in the first half of the swing
+// (a lift-off's), a light load or a foot on the ground change nothing; a re-plan afterwards does
+// not undo the landing; the later footholds take the ground's height, and the next swing from it
+// is continuous when re-planned.
+TEST_F(SwingReplan, ALoadedSwingFootLandsWhereItIsAndComesToRest) {
+  const double loaded[2] = {-100.0, 50.0}, light[2] = {-100.0, -5.0};
+  EXPECT_FALSE(wbc.landOnContact(loaded, 2.8, 10.0)) << "first half of the 2.5-3.2 s swing";
+  EXPECT_FALSE(wbc.landOnContact(light, 3.0, 10.0)) << "5 N less the foot's weight";
+  const double t = 3.05;
+  const FootTarget before = wbc.target(Side::Right, t);
+  ASSERT_FALSE(before.in_contact);
+  ASSERT_GT(before.velocity.norm(), 0.05);
+  ASSERT_TRUE(wbc.landOnContact(loaded, t, 10.0, 0.04, 0.01));
+  const FootTarget at = wbc.target(Side::Right, t);
+  EXPECT_TRUE(at.in_contact);
+  EXPECT_LT((at.position - before.position).norm(), 1e-12);
+  EXPECT_LT((at.velocity - before.velocity).norm(), 1e-9);
+  const Footstep& landed = wbc.plan().steps[0];
+  EXPECT_NEAR(landed.touchdown_time, t, 1e-12);
+  // Velocity continuous (finite differences over the settle), at rest on the landed foothold after.
+  const double h = 1e-6;
+  for (double s = t + 0.002; s < t + 0.04; s += 0.005) {
+    const FootTarget a = wbc.target(Side::Right, s - h), b = wbc.target(Side::Right, s + h), c = wbc.target(Side::Right, s);
+    EXPECT_TRUE(c.in_contact) << s;
+    EXPECT_LT(((b.position - a.position) / (2 * h) - c.velocity).norm(), 1e-5) << s;
+  }
+  const FootTarget rest = wbc.target(Side::Right, t + 0.05);
+  EXPECT_LT(rest.velocity.norm(), 1e-12);
+  EXPECT_LT((rest.position - landed.position).norm(), 1e-12);
+  // Where it stops: near where it was (a few mm further along), not at the planned foothold.
+  EXPECT_LT((landed.position - before.position).norm(), 0.01);
+  EXPECT_GT((landed.position.head<2>() - plan.steps[0].position.head<2>()).norm(), 1e-4);
+  // The left foot's foothold (not lifted yet) is on that ground.
+  EXPECT_NEAR(wbc.plan().steps[1].position.z(), landed.position.z(), 1e-12);
+  EXPECT_FALSE(wbc.landOnContact(loaded, 3.1, 10.0)) << "the foot is down";
+  // The MPC's next plan still has the planned touchdown: the landing stays.
+  FootstepPlan later = plan;
+  later.steps[1].position.x() = 0.42;
+  ASSERT_TRUE(wbc.replan(later, 3.1));
+  EXPECT_NEAR(wbc.plan().steps[0].touchdown_time, t, 1e-12);
+  EXPECT_LT((wbc.plan().steps[0].position - landed.position).norm(), 1e-12);
+  EXPECT_TRUE(wbc.target(Side::Right, 3.15).in_contact);
+  // The left swing (3.3-4.0 s, from the ground it started on to the landed ground's height),
+  // re-planned in flight: continuous.
+  const double tr = 3.6;
+  const FootTarget lb = wbc.target(Side::Left, tr);
+  FootstepPlan again = later;
+  again.steps[1].position.y() = 0.14;
+  ASSERT_TRUE(wbc.replan(again, tr));
+  const FootTarget la = wbc.target(Side::Left, tr);
+  EXPECT_LT((la.position - lb.position).norm(), 1e-12);
+  EXPECT_LT((la.velocity - lb.velocity).norm(), 1e-9);
+  EXPECT_NEAR(wbc.target(Side::Left, 4.05).position.z(), landed.position.z(), 1e-12);
+}
+
+TEST_F(SwingReplan, WithoutASettleTheLandedFootStopsWhereItIs) {
+  const double loaded[2] = {-100.0, 50.0};
+  const double t = 3.05;
+  const FootTarget before = wbc.target(Side::Right, t);
+  ASSERT_TRUE(wbc.landOnContact(loaded, t, 10.0));
+  const FootTarget at = wbc.target(Side::Right, t);
+  EXPECT_TRUE(at.in_contact);
+  EXPECT_LT((at.position - before.position).norm(), 1e-12);
+  EXPECT_LT(at.velocity.norm(), 1e-12);
+  EXPECT_LT((wbc.target(Side::Right, t + 0.1).position - before.position).norm(), 1e-12);
+  EXPECT_FALSE(wbc.swingReplan(Side::Right).active);
+}
+
 }  // namespace
 }  // namespace walk::robot

@@ -65,6 +65,8 @@ std::string RobotEvaluation::toJson() const {
      << ",\"max_model_cop_vs_lipm_x\":" << max_model_cop_vs_lipm_x << ",\"max_model_cop_vs_lipm_x_time\":"
      << max_model_cop_vs_lipm_x_time << ",\"max_model_cop_vs_lipm_y\":" << max_model_cop_vs_lipm_y
      << ",\"max_model_cop_vs_lipm_y_time\":" << max_model_cop_vs_lipm_y_time
+     << ",\"max_model_cop_vs_lipm_between_touchdowns_x\":" << max_model_cop_vs_lipm_between_touchdowns_x
+     << ",\"max_model_cop_vs_lipm_between_touchdowns_y\":" << max_model_cop_vs_lipm_between_touchdowns_y
      << ",\"rms_model_cop_vs_lipm\":" << rms_model_cop_vs_lipm
      << ",\"max_uncorrected_cop_vs_lipm_x\":" << max_uncorrected_cop_vs_lipm_x
      << ",\"max_uncorrected_cop_vs_lipm_y\":" << max_uncorrected_cop_vs_lipm_y << ",\"model_cop_ticks\":" << model_cop_ticks
@@ -234,6 +236,11 @@ struct Sums {
 // Fig. 2 and the contact CoP against the plan at one tick, outside the impacts and the start.
 void compareCops(const RobotTick& r, const Recorded& rec, double start_transient, RobotEvaluation& e, Sums& sums) {
   if (r.in_impact || r.t < start_transient) return;
+  // Within a swing foot's touchdown (its time - 20 ms to + 60 ms), on the walk as adapted last.
+  bool touchdown = false;
+  if (rec.have_steps)
+    for (const auto& st : rec.steps.footsteps())
+      touchdown = touchdown || (r.t >= st.touchdown_time() - 0.02 && r.t <= st.touchdown_time() + 0.06);
   if (r.have_model_cop) {
     const Eigen::Vector2d dm = r.model_cop - r.model_lipm_cop;
     const Eigen::Vector2d du = r.model_cop_uncorrected - r.model_lipm_cop;
@@ -254,6 +261,12 @@ void compareCops(const RobotTick& r, const Recorded& rec, double start_transient
       e.max_model_cop_vs_lipm_y = std::fabs(dm.y());
       e.max_model_cop_vs_lipm_y_time = r.t;
     }
+    if (!touchdown) {
+      e.max_model_cop_vs_lipm_between_touchdowns_x =
+          std::max(e.max_model_cop_vs_lipm_between_touchdowns_x, std::fabs(dm.x()));
+      e.max_model_cop_vs_lipm_between_touchdowns_y =
+          std::max(e.max_model_cop_vs_lipm_between_touchdowns_y, std::fabs(dm.y()));
+    }
   }
   if (r.have_plan) {
     const Eigen::Vector2d dc = r.cop - r.lipm_cop;
@@ -264,10 +277,6 @@ void compareCops(const RobotTick& r, const Recorded& rec, double start_transient
       e.max_cop_vs_lipm = m;
       e.max_cop_vs_lipm_time = r.t;
     }
-    bool touchdown = false;
-    if (rec.have_steps)
-      for (const auto& st : rec.steps.footsteps())
-        touchdown = touchdown || (r.t >= st.touchdown_time() - 0.02 && r.t <= st.touchdown_time() + 0.06);
     if (!touchdown && m > e.max_cop_vs_lipm_between_touchdowns) {
       e.max_cop_vs_lipm_between_touchdowns = m;
       e.max_cop_vs_lipm_between_touchdowns_time = r.t;

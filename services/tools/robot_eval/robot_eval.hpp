@@ -74,6 +74,10 @@ struct RobotEvaluation {
   /// less than 2 cm" is said of those figures; x, sagittal, has the swing leg's forward swing.
   double max_model_cop_vs_lipm_x = 0, max_model_cop_vs_lipm_x_time = 0;
   double max_model_cop_vs_lipm_y = 0, max_model_cop_vs_lipm_y_time = 0;
+  /// The same per axis outside the swing feet's touchdowns (touchdown - 20 ms to + 60 ms): a
+  /// foot landed on contact (walk-wbc --land-on-contact) stops at once, and that tick's
+  /// reference acceleration (the impact's) spikes the whole model's CoP.
+  double max_model_cop_vs_lipm_between_touchdowns_x = 0, max_model_cop_vs_lipm_between_touchdowns_y = 0;
   double rms_model_cop_vs_lipm = 0;
   /// The same difference for the uncorrected motion (the dynamics filter's "without"), per axis.
   double max_uncorrected_cop_vs_lipm_x = 0, max_uncorrected_cop_vs_lipm_y = 0;

@@ -22,14 +22,15 @@ namespace walk::testing {
 // and, for adaptive, --base deploy/scenarios/robot-canonical-adaptive.yaml --schemes adaptive
 // (README, "Pushes on the robot" and "The fourth scheme on the robot"): bisection, then every 1%
 // below it survived. Tracking toward +y is not monotonic above its limit (7.0% falls, 7.5%
-// survives), which the 3-point margin above steps over. Adaptive since walk-wbc's reference takes
-// the measured velocity (README, "The fourth scheme on the robot"): +y 9.0% verified; -y 6.0% by
-// bisection, not monotonic below it (3.0% falls; 1, 2, 3.5, 4, 5, 6% survive) nor above (6.5%
-// falls, 7.0% survives, 8 and 9% fall), so the locked 6.0% is the bisection's.
+// survives), which the 3-point margin above steps over. Adaptive since its feet land on contact and
+// its MPC takes the sensed touchdowns (walk-wbc --land-on-contact, walk-mpc --sensed-touchdown;
+// README, "The fourth scheme on the robot"), by the monotonicity scan (walk-sweep --scan): +y 8.0%
+// (9% falls, 10% survives, 11% falls), -y 7.0% (8, 9 and 10% fall); every 1% below survives in
+// both. Before: +y 9.0%, -y 6.0% by bisection with 3.0% falling.
 inline const std::map<std::string, double> kLimitPlusY = {
-    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.090}};
+    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.080}};
 inline const std::map<std::string, double> kLimitMinusY = {
-    {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.060}};
+    {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.070}};
 
 // Physics is the referee of the locked limits (README, "Pushes on the robot"): with its footsteps
 // fixed (and for adaptive with footsteps and timing adapted) no controller brings back a LIPM whose

@@ -81,30 +81,38 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
   // the whole model's CoP of the motion followed against (1) of the plan. Without it (the
   // uncorrected motion to first order, same run) the swing leg gives 3.0-4.3 cm sagittally; with
-  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.05 cm, y 0.50 / 1.31 / 0.45 / 0.96 cm (tracking /
+  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.11 cm, y 0.50 / 1.31 / 0.45 / 0.90 cm (tracking /
   // preview / qp / adaptive: its lookahead and the feedback on what the lookahead missed;
   // adaptive, whose footsteps move, the feedback alone). Issue 12's goal, 1.5 cm on both axes,
   // for the paper's three schemes; lockstep runs are repeatable (LockstepRunsAreRepeatable), so
   // the others are the README's numbers with 3 mm of margin, not a statistical bound.
   EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.025);
   const std::map<std::string, double> sagittal_max = {
-      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0205}};
+      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0211}};
   const std::map<std::string, double> lateral_max = {
-      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0096}};
-  EXPECT_LT(e.max_model_cop_vs_lipm_x, sagittal_max.at(scheme) + 0.003);
-  EXPECT_LT(e.max_model_cop_vs_lipm_y, lateral_max.at(scheme) + 0.003);
-  if (scheme != "adaptive") {
-    EXPECT_LE(e.max_model_cop_vs_lipm_x, 0.015);  // the goal
-    EXPECT_LE(e.max_model_cop_vs_lipm_y, 0.015);
+      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0090}};
+  // Adaptive lands its feet on contact (walk-wbc --land-on-contact): the reference's foot stops
+  // when the ground stops the real one, and the whole model's CoP of that tick has the impact in
+  // it (README: 0.6 m for a tick); its figures are outside the touchdowns (-20 to +60 ms).
+  const bool lands_on_contact = scheme == "adaptive";
+  const double mx = lands_on_contact ? e.max_model_cop_vs_lipm_between_touchdowns_x : e.max_model_cop_vs_lipm_x;
+  const double my = lands_on_contact ? e.max_model_cop_vs_lipm_between_touchdowns_y : e.max_model_cop_vs_lipm_y;
+  std::printf("[%s] Fig. 2 outside the touchdowns: sagittal %.4f m, lateral %.4f m\n", scheme.c_str(),
+              e.max_model_cop_vs_lipm_between_touchdowns_x, e.max_model_cop_vs_lipm_between_touchdowns_y);
+  EXPECT_LT(mx, sagittal_max.at(scheme) + 0.003);
+  EXPECT_LT(my, lateral_max.at(scheme) + 0.003);
+  if (!lands_on_contact) {
+    EXPECT_LE(mx, 0.015);  // the goal
+    EXPECT_LE(my, 0.015);
   }
-  EXPECT_LT(e.max_model_cop_vs_lipm, scheme == "adaptive" ? 0.03 : 0.015);
+  EXPECT_LT(std::max(mx, my), lands_on_contact ? 0.03 : 0.015);
   // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 18.3 /
-  // 8.9 / 23.2 / 7.2 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 1.6 cm). What the CoP inset has
+  // 8.9 / 23.2 / 6.2 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 1.7 cm). What the CoP inset has
   // to absorb; 1 cm and 5 mm of margin.
   const std::map<std::string, double> contact_max = {
-      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.072}};
+      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.062}};
   const std::map<std::string, double> contact_rms = {
-      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.016}};
+      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.017}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // Touchdowns: the estimator's stance (ankle sensors, 10 N) against the ground truth's (10 N on
@@ -137,8 +145,9 @@ INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "pr
 // CoP, from the plant's contact forces, against the MPC's planned LIPM CoP on the canonical walk.
 // Issue 15's goal is RMS <= 1 cm and max <= 4 cm away from the touchdowns (walk-robot-eval's
 // window: 20 ms before to 60 ms after each planned touchdown). README: preview 0.55 cm RMS, 5.1 cm
-// at worst (a foot down 70 ms early: above the goal), adaptive 0.47 cm and 3.0 cm (3.5 cm with the
-// touchdowns; 2.3 cm before it ran the dynamics filter's feedback); without the tracking 1.7 /
+// at worst (a foot down 70 ms early: above the goal), adaptive 0.55 cm and 3.4 cm (the same with the
+// touchdowns; 0.47 and 3.0 cm before its feet landed on contact, 2.3 cm before it ran the dynamics
+// filter's feedback); without the tracking 1.7 /
 // 2.5 cm RMS (RobotScheme). Lockstep runs repeat, so the
 // bounds are the measured values with a stated margin.
 class RobotCopTracking : public ::testing::TestWithParam<std::string> {};
@@ -159,9 +168,9 @@ TEST_P(RobotCopTracking, TheContactCopFollowsThePlannedCop) {
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_done, 6);
   EXPECT_EQ(e.ticks_outside_support, 0u);
-  const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0048}};
-  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0300}};
-  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0353}};
+  const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0055}};
+  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0341}};
+  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0341}};
   EXPECT_LE(e.rms_cop_vs_lipm, 0.01);  // the goal
   EXPECT_LT(e.rms_cop_vs_lipm, rms.at(scheme) + 0.002);
   EXPECT_LT(e.max_cop_vs_lipm_between_touchdowns, away.at(scheme) + 0.005)
@@ -693,17 +702,38 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
     moved = std::max(moved, std::fabs(last.footsteps()[i].touchdown_time() - (3.2 + 0.8 * static_cast<double>(i))));
   std::printf("adaptive: the largest change of a touchdown time %.3f s\n", moved);
   EXPECT_GE(moved, 0.05 - 1e-9) << "the push changed no step time";
-  // Every ground-truth touchdown is one of the adapted ones, to the landing's usual earliness
-  // (the stance leg gives under load: 20-55 ms early before walk-wbc's reference took the measured
-  // velocity, 47-108 ms early since: README, "The fourth scheme on the robot") or lateness.
-  ASSERT_EQ(e.touchdowns.size(), 6u);
-  for (const auto& td : e.touchdowns) {
+  // Every ground-truth touchdown is one of the adapted ones: the feet land early (the stance leg
+  // gives under load; 47-108 ms before the plan's time when the plan did not know), and the MPC
+  // ends the single support at the touchdown the estimator senses (walk-mpc --sensed-touchdown,
+  // on the robot by default), its next 5 ms tick. Without that the worst was 0.108 s.
+  // A foot stopped at its first 10 N may bounce once (touching down again within 30 ms).
+  ASSERT_GE(e.touchdowns.size(), 6u);
+  ASSERT_LE(e.touchdowns.size(), 7u) << "more than one bounce";
+  double worst = 0.0;
+  const auto fromPlan = [&](const walk::sim::RobotEvaluation::Touchdown& td) {
     double best = 1e9;
     for (const auto& s : last.footsteps())
       if (s.side() == (td.foot == 0 ? walk::msg::SIDE_LEFT : walk::msg::SIDE_RIGHT))
         best = std::min(best, std::fabs(s.touchdown_time() - td.truth));
-    EXPECT_LT(best, 0.12) << "touchdown of foot " << td.foot << " at " << td.truth << " s";
+    return best;
+  };
+  for (const auto& td : e.touchdowns) {
+    // Of a bounce's two touchdowns the MPC took one (the estimator saw the foot leave between).
+    double best = fromPlan(td);
+    for (const auto& o : e.touchdowns)
+      if (o.foot == td.foot && o.truth != td.truth && std::fabs(o.truth - td.truth) < 0.03)
+        best = std::min(best, fromPlan(o));
+    worst = std::max(worst, best);
+    EXPECT_LT(best, 0.012) << "touchdown of foot " << td.foot << " at " << td.truth << " s";
   }
+  std::printf("adaptive: ground-truth touchdowns within %.3f s of the plan's\n", worst);
+  // Both sides counted the early landings (their logs).
+  std::ifstream mlog(out + "/logs/walk-mpc.log");
+  const std::string mpc_log((std::istreambuf_iterator<char>(mlog)), std::istreambuf_iterator<char>());
+  const auto early = mpc_log.find(" early touchdowns sensed");
+  ASSERT_NE(early, std::string::npos) << mpc_log;
+  const auto early_from = mpc_log.rfind(' ', early - 1);
+  EXPECT_GE(std::stoi(mpc_log.substr(early_from + 1, early - early_from - 1)), 3) << mpc_log;
   EXPECT_EQ(e.touchdowns_missed, 0);
   EXPECT_LE(e.max_touchdown_delay, 0.005);
   // walk-wbc moved the footsteps in flight (its log).
@@ -713,4 +743,8 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
   ASSERT_NE(at, std::string::npos) << log;
   const auto from = log.rfind(' ', at - 1);
   EXPECT_GT(std::stoul(log.substr(from + 1, at - from - 1)), 100u) << log;
+  const auto landed = log.find(" feet landed on contact");
+  ASSERT_NE(landed, std::string::npos) << log;
+  const auto landed_from = log.rfind(' ', landed - 1);
+  EXPECT_GE(std::stoul(log.substr(landed_from + 1, landed - landed_from - 1)), 3u) << log;
 }
