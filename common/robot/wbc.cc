@@ -1,4 +1,3 @@
-#include <cstdio>
 #include "common/robot/wbc.hpp"
 
 #include <algorithm>
