@@ -3,7 +3,7 @@
 # whole system on the Simbody robot with both perturbation models (deploy/scenarios/robot-fig*),
 # two runs at a time, then walk-figures draws DIR/figs-5-6-8-9.png. Fig. 8 for the fourth scheme
 # (adaptive) at its limit: DIR/fig8-adaptive-lipm.png (18% toward +y) and
-# DIR/fig8-adaptive-robot-{impulse,impactor}.png (8% and 7%), with the walk's feet and the adapted ones.
+# DIR/fig8-adaptive-robot-{impulse,impactor}.png (10% and 7%), with the walk's feet and the adapted ones.
 #   deploy/figures.sh [--out DIR] [--bin BIN]      (builds nothing: run deploy/build.sh first)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -392,8 +392,14 @@ void AdaptiveMpc::step(std::int64_t tick, const State& xs, const State& ys, Outp
   const double t = static_cast<double>(tick) * p_.control_period;
   const int S = plan_.steps;
   // A touchdown the sensors saw before its time (senseContact): the single support ends now.
+  // A touchdown sensed before its time ends the single support now, and the double support
+  // lasts that much longer: the next lift-off keeps its planned time (the walk's rhythm; starting
+  // the next step early too made every later step earlier, the plans outran the CoM's sagittal
+  // progress and at 9% toward +y the footholds swung wider until the robot tipped).
+  double held = 0.0;
   if (sensing_ && both_down_ && plan_.current_step < S && t > plan_.liftoff + 0.5 * plan_.single_support &&
       t < plan_.touchdown() - 1e-9) {
+    held = plan_.touchdown() - t;
     plan_.single_support = t - plan_.liftoff;
     ++early_touchdowns_;
   }
@@ -404,7 +410,8 @@ void AdaptiveMpc::step(std::int64_t tick, const State& xs, const State& ys, Outp
     const double td = plan_.touchdown();
     landed_[c] = {plan_.liftoff, td};
     ++plan_.current_step;
-    plan_.liftoff = td + ds_;
+    plan_.liftoff = td + ds_ + held;
+    held = 0.0;
     plan_.single_support = plan_.next_single_support;
     plan_.next_single_support = c + 2 < steps_.size() ? ss_nominal_[c + 2] : 0.0;
   }

@@ -104,7 +104,8 @@ class AdaptiveMpc {
   /// (ComState.stance == 2, the ankle forces on the robot). When the walk is in single support
   /// and at least half of it has passed, the next step() lands the swing foot then, at its chosen
   /// foothold, instead of at the planned touchdown (an early touchdown: the double support starts
-  /// when the foot carries load, not when the plan said). Off until called: the LIPM and the
+  /// when the foot carries load, not when the plan said), and the double support lasts as much
+  /// longer, so that the next lift-off keeps its planned time. Off until called: the LIPM and the
   /// reduced plant's estimator report the nominal schedule, which the adapted timing leaves.
   void senseContact(bool both_feet_down) {
     sensing_ = true;

@@ -93,7 +93,7 @@ struct WbcServiceOptions {
   bool land_on_contact = false;
   double touchdown_force = 10.0;  ///< [N] the estimator's ComState.stance threshold (touch_on)
   double touchdown_settle = 0.0;    ///< [s] the landed foot's target at rest in x, y, yaw (landOnContact)
-  double touchdown_settle_z = 0.0;  ///< [s] and in height
+  double touchdown_settle_z = 0.01; ///< [s] and in height
 };
 
 /// Why a ComPlan cannot drive the robot: "" if it can. Checks checkComPlan, a non-empty finite

@@ -101,7 +101,7 @@ TEST(Adaptive, WalkEndsWhereTheFixedPlanEnds) {
 TEST(Adaptive, ASensedTouchdownEndsTheSingleSupportThen) {
   // The first single support is 2.5-3.2 s. Both feet sensed down in its first half (a lift-off's
   // last load) change nothing; at 3.1 s, 100 ms early, they end it: the foot lands at its chosen
-  // foothold then, and the double support and the next lift-off follow from there.
+  // foothold then, and the double support lasts 100 ms longer: the next lift-off stays at 3.3 s.
   MpcParams p = MpcParams::defaults(Scheme::Adaptive);
   p.predict_horizon = false;
   Mpc mpc(p);
@@ -127,8 +127,8 @@ TEST(Adaptive, ASensedTouchdownEndsTheSingleSupportThen) {
       ASSERT_EQ(steps.size(), 6u);
       EXPECT_NEAR(steps[0].liftoff_time, 2.5, 1e-9);
       EXPECT_NEAR(steps[0].touchdown_time, 3.1, 1e-9);
-      EXPECT_NEAR(steps[1].liftoff_time, 3.2, 1e-9);
-      EXPECT_NEAR(plan.liftoff, 3.2, 1e-9);
+      EXPECT_NEAR(steps[1].liftoff_time, 3.3, 1e-9);
+      EXPECT_NEAR(plan.liftoff, 3.3, 1e-9);
     }
   }
   EXPECT_EQ(mpc.adaptive()->earlyTouchdowns(), 1);

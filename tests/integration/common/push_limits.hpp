@@ -23,12 +23,12 @@ namespace walk::testing {
 // (README, "Pushes on the robot" and "The fourth scheme on the robot"): bisection, then every 1%
 // below it survived. Tracking toward +y is not monotonic above its limit (7.0% falls, 7.5%
 // survives), which the 3-point margin above steps over. Adaptive since its feet land on contact and
-// its MPC takes the sensed touchdowns (walk-wbc --land-on-contact, walk-mpc --sensed-touchdown;
-// README, "The fourth scheme on the robot"), by the monotonicity scan (walk-sweep --scan): +y 8.0%
-// (9% falls, 10% survives, 11% falls), -y 7.0% (8, 9 and 10% fall); every 1% below survives in
-// both. Before: +y 9.0%, -y 6.0% by bisection with 3.0% falling.
+// its MPC takes the sensed touchdowns, keeping the next lift-off's time (walk-wbc
+// --land-on-contact, walk-mpc --sensed-touchdown; README, "The fourth scheme on the robot"), by the
+// monotonicity scan (walk-sweep --scan): +y 10.0% (11, 12 and 13% fall), -y 7.0% (8, 9 and 10%
+// fall); every 1% below survives in both. Before: +y 9.0%, -y 6.0% by bisection with 3.0% falling.
 inline const std::map<std::string, double> kLimitPlusY = {
-    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.080}};
+    {"tracking", 0.065}, {"preview", 0.060}, {"qp", 0.035}, {"adaptive", 0.100}};
 inline const std::map<std::string, double> kLimitMinusY = {
     {"tracking", 0.060}, {"preview", 0.035}, {"qp", 0.030}, {"adaptive", 0.070}};
 

@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(Schemes, RobotPush,
 
 TEST(RobotPush, AdaptiveSurvivesWhereQpFalls) {
   // The paper's QP with footsteps and timing adapted (the fourth scheme) against the paper's QP,
-  // toward +y at adaptive's limit (8.0%; qp's first fall is 4.5%).
+  // toward +y at adaptive's limit (10.0%; qp's first fall is 4.5%).
   EXPECT_EQ(launch("adaptive", kLimitPlusY.at("adaptive"), 1, "adaptive-at-its-limit"), 0);
   EXPECT_EQ(launch("qp", kLimitPlusY.at("adaptive"), 1, "qp-at-adaptive-limit"), 4);
 }

@@ -81,19 +81,19 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   // walk-wbc's dynamics filter (on by default) corrects the CoM reference for what (1) leaves out:
   // the whole model's CoP of the motion followed against (1) of the plan. Without it (the
   // uncorrected motion to first order, same run) the swing leg gives 3.0-4.3 cm sagittally; with
-  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.11 cm, y 0.50 / 1.31 / 0.45 / 0.90 cm (tracking /
+  // it (README, Fig. 2): x 0.57 / 0.95 / 0.96 / 2.04 cm, y 0.50 / 1.31 / 0.45 / 0.98 cm (tracking /
   // preview / qp / adaptive: its lookahead and the feedback on what the lookahead missed;
   // adaptive, whose footsteps move, the feedback alone). Issue 12's goal, 1.5 cm on both axes,
   // for the paper's three schemes; lockstep runs are repeatable (LockstepRunsAreRepeatable), so
   // the others are the README's numbers with 3 mm of margin, not a statistical bound.
   EXPECT_GT(e.max_uncorrected_cop_vs_lipm_x, 0.025);
   const std::map<std::string, double> sagittal_max = {
-      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0211}};
+      {"tracking", 0.0057}, {"preview", 0.0095}, {"qp", 0.0096}, {"adaptive", 0.0204}};
   const std::map<std::string, double> lateral_max = {
-      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0090}};
+      {"tracking", 0.0050}, {"preview", 0.0131}, {"qp", 0.0045}, {"adaptive", 0.0098}};
   // Adaptive lands its feet on contact (walk-wbc --land-on-contact): the reference's foot stops
   // when the ground stops the real one, and the whole model's CoP of that tick has the impact in
-  // it (README: 0.6 m for a tick); its figures are outside the touchdowns (-20 to +60 ms).
+  // it (README: 0.4 m for a tick); its figures are outside the touchdowns (-20 to +60 ms).
   const bool lands_on_contact = scheme == "adaptive";
   const double mx = lands_on_contact ? e.max_model_cop_vs_lipm_between_touchdowns_x : e.max_model_cop_vs_lipm_x;
   const double my = lands_on_contact ? e.max_model_cop_vs_lipm_between_touchdowns_y : e.max_model_cop_vs_lipm_y;
@@ -107,12 +107,12 @@ TEST_P(RobotScheme, CanonicalWalkSurvivesOnTheRobot) {
   }
   EXPECT_LT(std::max(mx, my), lands_on_contact ? 0.03 : 0.015);
   // Fig. 2's right column: the contact-force CoP against the MPC's LIPM CoP (README: max 18.3 /
-  // 8.9 / 23.2 / 6.2 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 1.7 cm). What the CoP inset has
+  // 8.9 / 23.2 / 5.2 cm at early touchdowns, RMS 3.0 / 1.7 / 3.2 / 1.3 cm). What the CoP inset has
   // to absorb; 1 cm and 5 mm of margin.
   const std::map<std::string, double> contact_max = {
-      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.062}};
+      {"tracking", 0.183}, {"preview", 0.089}, {"qp", 0.232}, {"adaptive", 0.052}};
   const std::map<std::string, double> contact_rms = {
-      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.017}};
+      {"tracking", 0.030}, {"preview", 0.017}, {"qp", 0.032}, {"adaptive", 0.013}};
   EXPECT_LT(e.max_cop_vs_lipm, contact_max.at(scheme) + 0.01);
   EXPECT_LT(e.rms_cop_vs_lipm, contact_rms.at(scheme) + 0.005);
   // Touchdowns: the estimator's stance (ankle sensors, 10 N) against the ground truth's (10 N on
@@ -145,9 +145,10 @@ INSTANTIATE_TEST_SUITE_P(Schemes, RobotScheme, ::testing::Values("tracking", "pr
 // CoP, from the plant's contact forces, against the MPC's planned LIPM CoP on the canonical walk.
 // Issue 15's goal is RMS <= 1 cm and max <= 4 cm away from the touchdowns (walk-robot-eval's
 // window: 20 ms before to 60 ms after each planned touchdown). README: preview 0.55 cm RMS, 5.1 cm
-// at worst (a foot down 70 ms early: above the goal), adaptive 0.55 cm and 3.4 cm (the same with the
-// touchdowns; 0.47 and 3.0 cm before its feet landed on contact, 2.3 cm before it ran the dynamics
-// filter's feedback); without the tracking 1.7 /
+// at worst (a foot down 70 ms early: above the goal), adaptive 0.59 cm and 2.7 cm (8.6 cm with the
+// touchdowns: 16 ms before one, as the landed foot takes the load; 0.47 and 3.0 / 3.5 cm before its
+// feet landed on contact, 2.3 cm before it ran the dynamics filter's feedback); without the
+// tracking 1.7 /
 // 2.5 cm RMS (RobotScheme). Lockstep runs repeat, so the
 // bounds are the measured values with a stated margin.
 class RobotCopTracking : public ::testing::TestWithParam<std::string> {};
@@ -168,9 +169,9 @@ TEST_P(RobotCopTracking, TheContactCopFollowsThePlannedCop) {
   EXPECT_FALSE(e.fell);
   EXPECT_EQ(e.steps_done, 6);
   EXPECT_EQ(e.ticks_outside_support, 0u);
-  const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0055}};
-  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0341}};
-  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0341}};
+  const std::map<std::string, double> rms = {{"preview", 0.0055}, {"adaptive", 0.0059}};
+  const std::map<std::string, double> away = {{"preview", 0.0509}, {"adaptive", 0.0269}};
+  const std::map<std::string, double> worst = {{"preview", 0.0509}, {"adaptive", 0.0859}};
   EXPECT_LE(e.rms_cop_vs_lipm, 0.01);  // the goal
   EXPECT_LT(e.rms_cop_vs_lipm, rms.at(scheme) + 0.002);
   EXPECT_LT(e.max_cop_vs_lipm_between_touchdowns, away.at(scheme) + 0.005)
@@ -706,7 +707,8 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
   // gives under load; 47-108 ms before the plan's time when the plan did not know), and the MPC
   // ends the single support at the touchdown the estimator senses (walk-mpc --sensed-touchdown,
   // on the robot by default), its next 5 ms tick. Without that the worst was 0.108 s.
-  // A foot stopped at its first 10 N may bounce once (touching down again within 30 ms).
+  // A foot stopped at its first 10 N may bounce (touching down again within 30 ms): at most once
+  // (none since its height comes to rest within 10 ms, walk-wbc --touchdown-settle-z).
   ASSERT_GE(e.touchdowns.size(), 6u);
   ASSERT_LE(e.touchdowns.size(), 7u) << "more than one bounce";
   double worst = 0.0;
