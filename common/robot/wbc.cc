@@ -290,6 +290,33 @@ bool WholeBodyController::replan(const FootstepPlan& plan, double t, double cuto
   return true;
 }
 
+namespace {
+
+// A landing's settle (SwingReplan::settle) from the target `c` at t: each coordinate at rest
+// after its time (x, y, yaw: Txy; height: Tz; 0: at once), by a quintic from (p, v, a) to
+// (p + (v + a T / 6) T / 2, 0, 0), the end the symmetric one lands on (any end would do; this one
+// keeps the peak deceleration low). Writes the rest pose into the step `f`.
+void settleToRest(SwingReplan& r, const FootTarget& c, double t, double Txy, double Tz, double dt, Footstep& f) {
+  const auto toRest = [t](double p, double v, double a, double T, double& end) {
+    if (!(T > 0.0)) {
+      end = p;
+      return Quintic::between(t, t + 1e-6, p, 0, 0, p, 0, 0);
+    }
+    end = p + 0.5 * T * (v + a * T / 6.0);
+    return Quintic::between(t, t + T, p, v, a, end, 0, 0);
+  };
+  r.x = toRest(c.position.x(), c.velocity.x(), c.acceleration.x(), Txy, f.position.x());
+  r.y = toRest(c.position.y(), c.velocity.y(), c.acceleration.y(), Txy, f.position.y());
+  r.z = toRest(c.position.z(), c.velocity.z(), c.acceleration.z(), Tz, f.position.z());
+  r.yaw = toRest(c.yaw, c.yaw_rate, c.yaw_acceleration, Txy, f.yaw);
+  r.t0 = t;
+  r.t1 = t + std::max({Txy, Tz, dt});
+  r.settle = true;
+  r.active = true;
+}
+
+}  // namespace
+
 bool WholeBodyController::landOnContact(const double ankle_fz[2], double t, double threshold, double settle,
                                         double settle_z) {
   if (lookahead_) return false;
@@ -304,34 +331,14 @@ bool WholeBodyController::landOnContact(const double ankle_fz[2], double t, doub
       f.touchdown_time = t;
       ground_found_ = true;
       landed = true;
-      if (!(settle > 0.0) && !(settle_z > 0.0)) {
+      if (settle > 0.0 || settle_z > 0.0) {
+        settleToRest(r, c, t, std::max(settle, 0.0), std::max(settle_z, 0.0), settings_.dt, f);
+      } else {
         // At once: where it is, at rest (the ground stopped the foot).
         f.position = c.position;
         f.yaw = c.yaw;
         r.active = false;
-        ground_z_ = f.position.z();
-        break;
       }
-      // Each coordinate at rest after its time T (0: at once): a quintic from (p, v, a) to
-      // (p + (v + a T / 6) T / 2, 0, 0), the end the symmetric one lands on (any end would do;
-      // this one keeps the peak deceleration low).
-      const auto toRest = [t](double p, double v, double a, double T, double& end) {
-        if (!(T > 0.0)) {
-          end = p;
-          return Quintic::between(t, t + 1e-6, p, 0, 0, p, 0, 0);
-        }
-        end = p + 0.5 * T * (v + a * T / 6.0);
-        return Quintic::between(t, t + T, p, v, a, end, 0, 0);
-      };
-      const double Txy = std::max(settle, 0.0), Tz = std::max(settle_z, 0.0);
-      r.x = toRest(c.position.x(), c.velocity.x(), c.acceleration.x(), Txy, f.position.x());
-      r.y = toRest(c.position.y(), c.velocity.y(), c.acceleration.y(), Txy, f.position.y());
-      r.z = toRest(c.position.z(), c.velocity.z(), c.acceleration.z(), Tz, f.position.z());
-      r.yaw = toRest(c.yaw, c.yaw_rate, c.yaw_acceleration, Txy, f.yaw);
-      r.t0 = t;
-      r.t1 = t + std::max({Txy, Tz, settings_.dt});
-      r.settle = true;
-      r.active = true;
       ground_z_ = f.position.z();
       break;
     }

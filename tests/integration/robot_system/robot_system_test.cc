@@ -732,10 +732,8 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
   // Both sides counted the early landings (their logs).
   std::ifstream mlog(out + "/logs/walk-mpc.log");
   const std::string mpc_log((std::istreambuf_iterator<char>(mlog)), std::istreambuf_iterator<char>());
-  const auto early = mpc_log.find(" early touchdowns sensed");
-  ASSERT_NE(early, std::string::npos) << mpc_log;
-  const auto early_from = mpc_log.rfind(' ', early - 1);
-  EXPECT_GE(std::stoi(mpc_log.substr(early_from + 1, early - early_from - 1)), 3) << mpc_log;
+  ASSERT_NE(mpc_log.find(" early touchdowns sensed"), std::string::npos) << mpc_log;
+  EXPECT_GE(walk::testing::numberAfter(mpc_log, "early touchdowns sensed"), 3u) << mpc_log;
   EXPECT_EQ(e.touchdowns_missed, 0);
   EXPECT_LE(e.max_touchdown_delay, 0.005);
   // walk-wbc moved the footsteps in flight (its log).
@@ -745,8 +743,6 @@ TEST(RobotSystem, AdaptiveLandsTheFeetWhenAndWhereItsPlanSays) {
   ASSERT_NE(at, std::string::npos) << log;
   const auto from = log.rfind(' ', at - 1);
   EXPECT_GT(std::stoul(log.substr(from + 1, at - from - 1)), 100u) << log;
-  const auto landed = log.find(" feet landed on contact");
-  ASSERT_NE(landed, std::string::npos) << log;
-  const auto landed_from = log.rfind(' ', landed - 1);
-  EXPECT_GE(std::stoul(log.substr(landed_from + 1, landed - landed_from - 1)), 3u) << log;
+  ASSERT_NE(log.find(" feet landed on contact"), std::string::npos) << log;
+  EXPECT_GE(walk::testing::numberAfter(log, "feet landed on contact"), 3u) << log;
 }
